@@ -1,0 +1,5 @@
+//! The `dualtrack` command-line program.
+
+fn main() {
+    println!("dualtrack: subcommands arrive with the sim crate");
+}
