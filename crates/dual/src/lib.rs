@@ -6,7 +6,16 @@
 //!
 //! Generic numeric code is written once against [`Scalar`], which `f32`, `f64` and every
 //! `Dual<T, N>` with `T: Scalar` implement.
+//!
+//! Modules: `dual` (type, constructors, chain rule), `ops` (operators), `float`
+//! (`num_traits::Float`: elementary functions and their derivatives, with the conventions at
+//! non-differentiable points), `num` (other `num_traits`), `scalar` ([`Scalar`]).
 
+mod dual;
+mod float;
+mod num;
+mod ops;
 mod scalar;
 
+pub use dual::Dual;
 pub use scalar::Scalar;

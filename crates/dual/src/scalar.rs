@@ -28,6 +28,14 @@ pub trait Scalar:
 
     /// The value of the innermost real part, as `f64` (derivative parts are dropped).
     fn to_f64(self) -> f64;
+
+    /// Same as [`Scalar::from_f64`], under a name that does not clash with
+    /// [`FromPrimitive::from_f64`] (a supertrait, so `S::from_f64(x)` is ambiguous in generic
+    /// code; write `S::from_real(x)` or `<S as Scalar>::from_f64(x)`).
+    #[inline]
+    fn from_real(value: f64) -> Self {
+        <Self as Scalar>::from_f64(value)
+    }
 }
 
 impl Scalar for f64 {
@@ -49,5 +57,18 @@ impl Scalar for f32 {
     #[inline]
     fn to_f64(self) -> f64 {
         f64::from(self)
+    }
+}
+
+impl<T: Scalar, const N: usize> Scalar for crate::Dual<T, N> {
+    /// A constant dual (zero derivatives at every nesting level).
+    #[inline]
+    fn from_f64(value: f64) -> Self {
+        crate::Dual::constant(<T as Scalar>::from_f64(value))
+    }
+    /// The innermost real part.
+    #[inline]
+    fn to_f64(self) -> f64 {
+        self.re.to_f64()
     }
 }

@@ -1,0 +1,142 @@
+//! The dual number type `Dual<T, N>` and its constructors.
+
+/// A forward-mode dual number `re + Σ_i eps_i ε_i` with `ε_i ε_j = 0`.
+///
+/// `re` is the value and `eps[i]` the derivative along the `i`-th seeded direction. Every
+/// operation applies the chain rule, `f(a + b ε) = f(a) + f'(a) b ε`, so after evaluating a
+/// function on `Dual::variable(x_i, i)` inputs, `eps` holds the gradient.
+///
+/// `T` can itself be a dual number: `Dual<Dual<f64, N>, M>` is a hyper-dual number whose
+/// `eps[j].eps[i]` holds the mixed second derivative `∂²f/∂x_i∂x_j` (see [`crate::hessian`]).
+///
+/// Equality (`PartialEq`) compares value *and* derivatives; ordering (`PartialOrd`) compares
+/// the value only, so branches in generic code follow the real computation.
+///
+/// ```
+/// use dual::Dual;
+/// let x = Dual::<f64, 1>::variable(3.0, 0);
+/// let y = x * x + 2.0 * x;
+/// assert_eq!(y.re, 15.0);
+/// assert_eq!(y.eps[0], 8.0);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dual<T, const N: usize> {
+    /// The value (real part).
+    pub re: T,
+    /// The `N` directional derivatives (dual parts).
+    pub eps: [T; N],
+}
+
+impl<T: Copy + num_traits::Zero, const N: usize> Dual<T, N> {
+    /// A constant: value `re`, all derivatives zero.
+    #[inline]
+    pub fn constant(re: T) -> Self {
+        Dual {
+            re,
+            eps: [T::zero(); N],
+        }
+    }
+
+    /// An independent variable seeded along direction `i`: value `re`, `eps[i] = 1`, others 0.
+    ///
+    /// An out-of-range `i >= N` gives a constant (no direction is seeded).
+    #[inline]
+    pub fn variable(re: T, i: usize) -> Self
+    where
+        T: num_traits::One,
+    {
+        let mut eps = [T::zero(); N];
+        if let Some(e) = eps.get_mut(i) {
+            *e = T::one();
+        }
+        Dual { re, eps }
+    }
+}
+
+impl<T, const N: usize> Dual<T, N> {
+    /// A dual number from its value and its derivative parts.
+    #[inline]
+    pub const fn new(re: T, eps: [T; N]) -> Self {
+        Dual { re, eps }
+    }
+}
+
+impl<T: num_traits::Float, const N: usize> Dual<T, N> {
+    /// The chain rule for a unary function: given `f = g(re)` and `df = g'(re)`, returns
+    /// `g(self) = f + df · eps`.
+    ///
+    /// This is the single place where the derivative of an elementary function is applied; all
+    /// of [`num_traits::Float`]'s unary functions call it with their exact derivative. Where the
+    /// value `f` is NaN (outside the function's domain) the derivatives are NaN too.
+    #[inline]
+    pub fn chain(self, f: T, df: T) -> Self {
+        let df = if f.is_nan() { f } else { df };
+        Dual {
+            re: f,
+            eps: self.eps.map(|e| e * df),
+        }
+    }
+
+    /// The chain rule for a binary function `g(a, b)`: given `f = g(a.re, b.re)` and the
+    /// partial derivatives `dfa = ∂g/∂a`, `dfb = ∂g/∂b`, returns `f + dfa · a.eps + dfb · b.eps`
+    /// (NaN derivatives where `f` is NaN).
+    #[inline]
+    pub fn chain2(self, other: Self, f: T, dfa: T, dfb: T) -> Self {
+        let (dfa, dfb) = if f.is_nan() { (f, f) } else { (dfa, dfb) };
+        let mut eps = self.eps;
+        for (e, o) in eps.iter_mut().zip(other.eps) {
+            *e = *e * dfa + o * dfb;
+        }
+        Dual { re: f, eps }
+    }
+
+    /// True when every derivative part is exactly zero (recursively for nested duals).
+    #[inline]
+    pub fn is_constant(&self) -> bool {
+        self.eps.iter().all(|e| *e == T::zero())
+    }
+
+    /// The value with the derivative parts dropped (a constant), for quantities that must not
+    /// be differentiated through.
+    #[inline]
+    pub fn detach(self) -> Self {
+        Dual::constant(self.re)
+    }
+}
+
+impl<T: Default + Copy, const N: usize> Default for Dual<T, N> {
+    /// `T::default()` value and derivatives (zero for floats).
+    #[inline]
+    fn default() -> Self {
+        Dual {
+            re: T::default(),
+            eps: [T::default(); N],
+        }
+    }
+}
+
+impl<T: Copy + num_traits::Zero, const N: usize> From<T> for Dual<T, N> {
+    /// A constant (zero derivatives).
+    #[inline]
+    fn from(re: T) -> Self {
+        Dual::constant(re)
+    }
+}
+
+impl<T: PartialOrd, const N: usize> PartialOrd for Dual<T, N> {
+    /// Compares the values (real parts) only.
+    #[inline]
+    fn partial_cmp(&self, other: &Self) -> Option<core::cmp::Ordering> {
+        self.re.partial_cmp(&other.re)
+    }
+}
+
+impl<T: core::fmt::Display, const N: usize> core::fmt::Display for Dual<T, N> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "{}", self.re)?;
+        for (i, e) in self.eps.iter().enumerate() {
+            write!(f, " + {e}ε{i}")?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,357 @@
+//! Arithmetic operators: dual ⊕ dual, dual ⊕ `T`, `f64`/`f32` ⊕ dual, inner dual ⊕ nested dual,
+//! their assign forms, `Neg`, `Sum` and `Product`.
+//!
+//! Rules (product, quotient): `(a + a'ε)(b + b'ε) = ab + (a'b + ab')ε`,
+//! `(a + a'ε)/(b + b'ε) = a/b + (a' - (a/b) b')/b ε`. The remainder `a % b = a - q b` with the
+//! integer `q = trunc(a/b)` (piecewise constant) has derivative `a' - q b'`.
+
+use crate::Dual;
+use core::iter::{Product, Sum};
+use core::ops::{
+    Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Rem, RemAssign, Sub, SubAssign,
+};
+use num_traits::{Float, Num, NumCast};
+
+// ---------------------------------------------------------------- dual ⊕ dual
+
+impl<T: Copy + Num, const N: usize> Add for Dual<T, N> {
+    type Output = Self;
+    #[inline]
+    fn add(self, rhs: Self) -> Self {
+        let mut eps = self.eps;
+        for (e, r) in eps.iter_mut().zip(rhs.eps) {
+            *e = *e + r;
+        }
+        Dual::new(self.re + rhs.re, eps)
+    }
+}
+
+impl<T: Copy + Num, const N: usize> Sub for Dual<T, N> {
+    type Output = Self;
+    #[inline]
+    fn sub(self, rhs: Self) -> Self {
+        let mut eps = self.eps;
+        for (e, r) in eps.iter_mut().zip(rhs.eps) {
+            *e = *e - r;
+        }
+        Dual::new(self.re - rhs.re, eps)
+    }
+}
+
+impl<T: Copy + Num, const N: usize> Mul for Dual<T, N> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, rhs: Self) -> Self {
+        let mut eps = self.eps;
+        for (e, r) in eps.iter_mut().zip(rhs.eps) {
+            *e = *e * rhs.re + self.re * r;
+        }
+        Dual::new(self.re * rhs.re, eps)
+    }
+}
+
+impl<T: Copy + Num, const N: usize> Div for Dual<T, N> {
+    type Output = Self;
+    /// Division by a dual with zero value gives non-finite parts, as `T`'s division does.
+    #[inline]
+    fn div(self, rhs: Self) -> Self {
+        let inv = T::one() / rhs.re;
+        let q = self.re * inv;
+        let mut eps = self.eps;
+        for (e, r) in eps.iter_mut().zip(rhs.eps) {
+            *e = (*e - q * r) * inv;
+        }
+        Dual::new(q, eps)
+    }
+}
+
+impl<T: Float, const N: usize> Rem for Dual<T, N> {
+    type Output = Self;
+    /// `a % b = a - q b` with `q = trunc(a/b)`; derivative `a' - q b'` (one-sided at the jumps
+    /// where `a/b` is an integer).
+    #[inline]
+    fn rem(self, rhs: Self) -> Self {
+        let r = self.re % rhs.re;
+        let q = ((self.re - r) / rhs.re).round();
+        let mut eps = self.eps;
+        for (e, b) in eps.iter_mut().zip(rhs.eps) {
+            *e = *e - q * b;
+        }
+        Dual::new(r, eps)
+    }
+}
+
+// ---------------------------------------------------------------- dual ⊕ T
+
+impl<T: Copy + Num, const N: usize> Add<T> for Dual<T, N> {
+    type Output = Self;
+    #[inline]
+    fn add(self, rhs: T) -> Self {
+        Dual::new(self.re + rhs, self.eps)
+    }
+}
+
+impl<T: Copy + Num, const N: usize> Sub<T> for Dual<T, N> {
+    type Output = Self;
+    #[inline]
+    fn sub(self, rhs: T) -> Self {
+        Dual::new(self.re - rhs, self.eps)
+    }
+}
+
+impl<T: Copy + Num, const N: usize> Mul<T> for Dual<T, N> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, rhs: T) -> Self {
+        Dual::new(self.re * rhs, self.eps.map(|e| e * rhs))
+    }
+}
+
+impl<T: Copy + Num, const N: usize> Div<T> for Dual<T, N> {
+    type Output = Self;
+    #[inline]
+    fn div(self, rhs: T) -> Self {
+        let inv = T::one() / rhs;
+        Dual::new(self.re * inv, self.eps.map(|e| e * inv))
+    }
+}
+
+impl<T: Copy + Num, const N: usize> Rem<T> for Dual<T, N> {
+    type Output = Self;
+    /// `a % c` for a constant `c`: derivative `a'` (one-sided at the jumps).
+    #[inline]
+    fn rem(self, rhs: T) -> Self {
+        Dual::new(self.re % rhs, self.eps)
+    }
+}
+
+impl<T: Copy + Num + Neg<Output = T>, const N: usize> Neg for Dual<T, N> {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        Dual::new(-self.re, self.eps.map(|e| -e))
+    }
+}
+
+// ---------------------------------------------------------------- assign forms
+
+macro_rules! impl_assign {
+    ($($Assign:ident $assign:ident $op:tt [$($bound:tt)+];)+) => {$(
+        impl<T: $($bound)+, const N: usize> $Assign for Dual<T, N> {
+            #[inline]
+            fn $assign(&mut self, rhs: Self) {
+                *self = *self $op rhs;
+            }
+        }
+        impl<T: Copy + Num, const N: usize> $Assign<T> for Dual<T, N> {
+            #[inline]
+            fn $assign(&mut self, rhs: T) {
+                *self = *self $op rhs;
+            }
+        }
+    )+};
+}
+
+impl_assign! {
+    AddAssign add_assign + [Copy + Num];
+    SubAssign sub_assign - [Copy + Num];
+    MulAssign mul_assign * [Copy + Num];
+    DivAssign div_assign / [Copy + Num];
+    RemAssign rem_assign % [Float];
+}
+
+// ---------------------------------------------------------------- scalar ⊕ dual (scalar on the left)
+
+/// `S ⊕ Dual<T, N>` for a primitive `S` (`f64`, `f32`), recursively: it needs `S ⊕ T`, which
+/// holds for `T = S` and, through this same impl, for every nested dual over `S`.
+macro_rules! impl_scalar_lhs {
+    ($($S:ty),+) => {$(
+        impl<T, const N: usize> Add<Dual<T, N>> for $S
+        where
+            $S: Add<T, Output = T>,
+        {
+            type Output = Dual<T, N>;
+            #[inline]
+            fn add(self, rhs: Dual<T, N>) -> Dual<T, N> {
+                Dual::new(self + rhs.re, rhs.eps)
+            }
+        }
+
+        impl<T: Copy + Neg<Output = T>, const N: usize> Sub<Dual<T, N>> for $S
+        where
+            $S: Sub<T, Output = T>,
+        {
+            type Output = Dual<T, N>;
+            #[inline]
+            fn sub(self, rhs: Dual<T, N>) -> Dual<T, N> {
+                Dual::new(self - rhs.re, rhs.eps.map(|e| -e))
+            }
+        }
+
+        impl<T: Copy, const N: usize> Mul<Dual<T, N>> for $S
+        where
+            $S: Mul<T, Output = T>,
+        {
+            type Output = Dual<T, N>;
+            #[inline]
+            fn mul(self, rhs: Dual<T, N>) -> Dual<T, N> {
+                Dual::new(self * rhs.re, rhs.eps.map(|e| self * e))
+            }
+        }
+
+        impl<T: Copy + Num + Neg<Output = T>, const N: usize> Div<Dual<T, N>> for $S
+        where
+            $S: Mul<T, Output = T>,
+        {
+            type Output = Dual<T, N>;
+            /// `s / b = s b⁻¹`, derivative `-s b' / b²`.
+            #[inline]
+            fn div(self, rhs: Dual<T, N>) -> Dual<T, N> {
+                let inv = T::one() / rhs.re;
+                let q = self * inv;
+                let dq = -(q * inv);
+                Dual::new(q, rhs.eps.map(|e| e * dq))
+            }
+        }
+
+        impl<T: Float, const N: usize> Rem<Dual<T, N>> for $S {
+            type Output = Dual<T, N>;
+            #[inline]
+            fn rem(self, rhs: Dual<T, N>) -> Dual<T, N> {
+                let lhs = <T as NumCast>::from(self).unwrap_or_else(T::nan);
+                Dual::constant(lhs) % rhs
+            }
+        }
+    )+};
+}
+
+impl_scalar_lhs!(f64, f32);
+
+// ---------------------------------------------------------------- nested dual ⊕ primitive (right)
+
+/// `Dual<Dual<S, M>, N> ⊕ S` for a primitive `S` (the generic `Dual<T, N> ⊕ T` covers one level).
+macro_rules! impl_nested_scalar_rhs {
+    ($($S:ty),+) => {$(
+        impl<const M: usize, const N: usize> Add<$S> for Dual<Dual<$S, M>, N> {
+            type Output = Self;
+            #[inline]
+            fn add(self, rhs: $S) -> Self {
+                Dual::new(self.re + rhs, self.eps)
+            }
+        }
+        impl<const M: usize, const N: usize> Sub<$S> for Dual<Dual<$S, M>, N> {
+            type Output = Self;
+            #[inline]
+            fn sub(self, rhs: $S) -> Self {
+                Dual::new(self.re - rhs, self.eps)
+            }
+        }
+        impl<const M: usize, const N: usize> Mul<$S> for Dual<Dual<$S, M>, N> {
+            type Output = Self;
+            #[inline]
+            fn mul(self, rhs: $S) -> Self {
+                Dual::new(self.re * rhs, self.eps.map(|e| e * rhs))
+            }
+        }
+        impl<const M: usize, const N: usize> Div<$S> for Dual<Dual<$S, M>, N> {
+            type Output = Self;
+            #[inline]
+            fn div(self, rhs: $S) -> Self {
+                let inv = 1.0 / rhs;
+                Dual::new(self.re * inv, self.eps.map(|e| e * inv))
+            }
+        }
+        impl<const M: usize, const N: usize> AddAssign<$S> for Dual<Dual<$S, M>, N> {
+            #[inline]
+            fn add_assign(&mut self, rhs: $S) {
+                *self = *self + rhs;
+            }
+        }
+        impl<const M: usize, const N: usize> SubAssign<$S> for Dual<Dual<$S, M>, N> {
+            #[inline]
+            fn sub_assign(&mut self, rhs: $S) {
+                *self = *self - rhs;
+            }
+        }
+        impl<const M: usize, const N: usize> MulAssign<$S> for Dual<Dual<$S, M>, N> {
+            #[inline]
+            fn mul_assign(&mut self, rhs: $S) {
+                *self = *self * rhs;
+            }
+        }
+        impl<const M: usize, const N: usize> DivAssign<$S> for Dual<Dual<$S, M>, N> {
+            #[inline]
+            fn div_assign(&mut self, rhs: $S) {
+                *self = *self / rhs;
+            }
+        }
+    )+};
+}
+
+impl_nested_scalar_rhs!(f64, f32);
+
+// ---------------------------------------------------------------- inner dual ⊕ nested dual
+
+impl<T: Copy + Num, const M: usize, const N: usize> Add<Dual<Dual<T, M>, N>> for Dual<T, M> {
+    type Output = Dual<Dual<T, M>, N>;
+    #[inline]
+    fn add(self, rhs: Dual<Dual<T, M>, N>) -> Self::Output {
+        Dual::new(self + rhs.re, rhs.eps)
+    }
+}
+
+impl<T: Copy + Num + Neg<Output = T>, const M: usize, const N: usize> Sub<Dual<Dual<T, M>, N>>
+    for Dual<T, M>
+{
+    type Output = Dual<Dual<T, M>, N>;
+    #[inline]
+    fn sub(self, rhs: Dual<Dual<T, M>, N>) -> Self::Output {
+        Dual::new(self - rhs.re, rhs.eps.map(|e| -e))
+    }
+}
+
+impl<T: Copy + Num, const M: usize, const N: usize> Mul<Dual<Dual<T, M>, N>> for Dual<T, M> {
+    type Output = Dual<Dual<T, M>, N>;
+    #[inline]
+    fn mul(self, rhs: Dual<Dual<T, M>, N>) -> Self::Output {
+        Dual::new(self * rhs.re, rhs.eps.map(|e| self * e))
+    }
+}
+
+impl<T: Float, const M: usize, const N: usize> Div<Dual<Dual<T, M>, N>> for Dual<T, M> {
+    type Output = Dual<Dual<T, M>, N>;
+    #[inline]
+    fn div(self, rhs: Dual<Dual<T, M>, N>) -> Self::Output {
+        Dual::constant(self) / rhs
+    }
+}
+
+// ---------------------------------------------------------------- Sum, Product
+
+impl<T: Copy + Num, const N: usize> Sum for Dual<T, N> {
+    #[inline]
+    fn sum<I: Iterator<Item = Self>>(iter: I) -> Self {
+        iter.fold(Dual::constant(T::zero()), |a, b| a + b)
+    }
+}
+
+impl<'a, T: Copy + Num, const N: usize> Sum<&'a Dual<T, N>> for Dual<T, N> {
+    #[inline]
+    fn sum<I: Iterator<Item = &'a Self>>(iter: I) -> Self {
+        iter.fold(Dual::constant(T::zero()), |a, b| a + *b)
+    }
+}
+
+impl<T: Copy + Num, const N: usize> Product for Dual<T, N> {
+    #[inline]
+    fn product<I: Iterator<Item = Self>>(iter: I) -> Self {
+        iter.fold(Dual::constant(T::one()), |a, b| a * b)
+    }
+}
+
+impl<'a, T: Copy + Num, const N: usize> Product<&'a Dual<T, N>> for Dual<T, N> {
+    #[inline]
+    fn product<I: Iterator<Item = &'a Self>>(iter: I) -> Self {
+        iter.fold(Dual::constant(T::one()), |a, b| a * *b)
+    }
+}
