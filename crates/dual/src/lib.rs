@@ -9,13 +9,21 @@
 //!
 //! Modules: `dual` (type, constructors, chain rule), `ops` (operators), `float`
 //! (`num_traits::Float`: elementary functions and their derivatives, with the conventions at
-//! non-differentiable points), `num` (other `num_traits`), `scalar` ([`Scalar`]).
+//! non-differentiable points), `num` (other `num_traits`), `scalar` ([`Scalar`]), `derivatives` ([`derivative`], [`gradient`],
+//! [`jacobian`], [`hessian`]), `nalgebra_impl` (feature `nalgebra`: simba's `ComplexField` and
+//! `RealField`, recursively, so nalgebra decompositions run on nested duals).
 
+mod derivatives;
 mod dual;
 mod float;
+#[cfg(feature = "nalgebra")]
+mod nalgebra_impl;
 mod num;
 mod ops;
 mod scalar;
 
+pub use derivatives::{
+    derivative, gradient, hessian, hyper_variables, jacobian, second_derivative, variables,
+};
 pub use dual::Dual;
 pub use scalar::Scalar;

@@ -1,0 +1,151 @@
+//! nalgebra decompositions on (nested) dual numbers: the Cholesky and LU solves of a
+//! parameter-dependent SPD system, differentiated to second order by `Dual<Dual<f64, 2>, 2>`,
+//! against central finite differences.
+#![cfg(feature = "nalgebra")]
+
+use dual::{Dual, Scalar, hyper_variables, variables};
+use nalgebra::{Matrix3, RealField, Vector3};
+use proptest::prelude::*;
+
+/// A(p) symmetric and strictly diagonally dominant (hence SPD) for |p_i| <= 1, and b(p).
+fn system<S: Scalar>([p0, p1]: [S; 2]) -> (Matrix3<S>, Vector3<S>) {
+    let c = S::from_real;
+    let a01 = p0 * p1;
+    let a02 = p0.sin();
+    let a12 = c(0.5) * (p1 - p0).tanh();
+    let a = Matrix3::new(
+        c(4.0) + p0 * p0,
+        a01,
+        a02,
+        a01,
+        c(3.0) + p1.cosh(),
+        a12,
+        a02,
+        a12,
+        c(5.0) + (p0 * p1 / c(4.0)).exp(),
+    );
+    let b = Vector3::new(c(1.0) + p0, p1 * p1 - c(0.3), (p0 - c(2.0) * p1).cos());
+    (a, b)
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Method {
+    Cholesky,
+    Lu,
+}
+
+/// x(p) = A(p)⁻¹ b(p) by the chosen decomposition, and φ(p) = b·x.
+fn solve<S: Scalar + RealField>(p: [S; 2], m: Method) -> (Vector3<S>, S) {
+    let (a, b) = system(p);
+    let x = match m {
+        Method::Cholesky => a.cholesky().expect("SPD by construction").solve(&b),
+        Method::Lu => a.lu().solve(&b).expect("nonsingular by construction"),
+    };
+    let phi = b.dot(&x);
+    (x, phi)
+}
+
+/// Checks value, gradient and Hessian of every x_k and of φ against finite differences.
+fn check(p: [f64; 2], m: Method) -> Result<(f64, f64), TestCaseError> {
+    let (xh, phih) = solve(hyper_variables(p), m);
+    let h = 1e-5;
+    let mut max_g = 0.0f64;
+    let mut max_h = 0.0f64;
+    // outputs: x_0, x_1, x_2, φ
+    let outs: [Dual<Dual<f64, 2>, 2>; 4] = [xh[0], xh[1], xh[2], phih];
+    let (x0, phi0) = solve(p, m);
+    for (k, y) in outs.iter().enumerate() {
+        let value = if k < 3 { x0[k] } else { phi0 };
+        prop_assert!((y.re.re - value).abs() <= 1e-13 * (1.0 + value.abs()));
+        for i in 0..2 {
+            let (mut pp, mut pm) = (p, p);
+            pp[i] += h;
+            pm[i] -= h;
+            let f = |q: [f64; 2]| {
+                let (x, phi) = solve(q, m);
+                if k < 3 { x[k] } else { phi }
+            };
+            let fd = (f(pp) - f(pm)) / (2.0 * h);
+            // truncation h² f'''/6 ~ 1e-10, rounding eps/h ~ 1e-11
+            let err_g = (y.re.eps[i] - fd).abs();
+            prop_assert!(
+                err_g <= 1e-8,
+                "grad out {k} dir {i}: {} vs fd {fd}",
+                y.re.eps[i]
+            );
+            // the outer dual part carries the same gradient
+            prop_assert!((y.eps[i].re - y.re.eps[i]).abs() <= 1e-14 * (1.0 + fd.abs()));
+            // Hessian row i by central differences of the dual gradient
+            let g = |q: [f64; 2]| {
+                let (x, phi) = solve(variables(q), m);
+                if k < 3 { x[k].eps } else { phi.eps }
+            };
+            let (gp, gm) = (g(pp), g(pm));
+            for j in 0..2 {
+                let fd2 = (gp[j] - gm[j]) / (2.0 * h);
+                let err_h = (y.eps[i].eps[j] - fd2).abs();
+                prop_assert!(
+                    err_h <= 1e-7,
+                    "hess out {k} ({i},{j}): {} vs fd {fd2}",
+                    y.eps[i].eps[j]
+                );
+                max_h = max_h.max(err_h);
+            }
+            max_g = max_g.max(err_g);
+        }
+        prop_assert!(
+            (y.eps[0].eps[1] - y.eps[1].eps[0]).abs() <= 1e-13 * (1.0 + y.eps[0].eps[1].abs())
+        );
+    }
+    Ok((max_g, max_h))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 48,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+    #[test]
+    fn cholesky_solve_second_order(p0 in -1.0f64..1.0, p1 in -1.0f64..1.0) {
+        check([p0, p1], Method::Cholesky)?;
+    }
+
+    #[test]
+    fn lu_solve_second_order(p0 in -1.0f64..1.0, p1 in -1.0f64..1.0) {
+        check([p0, p1], Method::Lu)?;
+    }
+}
+
+#[test]
+fn cholesky_and_lu_agree_and_report_fd_error() {
+    let mut worst = (0.0f64, 0.0f64);
+    for p in [[0.3, -0.7], [-0.9, 0.2], [0.0, 0.0], [1.0, 1.0]] {
+        let (ga, ha) = check(p, Method::Cholesky).unwrap();
+        let (gb, hb) = check(p, Method::Lu).unwrap();
+        worst = (worst.0.max(ga).max(gb), worst.1.max(ha).max(hb));
+        let (xc, _) = solve(hyper_variables(p), Method::Cholesky);
+        let (xl, _) = solve(hyper_variables(p), Method::Lu);
+        for k in 0..3 {
+            for i in 0..2 {
+                for j in 0..2 {
+                    assert!((xc[k].eps[i].eps[j] - xl[k].eps[i].eps[j]).abs() < 1e-12);
+                }
+            }
+        }
+    }
+    println!(
+        "nalgebra solve: max |dual - FD| gradient {:.2e}, Hessian {:.2e}",
+        worst.0, worst.1
+    );
+}
+
+#[test]
+fn cholesky_rejects_indefinite_dual_matrix() {
+    let m = Matrix3::<Dual<f64, 1>>::from_diagonal(&Vector3::new(
+        Dual::variable(1.0, 0),
+        Dual::constant(-2.0),
+        Dual::constant(3.0),
+    ));
+    assert!(m.cholesky().is_none());
+}
