@@ -86,7 +86,7 @@ macro_rules! impl_primitive_subset {
             }
             #[inline]
             fn is_in_subset(element: &Dual<T, N>) -> bool {
-                element.re.is_in_subset() && element.eps.iter().all(Zero::is_zero)
+                element.re.is_in_subset() && element.is_constant()
             }
         }
     )+};

@@ -11,10 +11,16 @@ impl<T: Copy + Num, const N: usize> Zero for Dual<T, N> {
     fn zero() -> Self {
         Dual::constant(T::zero())
     }
-    /// True when the value *and* all derivatives are zero.
+    /// True when the **value** is zero (recursively: the innermost real part).
+    ///
+    /// A dual number with zero value is a zero divisor — it has no inverse whatever its
+    /// derivative parts — and that is what generic code means by this test: nalgebra's LU, QR
+    /// and triangular solves skip or reject "zero" pivots, so a matrix whose value part is
+    /// singular is reported singular instead of producing silent infinities. Use `==` (which
+    /// compares the derivatives too) or [`Dual::is_constant`] to test the derivative parts.
     #[inline]
     fn is_zero(&self) -> bool {
-        self.re.is_zero() && self.eps.iter().all(Zero::is_zero)
+        self.re.is_zero()
     }
 }
 

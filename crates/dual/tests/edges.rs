@@ -197,6 +197,8 @@ fn conversions() {
     assert_eq!(<H as Scalar>::from_f64(-2.0).to_f64(), -2.0);
     assert_eq!(hyper(3.0).to_f64(), 3.0);
     assert!(D::constant(1.0).is_constant() && !x(1.0).is_constant());
+    // is_zero tests the value (a zero divisor); == compares everything
+    assert!(x(0.0).is_zero() && x(0.0) != D::zero() && !x(1e-300).is_zero());
     assert_eq!(x(1.0).detach(), D::constant(1.0));
     assert_eq!(format!("{}", D::new(1.0, [2.0, 3.0])), "1 + 2ε0 + 3ε1");
 }

@@ -149,3 +149,30 @@ fn cholesky_rejects_indefinite_dual_matrix() {
     ));
     assert!(m.cholesky().is_none());
 }
+
+#[test]
+fn lu_reports_value_singular_dual_matrix() {
+    // value part singular (rank 1), derivative parts arbitrary: no inverse exists
+    type D = Dual<Dual<f64, 1>, 1>;
+    let v = |a: f64, d: f64| D::new(Dual::new(a, [d]), [Dual::new(d, [0.5])]);
+    let m = nalgebra::Matrix2::new(v(1.0, 0.3), v(2.0, -1.0), v(2.0, 0.7), v(4.0, 2.0));
+    let lu = m.lu();
+    assert!(!lu.is_invertible());
+    assert!(
+        lu.solve(&nalgebra::Vector2::new(v(1.0, 0.0), v(1.0, 0.0)))
+            .is_none()
+    );
+    // a regular one is fine and its inverse times itself is the identity, derivatives included
+    let r = nalgebra::Matrix2::new(v(3.0, 0.3), v(2.0, -1.0), v(2.0, 0.7), v(4.0, 2.0));
+    let inv = r.try_inverse().expect("regular");
+    let id = r * inv;
+    for i in 0..2 {
+        for j in 0..2 {
+            let e = id[(i, j)];
+            let target = if i == j { 1.0 } else { 0.0 };
+            assert!((e.re.re - target).abs() < 1e-15);
+            assert!(e.re.eps[0].abs() < 1e-15 && e.eps[0].re.abs() < 1e-15);
+            assert!(e.eps[0].eps[0].abs() < 1e-14);
+        }
+    }
+}
