@@ -176,3 +176,36 @@ fn lu_reports_value_singular_dual_matrix() {
         }
     }
 }
+
+/// Matrix arithmetic needs only `dual::Scalar` (nalgebra's `Scalar` is a blanket impl and the
+/// closed operators come from `NumAssign`); decompositions additionally need `RealField`.
+fn quadratic_form<S: Scalar>(q: [S; 2]) -> S {
+    let m = nalgebra::Matrix2::new(
+        S::from_real(2.0),
+        S::from_real(0.5),
+        S::from_real(0.5),
+        S::from_real(1.0),
+    );
+    let v = nalgebra::Vector2::new(q[0].sin(), q[1] * q[0]);
+    (v.transpose() * m * v)[(0, 0)]
+}
+
+#[test]
+fn generic_matrix_arithmetic_with_scalar_bound_only() {
+    let p = [0.4, -1.1];
+    let (v, g, hs) = dual::hessian(quadratic_form, p);
+    assert!((v - quadratic_form(p)).abs() < 1e-15);
+    let h = 1e-5;
+    for i in 0..2 {
+        let (mut pp, mut pm) = (p, p);
+        pp[i] += h;
+        pm[i] -= h;
+        let fd = (quadratic_form(pp) - quadratic_form(pm)) / (2.0 * h);
+        assert!((g[i] - fd).abs() < 1e-8);
+        let (_, gp) = dual::gradient(quadratic_form, pp);
+        let (_, gm) = dual::gradient(quadratic_form, pm);
+        for j in 0..2 {
+            assert!((hs[i][j] - (gp[j] - gm[j]) / (2.0 * h)).abs() < 1e-7);
+        }
+    }
+}
