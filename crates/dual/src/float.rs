@@ -4,34 +4,8 @@
 //! Because the derivative factors are computed in `T` arithmetic, nesting gives exact higher
 //! derivatives: for `T = Dual<f64, M>` the factor `cos(x)` of `sin` is itself a dual number.
 //!
-//! # Non-differentiable points and domain boundaries
-//!
-//! Values always equal `T`'s function of the value, so NaN appears exactly where the real
-//! function gives NaN (e.g. `sqrt(-1)`, `ln(-1)`, `asin(2)`), and the derivative parts are then
-//! NaN as well. At the points listed below the derivative is a documented convention:
-//!
-//! | function | point | derivative used |
-//! | --- | --- | --- |
-//! | `abs` | `x = 0` | `0` (midpoint of the subgradient `[-1, 1]`) |
-//! | `signum`, `floor`, `ceil`, `round`, `trunc` | everywhere (incl. jumps) | `0` |
-//! | `fract` | everywhere (incl. jumps) | `1` |
-//! | `min`, `max` | tie `x = y` | that of `self` (the first argument) |
-//! | `abs_sub` | `x = y` | `0` |
-//! | `sqrt`, `cbrt` | `x = 0` | `+∞` (a seeded direction gets `±∞`, an unseeded one `0·∞ = NaN`) |
-//! | `asin`, `acos` | `x = ±1` | `±∞` (same caveat) |
-//! | `acosh` | `x = 1` | `+∞` |
-//! | `atanh` | `x = ±1` | `+∞` (value `±∞`) |
-//! | `ln`, `log2`, `log10`, `log` | `x = 0` | `+∞` (value `-∞`) |
-//! | `ln_1p` | `x = -1` | `+∞` |
-//! | `powi(0)` | any `x`, incl. 0 | `0` (constant 1) |
-//! | `powf(x, n)` | constant `n`: `n = 0` | `0`; `x = 0, n > 1` gives `0`, `0 < n < 1` gives `+∞` |
-//! | `powf(x, n)` | dual `n`, `x = 0` | `∂/∂n = 0` (the limit `x^n ln x → 0` for `n > 0`) |
-//! | `hypot` | `(0, 0)` | NaN (`0/0`): the Euclidean norm has no derivative at the origin |
-//! | `atan2` | `(0, 0)` | NaN (`0/0`) |
-//! | `recip`, `/` | `x = 0` | non-finite |
-//!
-//! The predicates (`is_nan`, `is_finite`, `is_sign_positive`, `classify`, ...) and
-//! `integer_decode` look at the value only.
+//! The conventions at non-differentiable points and domain boundaries are documented in the
+//! crate root (section "Non-differentiable points and domain boundaries").
 
 use crate::Dual;
 use num_traits::{Float, NumCast};
