@@ -57,9 +57,32 @@ fn operators_all_sides() {
 fn nested_operators_and_scalar() {
     let x = H2::new(D2::variable(1.0, 0), [D2::constant(1.0), D2::constant(0.0)]);
     let inner = D2::new(2.0, [0.5, 0.0]);
-    let _ = inner + x;
-    let _ = inner * x - inner / x;
-    let _ = 2.0 * x + x * 2.0 - 1.0 / x + x / 2.0 - 1.0;
+    let ic = H2::constant(inner);
+    // inner dual on the left == promoted to a constant nested dual
+    assert_eq!(inner + x, ic + x);
+    assert_eq!(inner - x, ic - x);
+    assert_eq!(inner * x, ic * x);
+    assert_eq!(inner / x, ic / x);
+    // primitive on either side of a nested dual == promoted constant
+    let two = H2::from_real(2.0);
+    assert_eq!(2.0 * x, two * x);
+    assert_eq!(x * 2.0, x * two);
+    assert_eq!(2.0 + x, two + x);
+    assert_eq!(x + 2.0, x + two);
+    assert_eq!(2.0 - x, two - x);
+    assert_eq!(x - 2.0, x - two);
+    assert_eq!(2.0 / x, two / x);
+    assert_eq!(x / 2.0, x / two);
+    let mut y = x;
+    y += 1.0;
+    y *= 3.0;
+    y -= 0.5;
+    y /= 4.0;
+    assert_eq!(y, (((x + 1.0) * 3.0) - 0.5) / 4.0);
+    // f32 on the left
+    let z = Dual::<f32, 1>::variable(2.0, 0);
+    assert_eq!(3.0f32 * z - 1.0f32, Dual::new(5.0, [3.0]));
+    assert_eq!(1.0f32 / z, Dual::new(0.5, [-0.25]));
     let f = generic_poly(x, H2::from_real(0.5));
     assert_eq!(f.to_f64(), generic_poly(1.0, 0.5));
     assert_eq!(H2::PI().to_f64(), core::f64::consts::PI);
