@@ -15,7 +15,7 @@ use crate::Dual;
 use approx::{AbsDiffEq, RelativeEq, UlpsEq};
 use num_traits::{Float, One, Zero};
 use simba::scalar::{ComplexField, Field, RealField, SubsetOf};
-use simba::simd::SimdValue;
+use simba::simd::{PrimitiveSimdValue, SimdValue};
 
 // ---------------------------------------------------------------- SIMD view: one lane
 
@@ -51,6 +51,8 @@ impl<T: Copy + 'static, const N: usize> SimdValue for Dual<T, N> {
         if cond { self } else { other }
     }
 }
+
+impl<T: Copy + 'static, const N: usize> PrimitiveSimdValue for Dual<T, N> {}
 
 impl<T: Float + 'static, const N: usize> Field for Dual<T, N> {}
 

@@ -209,3 +209,46 @@ fn generic_matrix_arithmetic_with_scalar_bound_only() {
         }
     }
 }
+
+/// Geometry types (rotations, isometries, quaternions) work on nested duals: rotating e_x about
+/// z by θ gives (cos θ, sin θ, 0), first derivative (-sin θ, cos θ, 0), second (-cos θ, -sin θ, 0).
+#[test]
+fn rotations_and_isometries_on_nested_duals() {
+    type H1 = Dual<Dual<f64, 1>, 1>;
+    let t0 = 0.7f64;
+    let [theta] = hyper_variables([t0]);
+    let z = nalgebra::Vector3::<H1>::z_axis();
+    let ex = nalgebra::Vector3::<H1>::x();
+    let r = nalgebra::Rotation3::from_axis_angle(&z, theta);
+    let q = nalgebra::UnitQuaternion::from_axis_angle(&z, theta);
+    let iso = nalgebra::Isometry3::from_parts(
+        nalgebra::Translation3::new(H1::from_real(1.0), H1::from_real(2.0), H1::from_real(3.0)),
+        q,
+    );
+    let expect = [
+        [t0.cos(), t0.sin(), 0.0],
+        [-t0.sin(), t0.cos(), 0.0],
+        [-t0.cos(), -t0.sin(), 0.0],
+    ];
+    let offsets = [1.0, 2.0, 3.0];
+    for (k, v) in [r * ex, q * ex, iso.transform_vector(&ex)]
+        .iter()
+        .enumerate()
+    {
+        for i in 0..3 {
+            let c = v[i];
+            assert!((c.re.re - expect[0][i]).abs() < 1e-15, "{k} {i}");
+            assert!((c.re.eps[0] - expect[1][i]).abs() < 1e-15, "{k} {i}");
+            assert!((c.eps[0].re - expect[1][i]).abs() < 1e-15, "{k} {i}");
+            assert!((c.eps[0].eps[0] - expect[2][i]).abs() < 1e-15, "{k} {i}");
+        }
+    }
+    let p = iso * nalgebra::Point3::from(ex);
+    for i in 0..3 {
+        assert!((p[i].re.re - (expect[0][i] + offsets[i])).abs() < 1e-15);
+        assert!((p[i].eps[0].eps[0] - expect[2][i]).abs() < 1e-15);
+    }
+    // the angle is recovered with its derivatives
+    let back = q.angle();
+    assert!((back.re.re - t0).abs() < 1e-14 && (back.re.eps[0] - 1.0).abs() < 1e-12);
+}
