@@ -339,6 +339,26 @@ impl<T: RealField + Float, const N: usize> ComplexField for Dual<T, N> {
     fn is_finite(&self) -> bool {
         Float::is_finite(*self)
     }
+    /// `sin(x)/x`, `1` at `x = 0`, with exact derivatives of every order also near 0: for
+    /// `|x| < 1/2` the Taylor series `Σ (-1)ᵏ x²ᵏ/(2k+1)!` (to `k = 10`, remainder < 1e-25) is
+    /// evaluated in dual arithmetic, avoiding the `0/0` of the quotient.
+    #[inline]
+    fn sinc(self) -> Self {
+        if Float::abs(self.re) >= cst_half::<T>() {
+            Float::sin(self) / self
+        } else {
+            taylor_even(self, -<Self as One>::one())
+        }
+    }
+    /// `sinh(x)/x`, `1` at `x = 0`; series `Σ x²ᵏ/(2k+1)!` for `|x| < 1/2` (see `sinc`).
+    #[inline]
+    fn sinhc(self) -> Self {
+        if Float::abs(self.re) >= cst_half::<T>() {
+            Float::sinh(self) / self
+        } else {
+            taylor_even(self, <Self as One>::one())
+        }
+    }
     /// `Some(√x)` for a non-negative value, `None` otherwise.
     #[inline]
     fn try_sqrt(self) -> Option<Self> {
@@ -348,6 +368,27 @@ impl<T: RealField + Float, const N: usize> ComplexField for Dual<T, N> {
             None
         }
     }
+}
+
+#[inline]
+fn cst_half<T: Float>() -> T {
+    let one = T::one();
+    one / (one + one)
+}
+
+/// `Σ_{k=0}^{10} sᵏ x²ᵏ/(2k+1)!` by Horner's rule in `x²` (`s = -1`: sinc, `s = +1`: sinhc).
+#[inline]
+fn taylor_even<T: Float, const N: usize>(x: Dual<T, N>, s: Dual<T, N>) -> Dual<T, N> {
+    let x2 = x * x * s;
+    let one = <Dual<T, N> as One>::one();
+    let mut acc = one;
+    // acc_k = 1 + x²/((2k+2)(2k+3)) acc_{k+1}, from k = 9 down to 0
+    for k in (0..10).rev() {
+        let d = ((2 * k + 2) * (2 * k + 3)) as f64;
+        let d = <T as num_traits::NumCast>::from(d).unwrap_or_else(T::nan);
+        acc = one + x2 * acc / d;
+    }
+    acc
 }
 
 // ---------------------------------------------------------------- RealField

@@ -252,3 +252,45 @@ fn rotations_and_isometries_on_nested_duals() {
     let back = q.angle();
     assert!((back.re.re - t0).abs() < 1e-14 && (back.re.eps[0] - 1.0).abs() < 1e-12);
 }
+
+/// sinc / sinhc with exact derivatives through 0: compared with their analytic first and second
+/// derivatives away from 0 (both branches, `|x| < 1/2` series and quotient) and with the Taylor
+/// values at 0 (`sinc'' (0) = -1/3`, `sinhc''(0) = 1/3`).
+#[test]
+fn sinc_and_sinhc_derivatives() {
+    use nalgebra::ComplexField;
+    for x0 in [-1.3, -0.6, -0.49, -0.2, -1e-3, 0.0, 1e-3, 0.3, 0.51, 2.0] {
+        let [x] = hyper_variables([x0]);
+        let (s, c) = (f64::sin(x0), f64::cos(x0));
+        let (sh, ch) = (f64::sinh(x0), f64::cosh(x0));
+        let (f, d1, d2, g, e1, e2) = if x0 == 0.0 {
+            (1.0, 0.0, -1.0 / 3.0, 1.0, 0.0, 1.0 / 3.0)
+        } else {
+            (
+                s / x0,
+                (x0 * c - s) / (x0 * x0),
+                (-x0 * x0 * s - 2.0 * x0 * c + 2.0 * s) / (x0 * x0 * x0),
+                sh / x0,
+                (x0 * ch - sh) / (x0 * x0),
+                (x0 * x0 * sh - 2.0 * x0 * ch + 2.0 * sh) / (x0 * x0 * x0),
+            )
+        };
+        // the closed forms cancel near 0: compare with a tolerance that covers them
+        let tol = if x0.abs() < 0.01 { 1e-9 } else { 1e-14 };
+        let a = ComplexField::sinc(x);
+        let b = ComplexField::sinhc(x);
+        assert!((a.re.re - f).abs() < 1e-15, "sinc({x0})");
+        assert!(
+            (a.re.eps[0] - d1).abs() < tol && (a.eps[0].re - d1).abs() < tol,
+            "sinc'({x0})"
+        );
+        assert!(
+            (a.eps[0].eps[0] - d2).abs() < tol,
+            "sinc''({x0}) {} vs {d2}",
+            a.eps[0].eps[0]
+        );
+        assert!((b.re.re - g).abs() < 1e-15, "sinhc({x0})");
+        assert!((b.re.eps[0] - e1).abs() < tol, "sinhc'({x0})");
+        assert!((b.eps[0].eps[0] - e2).abs() < tol, "sinhc''({x0})");
+    }
+}
