@@ -3,3 +3,93 @@
 //! Given a linearized model `δẋ = F δx + G δτ` along a nominal trajectory and the second
 //! derivatives of the Hamiltonian, computes time-varying gains `K1(t)`, `K2(t)` so that
 //! `δτ = -K1 δx - K2 δψ` (paper eq. 27-40), off-line.
+//!
+//! Note on eq. (27): with `δτ` from eq. (26), `δẋ = M δx - D δλ` (the OCR'd text shows `+D`);
+//! eq. (34)-(36) are consistent with the minus sign, which is what is implemented.
+//!
+//! ```
+//! use nalgebra::DMatrix;
+//! use dualtrack_sweep::{FnModel, Stage, SweepOptions, Terminal, sweep_continuous};
+//! // Double integrator x'' = u, cost ½∫u², x(1) fixed: K1(t) = [6/T², 4/T], T = 1 - t.
+//! let mut model = FnModel::new(2, 1, |_t: f64, s: &mut Stage| {
+//!     s.f[(0, 1)] = 1.0;
+//!     s.g[(1, 0)] = 1.0;
+//!     s.huu[(0, 0)] = 1.0;
+//!     Ok(())
+//! });
+//! let grid: Vec<f64> = (0..=10).map(|k| k as f64 * 0.1).collect();
+//! let term = Terminal::full_state(DMatrix::zeros(2, 2));
+//! let gs = sweep_continuous(&mut model, &term, &grid, &SweepOptions::default()).unwrap();
+//! assert!((gs.k1[5][(0, 0)] - 6.0 / 0.25).abs() < 1e-9);
+//! assert!((gs.k1[5][(0, 1)] - 4.0 / 0.5).abs() < 1e-9);
+//! ```
+
+mod coeffs;
+pub mod continuous;
+mod error;
+mod linalg;
+mod model;
+mod options;
+mod schedule;
+
+pub use continuous::RiccatiTrace;
+pub use error::{BoxError, SweepError};
+pub use model::{FnModel, Stage, StageModel, Tabulated, Terminal};
+pub use options::{Backend, FAER_CROSSOVER, Formulation, SweepOptions};
+pub use schedule::GainSchedule;
+
+/// Which concrete backend a problem of dims (n, m, p) runs on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ResolvedBackend {
+    /// nalgebra on stack buffers (n, m, p ≤ 12).
+    NalgebraStack,
+    /// nalgebra on heap buffers.
+    NalgebraHeap,
+    /// faer.
+    Faer,
+}
+
+/// Resolves [`Backend`] for dims `(n, m, p)`.
+pub fn resolve_backend(b: Backend, n: usize, m: usize, p: usize) -> ResolvedBackend {
+    let fits = n.max(m).max(p) <= linalg::STACK_CAPACITY;
+    match b {
+        Backend::Faer => ResolvedBackend::Faer,
+        Backend::Auto if n >= FAER_CROSSOVER => ResolvedBackend::Faer,
+        _ if fits => ResolvedBackend::NalgebraStack,
+        _ => ResolvedBackend::NalgebraHeap,
+    }
+}
+
+/// Continuous-time sweep (eq. 29-40): integrates S, R, Q backward from `grid.last()` with RK4
+/// (`opts.substeps` per knot interval) and returns `K1`, `K2` at every knot of `grid`.
+/// See [`continuous`] for the behaviour at and near `t_f`.
+pub fn sweep_continuous<Mdl: StageModel + ?Sized>(
+    model: &mut Mdl,
+    terminal: &Terminal,
+    grid: &[f64],
+    opts: &SweepOptions,
+) -> Result<GainSchedule, SweepError> {
+    Ok(sweep_continuous_traced(model, terminal, grid, opts, false)?.0)
+}
+
+/// Like [`sweep_continuous`], also returning S, R, Q at the knots when `keep_trace`.
+pub fn sweep_continuous_traced<Mdl: StageModel + ?Sized>(
+    model: &mut Mdl,
+    terminal: &Terminal,
+    grid: &[f64],
+    opts: &SweepOptions,
+    keep_trace: bool,
+) -> Result<(GainSchedule, Option<RiccatiTrace>), SweepError> {
+    let (n, m) = model.dims();
+    match resolve_backend(opts.backend, n, m, terminal.p()) {
+        ResolvedBackend::NalgebraStack => {
+            continuous::run::<linalg::NalgebraStack, _>(model, terminal, grid, opts, keep_trace)
+        }
+        ResolvedBackend::NalgebraHeap => {
+            continuous::run::<linalg::NalgebraHeap, _>(model, terminal, grid, opts, keep_trace)
+        }
+        ResolvedBackend::Faer => {
+            continuous::run::<linalg::Faer, _>(model, terminal, grid, opts, keep_trace)
+        }
+    }
+}

@@ -1,0 +1,368 @@
+//! Continuous-time sweep: eq. (34)-(36) integrated backward from `t_f` with classical RK4, and the
+//! gains of eq. (39)-(40) at every knot. With a terminal constraint the solution varies on the
+//! time scale `t_f - t` near `t_f`, so the last knot intervals get graded extra substeps
+//! ([`SweepOptions::terminal_refinement`]).
+//!
+//! # Behaviour near `t_f`
+//! `Q(t) = -∫ₜ^{t_f} Rᵀ D R ds` is integrated from `Q(t_f) = 0` (so its relative accuracy near `t_f`
+//! is that of a smooth quadrature, not of a singular solve), and `S̄ = S - R Q⁻¹ Rᵀ` is formed with a
+//! Cholesky solve on `-Q` only when the gains are evaluated at a knot. For a full-state constraint
+//! `K1 ~ 1/(t_f - t)` (double integrator: `6/T², 4/T`), finite at every knot `t < t_f`; the test
+//! suite checks the last knot before `t_f` against the closed form. At `t_f` itself (`Q = 0`,
+//! `K1` infinite) the schedule stores the gains of the last knot before `t_f` (held), so a controller
+//! interpolating the schedule uses them on the last interval. With `p = 0` there is no singularity
+//! and the gains at `t_f` are the true ones.
+//!
+//! # Two formulations
+//! * [`Formulation::Srq`]: eq. (34)-(36) as printed, any `0 ≤ p ≤ n`.
+//! * [`Formulation::Inverse`] (`p = n`, `ψ_x` invertible): integrates `P = S̄⁻¹` with `P(t_f) = 0`
+//!   and `W = -P R Q⁻¹` with `W(t_f) = ψ_x⁻¹`; no `Q⁻¹` is ever formed. Over
+//!   long horizons `R → 0` while `Q` tends to an ill-conditioned limit, and `S - RQ⁻¹Rᵀ` then
+//!   loses digits to cancellation; `P` tends to the well-conditioned `S_∞⁻¹` instead. This is the
+//!   default for full-state constraints ([`Formulation::Auto`]). Both are tested to agree where
+//!   both are well conditioned.
+
+use crate::coeffs::{Coeffs, Evaluator};
+use crate::error::SweepError;
+use crate::linalg::{self as la, LinAlg};
+use crate::model::{StageModel, Terminal, check_grid};
+use crate::options::{Formulation, SweepOptions};
+use crate::schedule::GainSchedule;
+use nalgebra::DMatrix;
+
+/// `S`, `R`, `Q` of eq. (34)-(36) at the knots (for diagnostics and tests). With the inverse
+/// formulation `s` holds `P = (S - RQ⁻¹Rᵀ)⁻¹`, `r` holds `W = -P R Q⁻¹` and `q` is zero.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RiccatiTrace {
+    /// Knot times.
+    pub t: Vec<f64>,
+    /// `S(t_k)`, n×n.
+    pub s: Vec<DMatrix<f64>>,
+    /// `R(t_k)`, n×p.
+    pub r: Vec<DMatrix<f64>>,
+    /// `Q(t_k)`, p×p.
+    pub q: Vec<DMatrix<f64>>,
+}
+
+/// Riccati state `(S, R, Q)`.
+#[derive(Debug, Clone)]
+struct Srq<B: LinAlg> {
+    s: B::Mat,
+    r: B::Mat,
+    q: B::Mat,
+}
+
+impl<B: LinAlg> Srq<B> {
+    fn new(n: usize, p: usize) -> Self {
+        Self {
+            s: B::zeros(n, n),
+            r: B::zeros(n, p),
+            q: B::zeros(p, p),
+        }
+    }
+    fn max_abs(&self) -> f64 {
+        let a = la::max_abs::<B>(&self.s);
+        let b = la::max_abs::<B>(&self.r);
+        let c = la::max_abs::<B>(&self.q);
+        if a.is_nan() || b.is_nan() || c.is_nan() {
+            f64::NAN
+        } else {
+            a.max(b).max(c)
+        }
+    }
+    /// `self = y + alpha k`.
+    fn set_combo(&mut self, y: &Self, alpha: f64, k: &Self) {
+        la::add_scaled::<B>(&mut self.s, &y.s, alpha, &k.s);
+        la::add_scaled::<B>(&mut self.r, &y.r, alpha, &k.r);
+        la::add_scaled::<B>(&mut self.q, &y.q, alpha, &k.q);
+    }
+    fn axpy(&mut self, alpha: f64, k: &Self) {
+        la::axpy::<B>(&mut self.s, alpha, &k.s);
+        la::axpy::<B>(&mut self.r, alpha, &k.r);
+        la::axpy::<B>(&mut self.q, alpha, &k.q);
+    }
+}
+
+type RhsFn<B> = fn(&Coeffs<B>, &Srq<B>, &mut RhsWork<B>, &mut Srq<B>);
+type GainsFn<B> = fn(&Coeffs<B>, &Srq<B>, &mut GainWork<B>, f64) -> Result<(), SweepError>;
+
+/// Scratch for the right-hand side.
+#[derive(Debug, Clone)]
+struct RhsWork<B: LinAlg> {
+    a: B::Mat,
+    sd: B::Mat,
+    dr: B::Mat,
+}
+
+/// Eq. (34)-(36): `Ṡ = -MᵀS - SM + SDS - E`, `Ṙ = (SD - Mᵀ)R`, `Q̇ = RᵀDR`.
+fn rhs<B: LinAlg>(c: &Coeffs<B>, y: &Srq<B>, w: &mut RhsWork<B>, dy: &mut Srq<B>) {
+    B::mul(&mut w.a, false, 1.0, &c.mm, true, &y.s);
+    B::mul(&mut w.sd, false, 1.0, &y.s, false, &c.d);
+    B::mul(&mut dy.s, false, 1.0, &w.sd, false, &y.s);
+    la::add_sym_part::<B>(&mut dy.s, -1.0, &w.a);
+    la::axpy::<B>(&mut dy.s, -1.0, &c.e);
+    la::symmetrize::<B>(&mut dy.s);
+    if B::shape(&y.r).1 > 0 {
+        B::mul(&mut dy.r, false, 1.0, &w.sd, false, &y.r);
+        B::mul(&mut dy.r, true, -1.0, &c.mm, true, &y.r);
+        B::mul(&mut w.dr, false, 1.0, &c.d, false, &y.r);
+        B::mul(&mut dy.q, false, 1.0, &y.r, true, &w.dr);
+        la::symmetrize::<B>(&mut dy.q);
+    }
+}
+
+/// Inverse formulation: `P = S̄⁻¹ = (S - RQ⁻¹Rᵀ)⁻¹` and `W = -P R Q⁻¹`, for `ψ_x` square and
+/// invertible: `Ṗ = MP + PMᵀ - D + PEP`, `P(t_f) = 0`; `Ẇ = (M + PE)W`, `W(t_f) = ψ_x⁻¹`
+/// (from `δx = P δλ + W δψ` substituted into eq. 27-28). Stored in `(s, r)` of the state.
+fn rhs_inverse<B: LinAlg>(c: &Coeffs<B>, y: &Srq<B>, w: &mut RhsWork<B>, dy: &mut Srq<B>) {
+    B::mul(&mut w.a, false, 1.0, &c.mm, false, &y.s);
+    B::mul(&mut w.sd, false, 1.0, &y.s, false, &c.e);
+    B::mul(&mut dy.s, false, 1.0, &w.sd, false, &y.s);
+    la::add_sym_part::<B>(&mut dy.s, 1.0, &w.a);
+    la::axpy::<B>(&mut dy.s, -1.0, &c.d);
+    la::symmetrize::<B>(&mut dy.s);
+    B::mul(&mut dy.r, false, 1.0, &c.mm, false, &y.r);
+    B::mul(&mut dy.r, true, 1.0, &w.sd, false, &y.r);
+}
+
+/// Gains from the inverse formulation: with `X = P⁻¹ G`,
+/// `K1 = H_ττ⁻¹(H_τx + Xᵀ)` (eq. 39 with `S̄ = P⁻¹`) and `K2 = -H_ττ⁻¹ Xᵀ W` (eq. 40 with
+/// `R Q⁻¹ = -P⁻¹ W`).
+fn gains_inverse<B: LinAlg>(
+    c: &Coeffs<B>,
+    y: &Srq<B>,
+    w: &mut GainWork<B>,
+    rcond_min: f64,
+) -> Result<(), SweepError> {
+    la::copy::<B>(&mut w.sbar, &y.s);
+    match la::cholesky::<B>(&mut w.sbar) {
+        Some(rc) if rc >= rcond_min => {}
+        other => {
+            return Err(SweepError::QSingular {
+                t: c.t,
+                rcond: other.unwrap_or(0.0),
+            });
+        }
+    }
+    la::copy::<B>(&mut w.x, &c.g);
+    la::chol_solve::<B>(&w.sbar, &mut w.x);
+    la::transpose_into::<B>(&mut w.k1, &w.x);
+    la::axpy::<B>(&mut w.k1, 1.0, &c.hxu_t);
+    la::chol_solve::<B>(&c.l, &mut w.k1);
+    B::mul(&mut w.k2, false, -1.0, &w.x, true, &y.r);
+    la::chol_solve::<B>(&c.l, &mut w.k2);
+    Ok(())
+}
+
+/// Scratch for the gains.
+#[derive(Debug, Clone)]
+pub(crate) struct GainWork<B: LinAlg> {
+    qn: B::Mat,
+    z: B::Mat,
+    zt: B::Mat,
+    sbar: B::Mat,
+    x: B::Mat,
+    pub k1: B::Mat,
+    pub k2: B::Mat,
+}
+
+impl<B: LinAlg> GainWork<B> {
+    pub fn new(n: usize, m: usize, p: usize) -> Self {
+        Self {
+            qn: B::zeros(p, p),
+            z: B::zeros(p, n),
+            zt: B::zeros(n, p),
+            sbar: B::zeros(n, n),
+            x: B::zeros(n, m),
+            k1: B::zeros(m, n),
+            k2: B::zeros(m, p),
+        }
+    }
+}
+
+/// Eq. (39)-(40): `K1 = H_ττ⁻¹(H_τx + Gᵀ(S - RQ⁻¹Rᵀ))`, `K2 = H_ττ⁻¹ Gᵀ R Q⁻¹`.
+fn gains<B: LinAlg>(
+    c: &Coeffs<B>,
+    y: &Srq<B>,
+    w: &mut GainWork<B>,
+    rcond_min: f64,
+) -> Result<(), SweepError> {
+    la::copy::<B>(&mut w.sbar, &y.s);
+    let p = B::shape(&y.r).1;
+    if p > 0 {
+        la::copy::<B>(&mut w.qn, &y.q);
+        la::scale::<B>(&mut w.qn, -1.0);
+        match la::cholesky::<B>(&mut w.qn) {
+            Some(rc) if rc >= rcond_min => {}
+            other => {
+                return Err(SweepError::QSingular {
+                    t: c.t,
+                    rcond: other.unwrap_or(0.0),
+                });
+            }
+        }
+        la::transpose_into::<B>(&mut w.z, &y.r);
+        la::chol_solve::<B>(&w.qn, &mut w.z);
+        // S̄ = S - R Q⁻¹ Rᵀ = S + R (-Q)⁻¹ Rᵀ.
+        B::mul(&mut w.sbar, true, 1.0, &y.r, false, &w.z);
+        la::symmetrize::<B>(&mut w.sbar);
+        la::transpose_into::<B>(&mut w.zt, &w.z);
+        // K2 = H⁻¹ Gᵀ R Q⁻¹ = -H⁻¹ Gᵀ R (-Q)⁻¹.
+        B::mul(&mut w.k2, false, -1.0, &c.g, true, &w.zt);
+        la::chol_solve::<B>(&c.l, &mut w.k2);
+    }
+    la::copy::<B>(&mut w.k1, &c.hxu_t);
+    B::mul(&mut w.k1, true, 1.0, &c.g, true, &w.sbar);
+    la::chol_solve::<B>(&c.l, &mut w.k1);
+    Ok(())
+}
+
+/// Validates grid, terminal data and options; returns `(n, m, p)`.
+pub(crate) fn validate_problem<Mdl: StageModel + ?Sized>(
+    model: &Mdl,
+    terminal: &Terminal,
+    grid: &[f64],
+    opts: &SweepOptions,
+) -> Result<(usize, usize, usize), SweepError> {
+    opts.validate()?;
+    if grid.len() < 2 {
+        return Err(SweepError::InvalidGrid("need at least two knots".into()));
+    }
+    check_grid(grid)?;
+    let (n, m) = model.dims();
+    if n == 0 || m == 0 {
+        return Err(SweepError::InvalidOptions(format!(
+            "model dims must be positive, got n = {n}, m = {m}"
+        )));
+    }
+    let tf = *grid.last().unwrap_or(&0.0);
+    terminal.validate(n, tf)?;
+    Ok((n, m, terminal.p()))
+}
+
+/// The continuous sweep on backend `B`.
+pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
+    model: &mut Mdl,
+    terminal: &Terminal,
+    grid: &[f64],
+    opts: &SweepOptions,
+    keep_trace: bool,
+) -> Result<(GainSchedule, Option<RiccatiTrace>), SweepError> {
+    let (n, m, p) = validate_problem(model, terminal, grid, opts)?;
+    let nk = grid.len();
+    let tf = grid[nk - 1];
+    let mut ev = Evaluator::new(model);
+    let mut c0 = Coeffs::<B>::new(n, m);
+    let mut c1 = Coeffs::<B>::new(n, m);
+    let mut c2 = Coeffs::<B>::new(n, m);
+    let mut y = Srq::<B>::new(n, p);
+    let mut tmp = Srq::<B>::new(n, p);
+    let mut k: [Srq<B>; 4] = std::array::from_fn(|_| Srq::new(n, p));
+    let mut rw = RhsWork::<B> {
+        a: B::zeros(n, n),
+        sd: B::zeros(n, n),
+        dr: B::zeros(n, p),
+    };
+    let mut gw = GainWork::<B>::new(n, m, p);
+    let inverse = match opts.formulation {
+        Formulation::Srq => false,
+        Formulation::Inverse if p != n => {
+            return Err(SweepError::InvalidOptions(format!(
+                "the inverse formulation needs a square psi_x (p = n), got p = {p}, n = {n}"
+            )));
+        }
+        Formulation::Inverse => true,
+        Formulation::Auto => p == n,
+    };
+    let (rhs_fn, gains_fn): (RhsFn<B>, GainsFn<B>) = if inverse {
+        let w_f = terminal.psi_x.clone().try_inverse().ok_or_else(|| {
+            SweepError::InvalidOptions("psi_x is singular: constraints are dependent".into())
+        })?;
+        // P(t_f) = 0 (already), W(t_f) = ψ_x⁻¹.
+        la::load::<B>(&mut y.r, &w_f);
+        (rhs_inverse::<B>, gains_inverse::<B>)
+    } else {
+        la::load::<B>(&mut y.s, &terminal.s_f);
+        la::load_transposed::<B>(&mut y.r, &terminal.psi_x);
+        (rhs::<B>, gains::<B>)
+    };
+
+    let mut sched = GainSchedule {
+        t: grid.to_vec(),
+        k1: vec![DMatrix::zeros(m, n); nk],
+        k2: vec![DMatrix::zeros(m, p); nk],
+        x0: Vec::new(),
+        tau0: Vec::new(),
+    };
+    let mut trace = keep_trace.then(|| RiccatiTrace {
+        t: grid.to_vec(),
+        s: vec![DMatrix::zeros(n, n); nk],
+        r: vec![DMatrix::zeros(n, p); nk],
+        q: vec![DMatrix::zeros(p, p); nk],
+    });
+    let record = |idx: usize, y: &Srq<B>, trace: &mut Option<RiccatiTrace>| {
+        if let Some(tr) = trace.as_mut() {
+            la::store::<B>(&y.s, &mut tr.s[idx]);
+            la::store::<B>(&y.r, &mut tr.r[idx]);
+            la::store::<B>(&y.q, &mut tr.q[idx]);
+        }
+    };
+
+    ev.eval(tf, &mut c0)?;
+    record(nk - 1, &y, &mut trace);
+    if p == 0 {
+        gains(&c0, &y, &mut gw, opts.q_rcond_min)?;
+        la::store::<B>(&gw.k1, &mut sched.k1[nk - 1]);
+        la::store::<B>(&gw.k2, &mut sched.k2[nk - 1]);
+    }
+    for idx in (0..nk - 1).rev() {
+        let (ta, tb) = (grid[idx + 1], grid[idx]);
+        let steps = opts.steps_graded(ta - tb, nk - 1 - idx, p > 0);
+        let h = (ta - tb) / steps as f64;
+        for s in 0..steps {
+            let t_hi = ta - s as f64 * h;
+            let t_lo = if s + 1 == steps {
+                tb
+            } else {
+                ta - (s + 1) as f64 * h
+            };
+            let hh = t_hi - t_lo;
+            ev.eval(t_hi - 0.5 * hh, &mut c1)?;
+            ev.eval(t_lo, &mut c2)?;
+            // Classical RK4 with step -hh.
+            let [k1, k2, k3, k4] = &mut k;
+            rhs_fn(&c0, &y, &mut rw, k1);
+            tmp.set_combo(&y, -0.5 * hh, k1);
+            rhs_fn(&c1, &tmp, &mut rw, k2);
+            tmp.set_combo(&y, -0.5 * hh, k2);
+            rhs_fn(&c1, &tmp, &mut rw, k3);
+            tmp.set_combo(&y, -hh, k3);
+            rhs_fn(&c2, &tmp, &mut rw, k4);
+            y.axpy(-hh / 6.0, k1);
+            y.axpy(-hh / 3.0, k2);
+            y.axpy(-hh / 3.0, k3);
+            y.axpy(-hh / 6.0, k4);
+            la::symmetrize::<B>(&mut y.s);
+            la::symmetrize::<B>(&mut y.q);
+            let norm = y.max_abs();
+            if norm.is_nan() || norm > opts.blowup_bound {
+                return Err(SweepError::BlowUp {
+                    t: t_lo,
+                    norm,
+                    bound: opts.blowup_bound,
+                });
+            }
+            std::mem::swap(&mut c0, &mut c2);
+        }
+        record(idx, &y, &mut trace);
+        gains_fn(&c0, &y, &mut gw, opts.q_rcond_min)?;
+        la::store::<B>(&gw.k1, &mut sched.k1[idx]);
+        la::store::<B>(&gw.k2, &mut sched.k2[idx]);
+        if p > 0 && idx == nk - 2 {
+            // Q(t_f) = 0: hold the last finite gains at t_f.
+            sched.k1[nk - 1] = sched.k1[idx].clone();
+            sched.k2[nk - 1] = sched.k2[idx].clone();
+        }
+    }
+    Ok((sched, trace))
+}

@@ -1,0 +1,189 @@
+//! Backend-generic element-wise helpers and a Cholesky factorization/solve, all in place on
+//! contiguous columns (no allocation).
+
+use super::LinAlg;
+use nalgebra::DMatrix;
+
+pub(crate) fn get<B: LinAlg>(a: &B::Mat, i: usize, j: usize) -> f64 {
+    B::col(a, j)[i]
+}
+
+pub(crate) fn set<B: LinAlg>(a: &mut B::Mat, i: usize, j: usize, v: f64) {
+    B::col_mut(a, j)[i] = v;
+}
+
+/// `dst = src`.
+pub(crate) fn copy<B: LinAlg>(dst: &mut B::Mat, src: &B::Mat) {
+    let (_, c) = B::shape(src);
+    for j in 0..c {
+        B::col_mut(dst, j).copy_from_slice(B::col(src, j));
+    }
+}
+
+/// `dst = x + alpha k`.
+pub(crate) fn add_scaled<B: LinAlg>(dst: &mut B::Mat, x: &B::Mat, alpha: f64, k: &B::Mat) {
+    let (_, c) = B::shape(x);
+    for j in 0..c {
+        let d = B::col_mut(dst, j);
+        for ((di, &xi), &ki) in d.iter_mut().zip(B::col(x, j)).zip(B::col(k, j)) {
+            *di = xi + alpha * ki;
+        }
+    }
+}
+
+/// `y += alpha x`.
+pub(crate) fn axpy<B: LinAlg>(y: &mut B::Mat, alpha: f64, x: &B::Mat) {
+    let (_, c) = B::shape(x);
+    for j in 0..c {
+        for (yi, &xi) in B::col_mut(y, j).iter_mut().zip(B::col(x, j)) {
+            *yi += alpha * xi;
+        }
+    }
+}
+
+/// `a = (a + aᵀ)/2` (square `a`): exact symmetry.
+pub(crate) fn symmetrize<B: LinAlg>(a: &mut B::Mat) {
+    let (n, _) = B::shape(a);
+    for j in 0..n {
+        for i in 0..j {
+            let v = 0.5 * (get::<B>(a, i, j) + get::<B>(a, j, i));
+            set::<B>(a, i, j, v);
+            set::<B>(a, j, i, v);
+        }
+    }
+}
+
+/// `a += bᵀ + b` where `a` and `b` are square (used for `-(MᵀS) - (MᵀS)ᵀ`).
+pub(crate) fn add_sym_part<B: LinAlg>(a: &mut B::Mat, alpha: f64, b: &B::Mat) {
+    let (n, _) = B::shape(a);
+    for j in 0..n {
+        for i in 0..n {
+            let v = get::<B>(a, i, j) + alpha * (get::<B>(b, i, j) + get::<B>(b, j, i));
+            set::<B>(a, i, j, v);
+        }
+    }
+}
+
+/// `dst = srcᵀ`.
+pub(crate) fn transpose_into<B: LinAlg>(dst: &mut B::Mat, src: &B::Mat) {
+    let (r, c) = B::shape(src);
+    for j in 0..c {
+        let s = B::col(src, j);
+        for i in 0..r {
+            set::<B>(dst, j, i, s[i]);
+        }
+    }
+}
+
+/// Max |entry|, or NaN if any entry is non-finite.
+pub(crate) fn max_abs<B: LinAlg>(a: &B::Mat) -> f64 {
+    let (_, c) = B::shape(a);
+    let mut m: f64 = 0.0;
+    for j in 0..c {
+        for &v in B::col(a, j) {
+            if !v.is_finite() {
+                return f64::NAN;
+            }
+            m = m.max(v.abs());
+        }
+    }
+    m
+}
+
+/// `dst = src` from an nalgebra matrix of the same shape.
+pub(crate) fn load<B: LinAlg>(dst: &mut B::Mat, src: &DMatrix<f64>) {
+    let r = src.nrows();
+    for j in 0..src.ncols() {
+        B::col_mut(dst, j).copy_from_slice(&src.as_slice()[j * r..(j + 1) * r]);
+    }
+}
+
+/// `dst = srcᵀ` from an nalgebra matrix.
+pub(crate) fn load_transposed<B: LinAlg>(dst: &mut B::Mat, src: &DMatrix<f64>) {
+    for j in 0..src.ncols() {
+        for i in 0..src.nrows() {
+            set::<B>(dst, j, i, src[(i, j)]);
+        }
+    }
+}
+
+/// Copies `src` into an nalgebra matrix of the same shape.
+pub(crate) fn store<B: LinAlg>(src: &B::Mat, dst: &mut DMatrix<f64>) {
+    let r = dst.nrows();
+    for j in 0..dst.ncols() {
+        dst.as_mut_slice()[j * r..(j + 1) * r].copy_from_slice(B::col(src, j));
+    }
+}
+
+/// `a = sign * a` element-wise scaling.
+pub(crate) fn scale<B: LinAlg>(a: &mut B::Mat, s: f64) {
+    let (_, c) = B::shape(a);
+    for j in 0..c {
+        for v in B::col_mut(a, j) {
+            *v *= s;
+        }
+    }
+}
+
+/// In-place lower Cholesky `a = L Lᵀ` (reads the lower triangle, zeroes the strict upper one).
+/// Returns the reciprocal-condition estimate `(min Lᵢᵢ / max Lᵢᵢ)²`, or `None` if a pivot is not
+/// positive and finite.
+pub(crate) fn cholesky<B: LinAlg>(a: &mut B::Mat) -> Option<f64> {
+    let (n, _) = B::shape(a);
+    let (mut dmin, mut dmax) = (f64::INFINITY, 0.0_f64);
+    for k in 0..n {
+        // Left-looking on column k: a[k.., k] -= sum_{j<k} L[k.., j] L[k, j].
+        for j in 0..k {
+            let lkj = get::<B>(a, k, j);
+            if lkj != 0.0 {
+                for i in k..n {
+                    let v = get::<B>(a, i, k) - get::<B>(a, i, j) * lkj;
+                    set::<B>(a, i, k, v);
+                }
+            }
+        }
+        let d = get::<B>(a, k, k);
+        if !(d > 0.0 && d.is_finite()) {
+            return None;
+        }
+        let l = d.sqrt();
+        dmin = dmin.min(l);
+        dmax = dmax.max(l);
+        let col = B::col_mut(a, k);
+        col[k] = l;
+        for v in &mut col[k + 1..] {
+            *v /= l;
+        }
+        for v in &mut col[..k] {
+            *v = 0.0;
+        }
+    }
+    Some(if n == 0 { 1.0 } else { (dmin / dmax).powi(2) })
+}
+
+/// Solves `L Lᵀ X = B` in place (`b` becomes `X`), `l` from [`cholesky`].
+pub(crate) fn chol_solve<B: LinAlg>(l: &B::Mat, b: &mut B::Mat) {
+    let (n, _) = B::shape(l);
+    let (_, c) = B::shape(b);
+    for j in 0..c {
+        let x = B::col_mut(b, j);
+        // Forward: L y = b.
+        for k in 0..n {
+            let lk = B::col(l, k);
+            let xk = x[k] / lk[k];
+            x[k] = xk;
+            for i in k + 1..n {
+                x[i] -= lk[i] * xk;
+            }
+        }
+        // Backward: Lᵀ x = y.
+        for i in (0..n).rev() {
+            let li = B::col(l, i);
+            let mut s = x[i];
+            for k in i + 1..n {
+                s -= li[k] * x[k];
+            }
+            x[i] = s / li[i];
+        }
+    }
+}

@@ -1,0 +1,298 @@
+//! Inputs of the sweep: the stage matrices of eq. (10) and (24) along the nominal trajectory, and
+//! the terminal data of eq. (34)-(35).
+
+use crate::error::{BoxError, SweepError};
+use nalgebra::DMatrix;
+
+/// Stage matrices at one time `t`:
+/// `F = ∂f/∂x` (n×n), `G = ∂f/∂τ` (n×m) of eq. (10), and the Hamiltonian second derivatives
+/// `H_xx` (n×n), `H_xτ` (n×m), `H_ττ` (m×m, positive definite) of eq. (24).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stage {
+    /// `F(t)`, n×n.
+    pub f: DMatrix<f64>,
+    /// `G(t)`, n×m.
+    pub g: DMatrix<f64>,
+    /// `H_xx(t)`, n×n, symmetric.
+    pub hxx: DMatrix<f64>,
+    /// `H_xτ(t)`, n×m.
+    pub hxu: DMatrix<f64>,
+    /// `H_ττ(t)`, m×m, symmetric positive definite.
+    pub huu: DMatrix<f64>,
+}
+
+impl Stage {
+    /// All-zero stage of the given dimensions (n states, m inputs).
+    pub fn zeros(n: usize, m: usize) -> Self {
+        Self {
+            f: DMatrix::zeros(n, n),
+            g: DMatrix::zeros(n, m),
+            hxx: DMatrix::zeros(n, n),
+            hxu: DMatrix::zeros(n, m),
+            huu: DMatrix::zeros(m, m),
+        }
+    }
+
+    /// Checks shapes, finiteness and symmetry of `H_xx`, `H_ττ` (positive definiteness is checked
+    /// by the factorization in the sweep).
+    pub fn validate(&self, n: usize, m: usize, t: f64) -> Result<(), SweepError> {
+        let mats: [(&'static str, &DMatrix<f64>, (usize, usize)); 5] = [
+            ("F", &self.f, (n, n)),
+            ("G", &self.g, (n, m)),
+            ("H_xx", &self.hxx, (n, n)),
+            ("H_xtau", &self.hxu, (n, m)),
+            ("H_tautau", &self.huu, (m, m)),
+        ];
+        for (what, a, expected) in mats {
+            check_matrix(what, a, expected, t)?;
+        }
+        check_symmetric("H_xx", &self.hxx, t)?;
+        check_symmetric("H_tautau", &self.huu, t)
+    }
+}
+
+pub(crate) fn check_matrix(
+    what: &'static str,
+    a: &DMatrix<f64>,
+    expected: (usize, usize),
+    t: f64,
+) -> Result<(), SweepError> {
+    if a.shape() != expected {
+        return Err(SweepError::DimensionMismatch {
+            t,
+            what,
+            expected,
+            got: a.shape(),
+        });
+    }
+    if a.iter().any(|v| !v.is_finite()) {
+        return Err(SweepError::NonFinite { t, what });
+    }
+    Ok(())
+}
+
+pub(crate) fn check_symmetric(
+    what: &'static str,
+    a: &DMatrix<f64>,
+    t: f64,
+) -> Result<(), SweepError> {
+    let n = a.nrows();
+    let scale = a.amax().max(1.0);
+    let mut asym: f64 = 0.0;
+    for j in 0..n {
+        for i in 0..j {
+            asym = asym.max((a[(i, j)] - a[(j, i)]).abs());
+        }
+    }
+    if asym > 1e-9 * scale {
+        return Err(SweepError::NotSymmetric {
+            t,
+            what,
+            asymmetry: asym,
+        });
+    }
+    Ok(())
+}
+
+/// Terminal data: `S_f = φ_xx + (ψ_xᵀ ν)_x` (n×n, eq. 34) and the constraint Jacobian `ψ_x`
+/// (p×n, `0 ≤ p ≤ n`, eq. 35). `p = 0` means no terminal constraint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Terminal {
+    /// `S(t_f) = φ_xx + (ψ_xᵀ ν)_x`, n×n, symmetric.
+    pub s_f: DMatrix<f64>,
+    /// `ψ_x`, p×n; `R(t_f) = ψ_xᵀ`.
+    pub psi_x: DMatrix<f64>,
+}
+
+impl Terminal {
+    /// Terminal weight only, no constraint (p = 0).
+    pub fn free(s_f: DMatrix<f64>) -> Self {
+        let n = s_f.nrows();
+        Self {
+            s_f,
+            psi_x: DMatrix::zeros(0, n),
+        }
+    }
+
+    /// Full-state constraint `ψ = x(t_f) - x_f` (eq. 44): `ψ_x = I`, with weight `s_f`.
+    pub fn full_state(s_f: DMatrix<f64>) -> Self {
+        let n = s_f.nrows();
+        Self {
+            s_f,
+            psi_x: DMatrix::identity(n, n),
+        }
+    }
+
+    /// Number of constraints p.
+    pub fn p(&self) -> usize {
+        self.psi_x.nrows()
+    }
+
+    pub(crate) fn validate(&self, n: usize, tf: f64) -> Result<(), SweepError> {
+        check_matrix("S_f", &self.s_f, (n, n), tf)?;
+        check_symmetric("S_f", &self.s_f, tf)?;
+        let p = self.psi_x.nrows();
+        if p > n {
+            return Err(SweepError::DimensionMismatch {
+                t: tf,
+                what: "psi_x (p must be <= n)",
+                expected: (n, n),
+                got: self.psi_x.shape(),
+            });
+        }
+        check_matrix("psi_x", &self.psi_x, (p, n), tf)
+    }
+}
+
+/// A source of stage matrices, callable at any `t` in `[t0, tf]` (the integrator evaluates between
+/// knots). Implementations write into `out`, which has the shapes of [`Stage::zeros`]`(n, m)`.
+pub trait StageModel {
+    /// `(n, m)`: number of states and of inputs.
+    fn dims(&self) -> (usize, usize);
+    /// Writes the stage matrices at time `t` into `out`.
+    fn stage(&mut self, t: f64, out: &mut Stage) -> Result<(), BoxError>;
+}
+
+/// A [`StageModel`] from a closure `FnMut(t, &mut Stage) -> Result<(), BoxError>`.
+///
+/// ```
+/// use dualtrack_sweep::{FnModel, Stage, StageModel};
+/// let mut model = FnModel::new(1, 1, |_t: f64, s: &mut Stage| {
+///     s.g[(0, 0)] = 1.0;
+///     s.huu[(0, 0)] = 1.0;
+///     Ok(())
+/// });
+/// let mut st = Stage::zeros(1, 1);
+/// model.stage(0.5, &mut st).unwrap();
+/// assert_eq!(st.g[(0, 0)], 1.0);
+/// ```
+pub struct FnModel<C> {
+    n: usize,
+    m: usize,
+    f: C,
+}
+
+impl<C> std::fmt::Debug for FnModel<C> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("FnModel")
+            .field("n", &self.n)
+            .field("m", &self.m)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<C> FnModel<C>
+where
+    C: FnMut(f64, &mut Stage) -> Result<(), BoxError>,
+{
+    /// Wraps closure `f` for a system with `n` states and `m` inputs.
+    pub fn new(n: usize, m: usize, f: C) -> Self {
+        Self { n, m, f }
+    }
+}
+
+impl<C> StageModel for FnModel<C>
+where
+    C: FnMut(f64, &mut Stage) -> Result<(), BoxError>,
+{
+    fn dims(&self) -> (usize, usize) {
+        (self.n, self.m)
+    }
+    fn stage(&mut self, t: f64, out: &mut Stage) -> Result<(), BoxError> {
+        (self.f)(t, out)
+    }
+}
+
+/// Tabulated stage matrices at knots `t[0] < ... < t[N-1]`, linearly interpolated in between
+/// (elementwise; a convex combination of positive definite `H_ττ` stays positive definite).
+/// Outside `[t[0], t[N-1]]` the end knots are held. When the sweep grid coincides with the knots
+/// the RK4 substeps never straddle a kink, so the integration keeps fourth order per interval.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tabulated {
+    t: Vec<f64>,
+    stages: Vec<Stage>,
+    n: usize,
+    m: usize,
+}
+
+impl Tabulated {
+    /// Builds the table; checks the times are finite and strictly increasing and every stage has
+    /// consistent shapes and finite, symmetric entries.
+    pub fn new(t: Vec<f64>, stages: Vec<Stage>) -> Result<Self, SweepError> {
+        if t.is_empty() || t.len() != stages.len() {
+            return Err(SweepError::InvalidGrid(format!(
+                "tabulated model needs as many stages as times (>= 1), got {} times and {} stages",
+                t.len(),
+                stages.len()
+            )));
+        }
+        check_grid(&t)?;
+        let (n, m) = stages[0].g.shape();
+        for (tk, st) in t.iter().zip(&stages) {
+            st.validate(n, m, *tk)?;
+        }
+        Ok(Self { t, stages, n, m })
+    }
+
+    /// Knot times.
+    pub fn times(&self) -> &[f64] {
+        &self.t
+    }
+}
+
+impl StageModel for Tabulated {
+    fn dims(&self) -> (usize, usize) {
+        (self.n, self.m)
+    }
+    fn stage(&mut self, t: f64, out: &mut Stage) -> Result<(), BoxError> {
+        let (k, w) = bracket(&self.t, t);
+        let a = &self.stages[k];
+        let b = &self.stages[(k + 1).min(self.t.len() - 1)];
+        let lerp = |dst: &mut DMatrix<f64>, x: &DMatrix<f64>, y: &DMatrix<f64>| {
+            for ((d, &xa), &yb) in dst.iter_mut().zip(x.iter()).zip(y.iter()) {
+                *d = xa + w * (yb - xa);
+            }
+        };
+        if out.f.shape() != a.f.shape()
+            || out.g.shape() != a.g.shape()
+            || out.huu.shape() != a.huu.shape()
+        {
+            *out = Stage::zeros(self.n, self.m);
+        }
+        lerp(&mut out.f, &a.f, &b.f);
+        lerp(&mut out.g, &a.g, &b.g);
+        lerp(&mut out.hxx, &a.hxx, &b.hxx);
+        lerp(&mut out.hxu, &a.hxu, &b.hxu);
+        lerp(&mut out.huu, &a.huu, &b.huu);
+        Ok(())
+    }
+}
+
+/// Index `k` and weight `w ∈ [0, 1]` with `t ≈ (1-w) t[k] + w t[k+1]`; clamps outside the range.
+pub(crate) fn bracket(ts: &[f64], t: f64) -> (usize, f64) {
+    let n = ts.len();
+    if n < 2 || t <= ts[0] {
+        return (0, 0.0);
+    }
+    if t >= ts[n - 1] {
+        return (n - 2, 1.0);
+    }
+    // First index with ts[i] > t, minus one.
+    let k = ts.partition_point(|&x| x <= t) - 1;
+    let w = (t - ts[k]) / (ts[k + 1] - ts[k]);
+    (k, w)
+}
+
+/// Finite, strictly increasing.
+pub(crate) fn check_grid(t: &[f64]) -> Result<(), SweepError> {
+    if t.iter().any(|v| !v.is_finite()) {
+        return Err(SweepError::InvalidGrid("non-finite time".into()));
+    }
+    if let Some(w) = t.windows(2).find(|w| w[1] <= w[0]) {
+        return Err(SweepError::InvalidGrid(format!(
+            "times must be strictly increasing ({} then {})",
+            w[0], w[1]
+        )));
+    }
+    Ok(())
+}
