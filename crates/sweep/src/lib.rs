@@ -26,11 +26,13 @@
 
 mod coeffs;
 pub mod continuous;
+pub mod discrete;
 mod error;
 mod linalg;
 mod model;
 mod options;
 mod schedule;
+mod zoh;
 
 pub use continuous::RiccatiTrace;
 pub use error::{BoxError, SweepError};
@@ -90,6 +92,41 @@ pub fn sweep_continuous_traced<Mdl: StageModel + ?Sized>(
         }
         ResolvedBackend::Faer => {
             continuous::run::<linalg::Faer, _>(model, terminal, grid, opts, keep_trace)
+        }
+    }
+}
+
+/// Discrete-time sweep for a controller with period `h` (the uniform spacing of `grid`) and
+/// zero-order hold: exact ZOH discretization of each period (RK4, `opts.substeps` per period)
+/// and the discrete Riccati recursion with the same terminal constraint. `K1[k]`, `K2[k]` apply
+/// on `[t_k, t_{k+1})`. See [`discrete`] for the last periods.
+pub fn sweep_discrete<Mdl: StageModel + ?Sized>(
+    model: &mut Mdl,
+    terminal: &Terminal,
+    grid: &[f64],
+    opts: &SweepOptions,
+) -> Result<GainSchedule, SweepError> {
+    Ok(sweep_discrete_traced(model, terminal, grid, opts, false)?.0)
+}
+
+/// Like [`sweep_discrete`], also returning the discrete `S_k`, `R_k`, `Q_k` when `keep_trace`.
+pub fn sweep_discrete_traced<Mdl: StageModel + ?Sized>(
+    model: &mut Mdl,
+    terminal: &Terminal,
+    grid: &[f64],
+    opts: &SweepOptions,
+    keep_trace: bool,
+) -> Result<(GainSchedule, Option<RiccatiTrace>), SweepError> {
+    let (n, m) = model.dims();
+    match resolve_backend(opts.backend, n, m, terminal.p()) {
+        ResolvedBackend::NalgebraStack => {
+            discrete::run::<linalg::NalgebraStack, _>(model, terminal, grid, opts, keep_trace)
+        }
+        ResolvedBackend::NalgebraHeap => {
+            discrete::run::<linalg::NalgebraHeap, _>(model, terminal, grid, opts, keep_trace)
+        }
+        ResolvedBackend::Faer => {
+            discrete::run::<linalg::Faer, _>(model, terminal, grid, opts, keep_trace)
         }
     }
 }

@@ -267,34 +267,7 @@ fn random_ltv_closed_loop_meets_constraint() {
 /// away from t_f (t ≤ t_f - 50 ms).
 #[test]
 fn halving_step_changes_k1_below_1e9() {
-    let qd = [
-        580.0, 100.0, 35.0, 250.0, 220.0, 40.0, 30.0, 3.5, 1.5, 1.0, 0.8, 1.0,
-    ];
-    let rd = [0.1, 0.04, 0.1, 0.37, 0.2, 0.35];
-    let mut r = Rng::new(5);
-    let (k0, k1m, c0) = (r.spd(6, 2.0), r.mat(6, 6, 1.0), r.mat(6, 6, 0.5));
-    let minv0 = r.spd(6, 1.0);
-    let fill = move |t: f64, s: &mut Stage| {
-        let w = (3.0 * t).sin();
-        let stiff = -(&k0 + &k1m * (0.5 * w));
-        let minv = &minv0 * (1.0 + 0.3 * w);
-        s.f.fill(0.0);
-        s.g.fill(0.0);
-        for i in 0..6 {
-            s.f[(i, 6 + i)] = 1.0;
-        }
-        s.f.view_mut((6, 0), (6, 6)).copy_from(&(&minv * stiff));
-        s.f.view_mut((6, 6), (6, 6)).copy_from(&(-(&minv * &c0)));
-        s.g.view_mut((6, 0), (6, 6)).copy_from(&minv);
-        s.hxx.fill_diagonal(0.0);
-        for i in 0..12 {
-            s.hxx[(i, i)] = qd[i];
-        }
-        for i in 0..6 {
-            s.huu[(i, i)] = rd[i];
-        }
-        Ok(())
-    };
+    let fill = common::puma_like_fill(5);
     let tf = 1.0;
     let ts = grid(0.0, tf, 1000);
     let term = Terminal::full_state(DMatrix::zeros(12, 12));

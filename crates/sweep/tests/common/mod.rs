@@ -125,3 +125,37 @@ pub fn grid(t0: f64, tf: f64, n: usize) -> Vec<f64> {
         .map(|k| t0 + (tf - t0) * k as f64 / n as f64)
         .collect()
 }
+
+/// 12-state, 6-input LTV stand-in for the PUMA-560 linearization: `ẋ = [0 I; -M⁻¹K(t) -M⁻¹C] x +
+/// [0; M⁻¹(t)] u`, with the paper's diagonal weights (section 6).
+pub fn puma_like_fill(seed: u64) -> impl FnMut(f64, &mut Stage) -> Result<(), BoxError> + Clone {
+    let qd = [
+        580.0, 100.0, 35.0, 250.0, 220.0, 40.0, 30.0, 3.5, 1.5, 1.0, 0.8, 1.0,
+    ];
+    let rd = [0.1, 0.04, 0.1, 0.37, 0.2, 0.35];
+    let mut r = Rng::new(seed);
+    let (k0, k1m, c0) = (r.spd(6, 2.0), r.mat(6, 6, 1.0), r.mat(6, 6, 0.5));
+    let minv0 = r.spd(6, 1.0);
+    move |t: f64, s: &mut Stage| {
+        let w = (3.0 * t).sin();
+        let stiff = -(&k0 + &k1m * (0.5 * w));
+        let minv = &minv0 * (1.0 + 0.3 * w);
+        s.f.fill(0.0);
+        s.g.fill(0.0);
+        s.hxx.fill(0.0);
+        s.huu.fill(0.0);
+        for i in 0..6 {
+            s.f[(i, 6 + i)] = 1.0;
+        }
+        s.f.view_mut((6, 0), (6, 6)).copy_from(&(&minv * stiff));
+        s.f.view_mut((6, 6), (6, 6)).copy_from(&(-(&minv * &c0)));
+        s.g.view_mut((6, 0), (6, 6)).copy_from(&minv);
+        for i in 0..12 {
+            s.hxx[(i, i)] = qd[i];
+        }
+        for i in 0..6 {
+            s.huu[(i, i)] = rd[i];
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,232 @@
+//! Discrete-time sweep for a controller sampling at period `h` with zero-order hold: the exact
+//! ZOH discretization of each period ([`crate::zoh`]), then the discrete analogue of eq. (32)-(40).
+//!
+//! With `λ`-free value function `V_k(x, ν) = ½xᵀS_k x + xᵀR_k ν + ½νᵀQ_k ν`, `S_N = S_f`,
+//! `R_N = ψ_xᵀ`, `Q_N = 0`, and primes denoting step `k+1`:
+//!
+//! * `W = R_d + ΓᵀS'Γ` (must be positive definite), `L = N_dᵀ + ΓᵀS'Φ`,
+//!   `K_x = W⁻¹L`, `K_ν = W⁻¹ΓᵀR'`;
+//! * `S_k = Q_d + ΦᵀS'Φ - LᵀK_x`, `R_k = (Φ - ΓK_x)ᵀR'`, `Q_k = Q' - (ΓᵀR')ᵀK_ν`;
+//! * `u_k = -K_x x_k - K_ν ν` with `ν = Q_k⁻¹(δψ - R_kᵀx_k)`, i.e.
+//!   `K1_k = K_x - K_ν Q_k⁻¹ R_kᵀ`, `K2_k = K_ν Q_k⁻¹` (the sampled eq. 39-40).
+//!
+//! # The last periods
+//! With `m < p` inputs the constraint cannot be met in one period, so `Q_k` is singular for the
+//! last few knots (about `⌈p/m⌉ - 1`; PUMA-560: the last one). There the feasible set is a
+//! subspace on which `K_ν Q_k⁺` is the exact answer (null(Q_k) ⊂ null(K_ν)); the sweep uses the
+//! pseudo-inverse (eigenvalues below `1e-10·max` dropped) for these knots. This terminal window may
+//! be at most `n` knots long and must be contiguous with `t_f`; a singular `Q_k` anywhere else is
+//! [`SweepError::QSingular`]. The pseudo-inverse is computed with nalgebra's symmetric eigensolver,
+//! which allocates: the only allocation after setup, and only in the terminal window.
+//! At `t_N = t_f` no control is applied; the stored gains repeat those of `t_{N-1}`.
+
+use crate::coeffs::Evaluator;
+use crate::continuous::{RiccatiTrace, validate_problem};
+use crate::error::SweepError;
+use crate::linalg::{self as la, LinAlg};
+use crate::model::{StageModel, Terminal};
+use crate::options::SweepOptions;
+use crate::schedule::GainSchedule;
+use crate::zoh::ZohIntegrator;
+use nalgebra::DMatrix;
+
+/// Uniform period of the grid, or an error.
+pub(crate) fn uniform_period(grid: &[f64]) -> Result<f64, SweepError> {
+    let h = (grid[grid.len() - 1] - grid[0]) / (grid.len() - 1) as f64;
+    if let Some(w) = grid
+        .windows(2)
+        .find(|w| ((w[1] - w[0]) - h).abs() > 1e-9 * h.abs().max(1e-300))
+    {
+        return Err(SweepError::InvalidGrid(format!(
+            "discrete sweep needs a uniform grid (period {h}), found step {} at t = {}",
+            w[1] - w[0],
+            w[0]
+        )));
+    }
+    Ok(h)
+}
+
+#[derive(Debug)]
+struct Work<B: LinAlg> {
+    s: B::Mat,
+    r: B::Mat,
+    q: B::Mat,
+    sphi: B::Mat,
+    sgam: B::Mat,
+    w: B::Mat,
+    l: B::Mat,
+    kx: B::Mat,
+    gtr: B::Mat,
+    kv: B::Mat,
+    acl: B::Mat,
+    qn: B::Mat,
+    z: B::Mat,
+    zt: B::Mat,
+    kvt: B::Mat,
+    k1: B::Mat,
+    k2: B::Mat,
+}
+
+/// The discrete sweep on backend `B`.
+pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
+    model: &mut Mdl,
+    terminal: &Terminal,
+    grid: &[f64],
+    opts: &SweepOptions,
+    keep_trace: bool,
+) -> Result<(GainSchedule, Option<RiccatiTrace>), SweepError> {
+    let (n, m, p) = validate_problem(model, terminal, grid, opts)?;
+    let h = uniform_period(grid)?;
+    let nk = grid.len();
+    let mut ev = Evaluator::new(model);
+    let mut zoh = ZohIntegrator::<B>::new(n, m);
+    let mut w = Work::<B> {
+        s: B::zeros(n, n),
+        r: B::zeros(n, p),
+        q: B::zeros(p, p),
+        sphi: B::zeros(n, n),
+        sgam: B::zeros(n, m),
+        w: B::zeros(m, m),
+        l: B::zeros(m, n),
+        kx: B::zeros(m, n),
+        gtr: B::zeros(m, p),
+        kv: B::zeros(m, p),
+        acl: B::zeros(n, n),
+        qn: B::zeros(p, p),
+        z: B::zeros(p, n),
+        zt: B::zeros(n, p),
+        kvt: B::zeros(p, m),
+        k1: B::zeros(m, n),
+        k2: B::zeros(m, p),
+    };
+    la::load::<B>(&mut w.s, &terminal.s_f);
+    la::load_transposed::<B>(&mut w.r, &terminal.psi_x);
+    let mut sched = GainSchedule {
+        t: grid.to_vec(),
+        k1: vec![DMatrix::zeros(m, n); nk],
+        k2: vec![DMatrix::zeros(m, p); nk],
+        x0: Vec::new(),
+        tau0: Vec::new(),
+    };
+    let mut trace = keep_trace.then(|| RiccatiTrace {
+        t: grid.to_vec(),
+        s: vec![DMatrix::zeros(n, n); nk],
+        r: vec![DMatrix::zeros(n, p); nk],
+        q: vec![DMatrix::zeros(p, p); nk],
+    });
+    let record = |idx: usize, w: &Work<B>, trace: &mut Option<RiccatiTrace>| {
+        if let Some(tr) = trace.as_mut() {
+            la::store::<B>(&w.s, &mut tr.s[idx]);
+            la::store::<B>(&w.r, &mut tr.r[idx]);
+            la::store::<B>(&w.q, &mut tr.q[idx]);
+        }
+    };
+    record(nk - 1, &w, &mut trace);
+    let steps = opts.steps_for(h);
+    let mut in_window = p > 0;
+    for idx in (0..nk - 1).rev() {
+        let tk = grid[idx];
+        zoh.run(&mut ev, tk, grid[idx + 1], steps)?;
+        let d = &zoh.out;
+        // W = R_d + ΓᵀS'Γ, L = N_dᵀ + ΓᵀS'Φ.
+        B::mul(&mut w.sgam, false, 1.0, &w.s, false, &d.gam);
+        B::mul(&mut w.sphi, false, 1.0, &w.s, false, &d.phi);
+        la::copy::<B>(&mut w.w, &d.rd);
+        B::mul(&mut w.w, true, 1.0, &d.gam, true, &w.sgam);
+        la::symmetrize::<B>(&mut w.w);
+        la::transpose_into::<B>(&mut w.l, &d.nd);
+        B::mul(&mut w.l, true, 1.0, &d.gam, true, &w.sphi);
+        if la::cholesky::<B>(&mut w.w).is_none() {
+            return Err(SweepError::NotPositiveDefinite {
+                t: tk,
+                what: "R_d + Gamma^T S Gamma",
+            });
+        }
+        la::copy::<B>(&mut w.kx, &w.l);
+        la::chol_solve::<B>(&w.w, &mut w.kx);
+        // S_k = Q_d + ΦᵀS'Φ - LᵀK_x (S' is overwritten: sphi holds S'Φ).
+        la::copy::<B>(&mut w.s, &d.qd);
+        B::mul(&mut w.s, true, 1.0, &d.phi, true, &w.sphi);
+        B::mul(&mut w.s, true, -1.0, &w.l, true, &w.kx);
+        la::symmetrize::<B>(&mut w.s);
+        if p > 0 {
+            B::mul(&mut w.gtr, false, 1.0, &d.gam, true, &w.r);
+            la::copy::<B>(&mut w.kv, &w.gtr);
+            la::chol_solve::<B>(&w.w, &mut w.kv);
+            // Q_k = Q' - (ΓᵀR')ᵀK_ν.
+            B::mul(&mut w.q, true, -1.0, &w.gtr, true, &w.kv);
+            la::symmetrize::<B>(&mut w.q);
+            // R_k = (Φ - ΓK_x)ᵀR'.
+            la::copy::<B>(&mut w.acl, &d.phi);
+            B::mul(&mut w.acl, true, -1.0, &d.gam, false, &w.kx);
+            la::copy::<B>(&mut w.zt, &w.r);
+            B::mul(&mut w.r, false, 1.0, &w.acl, true, &w.zt);
+        }
+        let norm = la::max_abs::<B>(&w.s)
+            .max(la::max_abs::<B>(&w.r))
+            .max(la::max_abs::<B>(&w.q));
+        if norm.is_nan() || norm > opts.blowup_bound {
+            return Err(SweepError::BlowUp {
+                t: tk,
+                norm,
+                bound: opts.blowup_bound,
+            });
+        }
+        record(idx, &w, &mut trace);
+        // Gains.
+        la::copy::<B>(&mut w.k1, &w.kx);
+        if p > 0 {
+            la::copy::<B>(&mut w.qn, &w.q);
+            la::scale::<B>(&mut w.qn, -1.0);
+            let rc = la::cholesky::<B>(&mut w.qn);
+            let regular = matches!(rc, Some(r) if r >= opts.q_rcond_min);
+            la::transpose_into::<B>(&mut w.z, &w.r);
+            la::transpose_into::<B>(&mut w.kvt, &w.kv);
+            if regular {
+                in_window = false;
+                la::chol_solve::<B>(&w.qn, &mut w.z);
+                la::chol_solve::<B>(&w.qn, &mut w.kvt);
+            } else if in_window && nk - 1 - idx <= n {
+                pinv_solve::<B>(&w.q, &mut w.z);
+                pinv_solve::<B>(&w.q, &mut w.kvt);
+            } else {
+                return Err(SweepError::QSingular {
+                    t: tk,
+                    rcond: rc.unwrap_or(0.0),
+                });
+            }
+            // z = (-Q)⁻¹Rᵀ: K1 = K_x - K_ν Q⁻¹ Rᵀ = K_x + K_ν z.
+            B::mul(&mut w.k1, true, 1.0, &w.kv, false, &w.z);
+            // K2 = K_ν Q⁻¹ = -((-Q)⁻¹ K_νᵀ)ᵀ.
+            la::transpose_into::<B>(&mut w.k2, &w.kvt);
+            la::scale::<B>(&mut w.k2, -1.0);
+        }
+        la::store::<B>(&w.k1, &mut sched.k1[idx]);
+        la::store::<B>(&w.k2, &mut sched.k2[idx]);
+        if idx == nk - 2 {
+            sched.k1[nk - 1] = sched.k1[idx].clone();
+            sched.k2[nk - 1] = sched.k2[idx].clone();
+        }
+    }
+    Ok((sched, trace))
+}
+
+/// `b = (-Q)⁺ b` with the eigen-decomposition of `-Q` (eigenvalues below `1e-10·max` dropped).
+fn pinv_solve<B: LinAlg>(q: &B::Mat, b: &mut B::Mat) {
+    let (p, _) = B::shape(q);
+    let (_, c) = B::shape(b);
+    let mut qd = DMatrix::zeros(p, p);
+    la::store::<B>(q, &mut qd);
+    let eig = (-qd).symmetric_eigen();
+    let lmax = eig.eigenvalues.amax();
+    let mut bd = DMatrix::zeros(p, c);
+    la::store::<B>(b, &mut bd);
+    let mut proj = eig.eigenvectors.transpose() * &bd;
+    for i in 0..p {
+        let l = eig.eigenvalues[i];
+        let f = if l > 1e-10 * lmax { 1.0 / l } else { 0.0 };
+        proj.row_mut(i).scale_mut(f);
+    }
+    let x = &eig.eigenvectors * proj;
+    la::load::<B>(b, &x);
+}

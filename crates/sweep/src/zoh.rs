@@ -1,0 +1,132 @@
+//! Exact zero-order-hold discretization of the linear time-varying system and of the quadratic
+//! cost over one control period `[t_k, t_k + h]` (input held constant):
+//!
+//! `Φ̇ = FΦ, Φ(t_k) = I`; `Γ̇ = FΓ + G, Γ(t_k) = 0` (so `x_{k+1} = Φ x_k + Γ u_k`), and the sampled
+//! cost `∫ ½[x; u]ᵀ[H_xx H_xτ; H_τx H_ττ][x; u] dt = ½[x_k; u_k]ᵀ[Q_d N_d; N_dᵀ R_d][x_k; u_k]` with
+//! `Q̇_d = ΦᵀH_xxΦ`, `Ṅ_d = Φᵀ(H_xxΓ + H_xτ)`, `Ṙ_d = ΓᵀH_xxΓ + ΓᵀH_xτ + H_xτᵀΓ + H_ττ`, all
+//! integrated together with RK4 substeps.
+
+use crate::coeffs::{Coeffs, Evaluator};
+use crate::error::SweepError;
+use crate::linalg::{self as la, LinAlg};
+use crate::model::StageModel;
+
+/// Discretized period: `Φ`, `Γ`, `Q_d`, `N_d`, `R_d`.
+#[derive(Debug, Clone)]
+pub(crate) struct Zoh<B: LinAlg> {
+    pub phi: B::Mat,
+    pub gam: B::Mat,
+    pub qd: B::Mat,
+    pub nd: B::Mat,
+    pub rd: B::Mat,
+}
+
+impl<B: LinAlg> Zoh<B> {
+    pub fn new(n: usize, m: usize) -> Self {
+        Self {
+            phi: B::zeros(n, n),
+            gam: B::zeros(n, m),
+            qd: B::zeros(n, n),
+            nd: B::zeros(n, m),
+            rd: B::zeros(m, m),
+        }
+    }
+    fn set_combo(&mut self, y: &Self, a: f64, k: &Self) {
+        la::add_scaled::<B>(&mut self.phi, &y.phi, a, &k.phi);
+        la::add_scaled::<B>(&mut self.gam, &y.gam, a, &k.gam);
+        la::add_scaled::<B>(&mut self.qd, &y.qd, a, &k.qd);
+        la::add_scaled::<B>(&mut self.nd, &y.nd, a, &k.nd);
+        la::add_scaled::<B>(&mut self.rd, &y.rd, a, &k.rd);
+    }
+    fn axpy(&mut self, a: f64, k: &Self) {
+        la::axpy::<B>(&mut self.phi, a, &k.phi);
+        la::axpy::<B>(&mut self.gam, a, &k.gam);
+        la::axpy::<B>(&mut self.qd, a, &k.qd);
+        la::axpy::<B>(&mut self.nd, a, &k.nd);
+        la::axpy::<B>(&mut self.rd, a, &k.rd);
+    }
+}
+
+/// Preallocated integrator for [`Zoh`].
+#[derive(Debug)]
+pub(crate) struct ZohIntegrator<B: LinAlg> {
+    pub out: Zoh<B>,
+    tmp: Zoh<B>,
+    k: [Zoh<B>; 4],
+    c: [Coeffs<B>; 3],
+    hphi: B::Mat,
+    hgam: B::Mat,
+}
+
+fn rhs<B: LinAlg>(c: &Coeffs<B>, y: &Zoh<B>, hphi: &mut B::Mat, hgam: &mut B::Mat, d: &mut Zoh<B>) {
+    B::mul(&mut d.phi, false, 1.0, &c.f, false, &y.phi);
+    B::mul(&mut d.gam, false, 1.0, &c.f, false, &y.gam);
+    la::axpy::<B>(&mut d.gam, 1.0, &c.g);
+    B::mul(hphi, false, 1.0, &c.hxx, false, &y.phi);
+    B::mul(&mut d.qd, false, 1.0, &y.phi, true, hphi);
+    la::symmetrize::<B>(&mut d.qd);
+    B::mul(hgam, false, 1.0, &c.hxx, false, &y.gam);
+    la::axpy::<B>(hgam, 1.0, &c.hxu);
+    B::mul(&mut d.nd, false, 1.0, &y.phi, true, hgam);
+    B::mul(&mut d.rd, false, 1.0, &y.gam, true, hgam);
+    B::mul(&mut d.rd, true, 1.0, &c.hxu, true, &y.gam);
+    la::axpy::<B>(&mut d.rd, 1.0, &c.huu);
+    la::symmetrize::<B>(&mut d.rd);
+}
+
+impl<B: LinAlg> ZohIntegrator<B> {
+    pub fn new(n: usize, m: usize) -> Self {
+        Self {
+            out: Zoh::new(n, m),
+            tmp: Zoh::new(n, m),
+            k: std::array::from_fn(|_| Zoh::new(n, m)),
+            c: std::array::from_fn(|_| Coeffs::new(n, m)),
+            hphi: B::zeros(n, n),
+            hgam: B::zeros(n, m),
+        }
+    }
+
+    /// Discretizes `[t0, t1]` with `steps` RK4 steps into `self.out`.
+    pub fn run<Mdl: StageModel + ?Sized>(
+        &mut self,
+        ev: &mut Evaluator<'_, Mdl>,
+        t0: f64,
+        t1: f64,
+        steps: usize,
+    ) -> Result<(), SweepError> {
+        let (n, _) = B::shape(&self.out.phi);
+        let y = &mut self.out;
+        for z in [&mut y.phi, &mut y.gam, &mut y.qd, &mut y.nd, &mut y.rd] {
+            la::scale::<B>(z, 0.0);
+        }
+        for i in 0..n {
+            la::set::<B>(&mut y.phi, i, i, 1.0);
+        }
+        let h = (t1 - t0) / steps as f64;
+        let [c0, c1, c2] = &mut self.c;
+        ev.eval(t0, c0)?;
+        for s in 0..steps {
+            let ta = t0 + s as f64 * h;
+            let tb = if s + 1 == steps { t1 } else { ta + h };
+            let hh = tb - ta;
+            ev.eval(ta + 0.5 * hh, c1)?;
+            ev.eval(tb, c2)?;
+            let [k1, k2, k3, k4] = &mut self.k;
+            rhs(c0, y, &mut self.hphi, &mut self.hgam, k1);
+            self.tmp.set_combo(y, 0.5 * hh, k1);
+            rhs(c1, &self.tmp, &mut self.hphi, &mut self.hgam, k2);
+            self.tmp.set_combo(y, 0.5 * hh, k2);
+            rhs(c1, &self.tmp, &mut self.hphi, &mut self.hgam, k3);
+            self.tmp.set_combo(y, hh, k3);
+            rhs(c2, &self.tmp, &mut self.hphi, &mut self.hgam, k4);
+            y.axpy(hh / 6.0, k1);
+            y.axpy(hh / 3.0, k2);
+            y.axpy(hh / 3.0, k3);
+            y.axpy(hh / 6.0, k4);
+            la::symmetrize::<B>(&mut y.qd);
+            la::symmetrize::<B>(&mut y.rd);
+            std::mem::swap(c0, c2);
+        }
+        Ok(())
+    }
+}
