@@ -4,6 +4,17 @@
 //! derivatives of the Hamiltonian, computes time-varying gains `K1(t)`, `K2(t)` so that
 //! `δτ = -K1 δx - K2 δψ` (paper eq. 27-40), off-line.
 //!
+//! # Overview
+//! * Inputs: a [`StageModel`] (closure via [`FnModel`], or knots via [`Tabulated`]) giving
+//!   [`Stage`] `{f, g, hxx, hxu, huu}` at any `t`, and [`Terminal`] `{s_f, psi_x}`.
+//! * [`sweep_continuous`]: eq. (29)-(40), RK4 backward, gains at every knot of the grid.
+//!   Full-state constraints (`p = n`) use the inverse formulation by default
+//!   ([`Formulation`]); gains are finite at every knot `t < t_f` and held at `t_f`.
+//! * [`sweep_discrete`]: exact ZOH discretization per control period + discrete sweep.
+//! * [`GainSchedule`]: `t, k1, k2, x0, tau0`, allocation-free evaluation, JSON and CSV.
+//! * Linear algebra ([`Backend`]): nalgebra (stack buffers when n, m, p ≤ 12) below
+//!   [`FAER_CROSSOVER`], faer above; same results (tested), no allocation per step.
+//!
 //! Note on eq. (27): with `δτ` from eq. (26), `δẋ = M δx - D δλ` (the OCR'd text shows `+D`);
 //! eq. (34)-(36) are consistent with the minus sign, which is what is implemented.
 //!

@@ -28,7 +28,7 @@ pub enum Formulation {
 
 /// State dimension from which [`Backend::Auto`] uses faer (measured with
 /// `benches/sweep.rs`, see BENCHMARKS.md).
-pub const FAER_CROSSOVER: usize = 48;
+pub const FAER_CROSSOVER: usize = 32;
 
 /// Options of [`crate::sweep_continuous`] and [`crate::sweep_discrete`].
 #[derive(Debug, Clone, PartialEq)]

@@ -141,6 +141,12 @@ impl GainSchedule {
 
     /// Linear interpolation of K1 and K2 at `t` (clamped outside the knots) into caller buffers
     /// of shapes m×n and m×p. No allocation.
+    ///
+    /// Near `t_f` with a terminal constraint `K1 ~ 1/(t_f - t)^k` and the terms `K1 δx` and
+    /// `K2 δψ` cancel to O(1), so interpolating the gains in `t` there gives O(1) command errors
+    /// (double integrator: an O(1) terminal velocity miss). Controllers should sample the gains
+    /// at the knots and hold the command ([`GainSchedule::index_at`]); with exact knot gains the
+    /// sampled double integrator reaches its target to round-off (tested).
     pub fn gains_at(
         &self,
         t: f64,
