@@ -126,8 +126,21 @@ impl GainSchedule {
         self.t.is_empty()
     }
     /// `(m, n, p)`: inputs, states, constraints.
+    /// `(0, 0, 0)` for an empty schedule.
     pub fn dims(&self) -> (usize, usize, usize) {
-        (self.k1[0].nrows(), self.k1[0].ncols(), self.k2[0].ncols())
+        match (self.k1.first(), self.k2.first()) {
+            (Some(a), Some(b)) => (a.nrows(), a.ncols(), b.ncols()),
+            _ => (0, 0, 0),
+        }
+    }
+
+    fn check_usable(&self) -> Result<(), SweepError> {
+        if self.t.is_empty() || self.k1.len() != self.t.len() || self.k2.len() != self.t.len() {
+            return Err(SweepError::Schedule(
+                "empty or inconsistent schedule (call validate)".into(),
+            ));
+        }
+        Ok(())
     }
 
     /// Index of the knot at or before `t` (clamped to `[0, len-1]`): zero-order-hold lookup, the
@@ -153,6 +166,7 @@ impl GainSchedule {
         k1: &mut DMatrix<f64>,
         k2: &mut DMatrix<f64>,
     ) -> Result<(), SweepError> {
+        self.check_usable()?;
         let (m, n, p) = self.dims();
         check_out("K1 buffer", k1.shape(), (m, n), t)?;
         check_out("K2 buffer", k2.shape(), (m, p), t)?;
@@ -180,7 +194,8 @@ impl GainSchedule {
         x0: &mut DVector<f64>,
         tau0: &mut DVector<f64>,
     ) -> Result<(), SweepError> {
-        if self.x0.is_empty() || self.tau0.is_empty() {
+        self.check_usable()?;
+        if self.x0.len() != self.t.len() || self.tau0.len() != self.t.len() {
             return Err(SweepError::Schedule("nominal x0/tau0 not filled in".into()));
         }
         check_out("x0 buffer", x0.shape(), self.x0[0].shape(), t)?;
@@ -236,6 +251,7 @@ impl GainSchedule {
 
     /// CSV, one row per knot: `t, K1_i_j (row-major), K2_i_j, x0_i, tau0_i`.
     pub fn write_csv<W: std::io::Write>(&self, w: W) -> Result<(), SweepError> {
+        self.validate()?;
         let err = |e: csv::Error| SweepError::Schedule(e.to_string());
         let (m, n, p) = self.dims();
         let mut wr = csv::Writer::from_writer(w);
