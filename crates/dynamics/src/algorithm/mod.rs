@@ -1,0 +1,17 @@
+//! The algorithms, generic over the scalar: kinematics, inverse dynamics (RNEA), mass matrix
+//! (CRBA), forward dynamics (CRBA + Cholesky), energies. f64 derivatives by dual numbers live
+//! in [`crate::derivatives`].
+
+mod cholesky;
+mod crba;
+mod energy;
+mod forward;
+mod kinematics;
+mod rnea;
+
+pub use cholesky::{cholesky_in_place, cholesky_solve_in_place};
+pub use crba::crba;
+pub use energy::{kinetic_energy, potential_energy};
+pub use forward::forward_dynamics;
+pub use kinematics::{forward_kinematics, joint_transform, motion_subspace};
+pub use rnea::{coriolis, gravity_torques, nonlinear_effects, rnea};

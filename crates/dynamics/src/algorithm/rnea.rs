@@ -1,0 +1,168 @@
+//! Recursive Newton-Euler inverse dynamics (Featherstone, body frames), eq. (2)-(3):
+//! `tau = M(q) qdd + b(q, qd) + g(q)` plus the model's armature and friction.
+//!
+//! Forward pass: `v_i = iXp v_p + S_i qd_i`, `a_i = iXp a_p + S_i qdd_i + v_i x S_i qd_i`, with the
+//! base acceleration `a_0 = -gravity` (so gravity appears as an upward base acceleration).
+//! Body force: `f_i = I_i a_i + v_i x* I_i v_i`. Backward pass: `tau_i = S_i . f_i`,
+//! `f_p += pXi* f_i`. Motor terms: `+ armature qdd + viscous qd + coulomb(qd)`.
+
+use super::kinematics::{motion_subspace, update_placements};
+use crate::data::Data;
+use crate::error::{DynamicsError, check_input};
+use crate::model::{CoulombMode, Model};
+use crate::scalar::{cst, re};
+use crate::spatial::{Inertia, Motion, Vec3};
+use dual::Scalar;
+
+/// Coulomb friction torque for velocity `qd` under `mode`.
+#[inline]
+pub(crate) fn coulomb_torque<S: Scalar>(
+    mode: CoulombMode,
+    positive: f64,
+    negative: f64,
+    qd: S,
+) -> S {
+    match mode {
+        CoulombMode::Exact => {
+            let r = re(qd);
+            if r > 0.0 {
+                cst::<S>(positive)
+            } else if r < 0.0 {
+                cst::<S>(negative)
+            } else {
+                S::zero()
+            }
+        }
+        CoulombMode::Smooth { eps } => {
+            let t = (qd / cst::<S>(eps)).tanh();
+            t * cst::<S>(0.5 * (positive - negative))
+                + t * t * cst::<S>(0.5 * (positive + negative))
+        }
+    }
+}
+
+/// The RNEA core writing `data.tau`. `qd`/`qdd` `None` mean zero; `gravity` includes the base
+/// acceleration `-g`; `motor` adds armature and friction. Inputs are assumed checked.
+pub(crate) fn rnea_with<S: Scalar>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: Option<&[S]>,
+    qdd: Option<&[S]>,
+    gravity: bool,
+    motor: bool,
+) {
+    update_placements(model, data, q);
+    let a0 = if gravity {
+        Motion::new(Vec3::zeros(), -Vec3::from_f64(&model.gravity))
+    } else {
+        Motion::zeros()
+    };
+    let zero = S::zero();
+    for (i, b) in model.bodies.iter().enumerate() {
+        let s = motion_subspace::<S>(b);
+        let x = &data.li_m_i[i];
+        let (vp, ap) = match b.parent {
+            None => (Motion::zeros(), a0),
+            Some(p) => (data.v[p], data.a[p]),
+        };
+        let qdi = qd.map_or(zero, |v| v[i]);
+        let qddi = qdd.map_or(zero, |v| v[i]);
+        let vj = s.scale(qdi);
+        let v = x.act_inv_motion(&vp) + vj;
+        let a = x.act_inv_motion(&ap) + s.scale(qddi) + v.cross_motion(&vj);
+        let inertia = Inertia::from_f64(&b.inertia);
+        let hv = inertia.mul_motion(&v);
+        data.f[i] = inertia.mul_motion(&a) + v.cross_force(&hv);
+        data.v[i] = v;
+        data.a[i] = a;
+    }
+    for (i, b) in model.bodies.iter().enumerate().rev() {
+        let s = motion_subspace::<S>(b);
+        let fi = data.f[i];
+        let mut t = s.dot(&fi);
+        if motor {
+            let act = &b.actuator;
+            let qdi = qd.map_or(zero, |v| v[i]);
+            let qddi = qdd.map_or(zero, |v| v[i]);
+            if act.armature != 0.0 {
+                t += cst::<S>(act.armature) * qddi;
+            }
+            if act.viscous != 0.0 {
+                t += cst::<S>(act.viscous) * qdi;
+            }
+            if act.coulomb.positive != 0.0 || act.coulomb.negative != 0.0 {
+                t += coulomb_torque(
+                    model.coulomb_mode,
+                    act.coulomb.positive,
+                    act.coulomb.negative,
+                    qdi,
+                );
+            }
+        }
+        data.tau[i] = t;
+        if let Some(p) = b.parent {
+            let fp = data.li_m_i[i].act_force(&fi);
+            data.f[p] += fp;
+        }
+    }
+}
+
+/// Inverse dynamics `tau(q, qd, qdd)` of the model as configured (rigid bodies, plus armature
+/// `armature * qdd`, viscous `viscous * qd` and Coulomb friction if the model has them).
+pub fn rnea<'a, S: Scalar>(
+    model: &Model,
+    data: &'a mut Data<S>,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+) -> Result<&'a [S], DynamicsError> {
+    data.check(model)?;
+    let n = model.dof();
+    check_input("q", q, n)?;
+    check_input("qd", qd, n)?;
+    check_input("qdd", qdd, n)?;
+    rnea_with(model, data, q, Some(qd), Some(qdd), true, true);
+    Ok(&data.tau)
+}
+
+/// Gravity torques `g(q) = rnea(q, 0, 0)`: the torques that hold the arm static.
+pub fn gravity_torques<'a, S: Scalar>(
+    model: &Model,
+    data: &'a mut Data<S>,
+    q: &[S],
+) -> Result<&'a [S], DynamicsError> {
+    data.check(model)?;
+    check_input("q", q, model.dof())?;
+    rnea_with(model, data, q, None, None, true, false);
+    Ok(&data.tau)
+}
+
+/// Coriolis/centripetal vector `C(q, qd) qd` = rigid `rnea(q, qd, 0)` without gravity (no
+/// friction).
+pub fn coriolis<'a, S: Scalar>(
+    model: &Model,
+    data: &'a mut Data<S>,
+    q: &[S],
+    qd: &[S],
+) -> Result<&'a [S], DynamicsError> {
+    data.check(model)?;
+    check_input("q", q, model.dof())?;
+    check_input("qd", qd, model.dof())?;
+    rnea_with(model, data, q, Some(qd), None, false, false);
+    Ok(&data.tau)
+}
+
+/// Nonlinear effects `h(q, qd) = rnea(q, qd, 0) = C(q, qd) qd + g(q) + friction(qd)`.
+pub fn nonlinear_effects<'a, S: Scalar>(
+    model: &Model,
+    data: &'a mut Data<S>,
+    q: &[S],
+    qd: &[S],
+) -> Result<&'a [S], DynamicsError> {
+    data.check(model)?;
+    check_input("q", q, model.dof())?;
+    check_input("qd", qd, model.dof())?;
+    rnea_with(model, data, q, Some(qd), None, true, true);
+    Ok(&data.tau)
+}

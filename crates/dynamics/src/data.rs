@@ -1,0 +1,97 @@
+//! [`Data`]: the reusable workspace of one scalar type, preallocated for a model's size, so
+//! that no algorithm call allocates.
+
+use crate::model::Model;
+use crate::spatial::{Force, Inertia, Motion, Transform};
+use dual::Scalar;
+
+/// Preallocated buffers for the recursive algorithms over scalar `S`.
+///
+/// Make one per model size and thread, then reuse it: `Data::<f64>::new(&model)`.
+#[derive(Clone, Debug)]
+pub struct Data<S> {
+    pub(crate) n: usize,
+    pub(crate) li_m_i: Vec<Transform<S>>,
+    pub(crate) o_m_i: Vec<Transform<S>>,
+    pub(crate) link_frames: Vec<Transform<S>>,
+    pub(crate) tool: Transform<S>,
+    pub(crate) v: Vec<Motion<S>>,
+    pub(crate) a: Vec<Motion<S>>,
+    pub(crate) f: Vec<Force<S>>,
+    pub(crate) ycrb: Vec<Inertia<S>>,
+    pub(crate) tau: Vec<S>,
+    pub(crate) mass: Vec<S>,
+    pub(crate) chol: Vec<S>,
+    pub(crate) h: Vec<S>,
+    pub(crate) qdd: Vec<S>,
+}
+
+impl<S: Scalar> Data<S> {
+    /// Buffers sized for `model`.
+    pub fn new(model: &Model) -> Self {
+        Self::with_dof(model.dof())
+    }
+
+    /// Buffers for `n` joints.
+    pub fn with_dof(n: usize) -> Self {
+        let z = S::zero();
+        Data {
+            n,
+            li_m_i: vec![Transform::identity(); n],
+            o_m_i: vec![Transform::identity(); n],
+            link_frames: vec![Transform::identity(); n],
+            tool: Transform::identity(),
+            v: vec![Motion::zeros(); n],
+            a: vec![Motion::zeros(); n],
+            f: vec![Force::zeros(); n],
+            ycrb: vec![Inertia::zeros(); n],
+            tau: vec![z; n],
+            mass: vec![z; n * n],
+            chol: vec![z; n * n],
+            h: vec![z; n],
+            qdd: vec![z; n],
+        }
+    }
+
+    /// Number of joints the buffers are sized for.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+
+    /// Joint frames in the base frame from the last kinematics update (`oMi`).
+    pub fn joint_frames(&self) -> &[Transform<S>] {
+        &self.o_m_i
+    }
+
+    /// Link frames (e.g. DH frames {i}) in the base frame from the last
+    /// [`forward_kinematics`](crate::algorithm::forward_kinematics).
+    pub fn link_frames(&self) -> &[Transform<S>] {
+        &self.link_frames
+    }
+
+    /// The tool frame in the base frame from the last
+    /// [`forward_kinematics`](crate::algorithm::forward_kinematics).
+    pub fn tool_frame(&self) -> &Transform<S> {
+        &self.tool
+    }
+
+    /// Spatial velocities of the joint frames (joint-frame coordinates) from the last rnea.
+    pub fn velocities(&self) -> &[Motion<S>] {
+        &self.v
+    }
+
+    /// The mass matrix from the last crba, row-major `n x n`.
+    pub fn mass_matrix(&self) -> &[S] {
+        &self.mass
+    }
+
+    pub(crate) fn check(&self, model: &Model) -> Result<(), crate::DynamicsError> {
+        if self.n != model.dof() {
+            return Err(crate::DynamicsError::ModelMismatch {
+                workspace: self.n,
+                model: model.dof(),
+            });
+        }
+        Ok(())
+    }
+}

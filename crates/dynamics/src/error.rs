@@ -1,0 +1,174 @@
+//! Typed errors: [`ModelError`] from builders and variants, [`DynamicsError`] from algorithms.
+
+use crate::scalar::re;
+use thiserror::Error;
+
+/// An invalid model description. Every variant names the offending link or joint.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ModelError {
+    /// The model has no moving joint.
+    #[error("the model has no movable joints")]
+    Empty,
+    /// A negative mass.
+    #[error("link `{link}`: negative mass {mass}")]
+    NegativeMass {
+        /// Link name.
+        link: String,
+        /// The mass.
+        mass: f64,
+    },
+    /// An inertia tensor that is not symmetric.
+    #[error("link `{link}`: inertia tensor is not symmetric (max asymmetry {asymmetry:e})")]
+    NonSymmetricInertia {
+        /// Link name.
+        link: String,
+        /// Largest `|I_ij - I_ji|`.
+        asymmetry: f64,
+    },
+    /// An inertia tensor with a negative eigenvalue.
+    #[error("link `{link}`: inertia tensor is indefinite (smallest eigenvalue {min_eigenvalue:e})")]
+    IndefiniteInertia {
+        /// Link name.
+        link: String,
+        /// Its smallest eigenvalue.
+        min_eigenvalue: f64,
+    },
+    /// A NaN or infinite parameter.
+    #[error("link `{link}`: non-finite value in `{field}`")]
+    NonFinite {
+        /// Link (or joint) name.
+        link: String,
+        /// Which parameter.
+        field: &'static str,
+    },
+    /// A parameter outside its admissible range (negative friction, inverted limits, ...).
+    #[error("link `{link}`: invalid `{field}`: {reason}")]
+    InvalidParameter {
+        /// Link (or joint) name.
+        link: String,
+        /// Which parameter.
+        field: &'static str,
+        /// Why.
+        reason: String,
+    },
+    /// A joint axis of zero length.
+    #[error("joint `{joint}`: zero-length axis")]
+    ZeroAxis {
+        /// Joint name.
+        joint: String,
+    },
+    /// A link whose parent does not exist.
+    #[error("link `{link}`: unknown parent link `{parent}`")]
+    UnknownParent {
+        /// Link name.
+        link: String,
+        /// The missing parent's name.
+        parent: String,
+    },
+    /// Two links with the same name.
+    #[error("duplicate link name `{link}`")]
+    DuplicateLink {
+        /// Link name.
+        link: String,
+    },
+    /// The parent relation is not a tree (a cycle, or a link with two parents).
+    #[error("kinematic loop through link `{link}`")]
+    KinematicLoop {
+        /// A link on the loop.
+        link: String,
+    },
+    /// A joint type the fixed-base tree cannot represent (floating, planar).
+    #[error("joint `{joint}`: unsupported joint type `{kind}`")]
+    UnsupportedJoint {
+        /// Joint name.
+        joint: String,
+        /// Its type.
+        kind: String,
+    },
+    /// The model file does not exist or cannot be read.
+    #[error("cannot read model file `{path}`: {message}")]
+    MissingFile {
+        /// Path.
+        path: String,
+        /// The I/O error.
+        message: String,
+    },
+    /// The URDF text could not be parsed.
+    #[error("URDF parse error: {message}")]
+    UrdfParse {
+        /// The parser's message.
+        message: String,
+    },
+    /// A body index (tool frame, payload) out of range.
+    #[error("body index {index} out of range (model has {dof} bodies)")]
+    BodyIndex {
+        /// The index.
+        index: usize,
+        /// Number of bodies.
+        dof: usize,
+    },
+}
+
+/// A failure of a dynamics algorithm.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum DynamicsError {
+    /// An input slice or buffer of the wrong length.
+    #[error("`{what}` has length {got}, expected {expected}")]
+    Dimension {
+        /// Which argument.
+        what: &'static str,
+        /// Expected length.
+        expected: usize,
+        /// Actual length.
+        got: usize,
+    },
+    /// A NaN or infinite input.
+    #[error("`{what}[{index}]` is not finite")]
+    NonFiniteInput {
+        /// Which argument.
+        what: &'static str,
+        /// The component.
+        index: usize,
+    },
+    /// The mass matrix is singular or not positive definite (Cholesky pivot `pivot`).
+    #[error("mass matrix is not positive definite (Cholesky pivot {pivot} = {value:e})")]
+    SingularMassMatrix {
+        /// Index of the failing pivot.
+        pivot: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// A NaN or infinite result (overflow).
+    #[error("non-finite result in `{what}`")]
+    NonFiniteOutput {
+        /// Which output.
+        what: &'static str,
+    },
+    /// The workspace was made for a model with a different number of joints.
+    #[error("workspace built for {workspace} joints, model has {model}")]
+    ModelMismatch {
+        /// Workspace dof.
+        workspace: usize,
+        /// Model dof.
+        model: usize,
+    },
+}
+
+/// Checks a slice length and finiteness of real parts.
+pub(crate) fn check_input<S: dual::Scalar>(
+    what: &'static str,
+    x: &[S],
+    n: usize,
+) -> Result<(), DynamicsError> {
+    if x.len() != n {
+        return Err(DynamicsError::Dimension {
+            what,
+            expected: n,
+            got: x.len(),
+        });
+    }
+    if let Some(index) = x.iter().position(|v| !re(*v).is_finite()) {
+        return Err(DynamicsError::NonFiniteInput { what, index });
+    }
+    Ok(())
+}

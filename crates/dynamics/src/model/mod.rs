@@ -1,0 +1,128 @@
+//! The immutable robot description [`Model`] and its builders (generic tree, standard and
+//! modified DH, URDF) and variants.
+
+mod builder;
+mod consistency;
+mod dh;
+mod joint;
+mod variants;
+
+pub use builder::{BodySpec, ModelBuilder};
+pub use consistency::ConsistencyWarning;
+pub use dh::{DhConvention, DhLink, DhModelBuilder};
+pub use joint::{Actuator, Coulomb, CoulombMode, JointKind, JointLimits};
+
+use crate::spatial::{Inertia, Transform, Vec3};
+
+/// One moving body with the joint that carries it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Body {
+    /// Link name.
+    pub name: String,
+    /// Joint name.
+    pub joint_name: String,
+    /// Parent body index (`None` = the fixed base); always smaller than this body's index.
+    pub parent: Option<usize>,
+    /// Joint kind.
+    pub kind: JointKind,
+    /// Unit joint axis in the joint frame.
+    pub axis: Vec3<f64>,
+    /// Placement of the joint frame in the parent joint frame at `q = 0` (`parentM_joint`).
+    pub placement: Transform<f64>,
+    /// Spatial inertia of the link in the joint frame.
+    pub inertia: Inertia<f64>,
+    /// The link's own frame (e.g. the DH frame {i}) in the joint frame, for kinematics output.
+    pub frame: Transform<f64>,
+    /// Actuator parameters.
+    pub actuator: Actuator,
+    /// Limits.
+    pub limits: JointLimits,
+}
+
+/// An immutable fixed-base kinematic tree of revolute and prismatic joints, in topological
+/// order (parents before children). Build it with [`ModelBuilder`], [`DhModelBuilder`] or
+/// [`from_urdf_file`]; every constructor validates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    pub(crate) bodies: Vec<Body>,
+    pub(crate) gravity: Vec3<f64>,
+    pub(crate) coulomb_mode: CoulombMode,
+    pub(crate) tool_body: usize,
+    pub(crate) tool: Transform<f64>,
+    pub(crate) warnings: Vec<ConsistencyWarning>,
+    pub(crate) torque_limits: Vec<f64>,
+    pub(crate) velocity_limits: Vec<f64>,
+    pub(crate) position_limits: Vec<[f64; 2]>,
+}
+
+impl Model {
+    /// Number of joints (degrees of freedom).
+    pub fn dof(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// The bodies, in topological order.
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+
+    /// Gravity acceleration in the base frame (m/s^2), e.g. `[0, 0, -9.81]`.
+    pub fn gravity(&self) -> [f64; 3] {
+        self.gravity.0
+    }
+
+    /// How the Coulomb friction step is evaluated.
+    pub fn coulomb_mode(&self) -> CoulombMode {
+        self.coulomb_mode
+    }
+
+    /// Torque limits per joint (N m or N).
+    pub fn torque_limits(&self) -> &[f64] {
+        &self.torque_limits
+    }
+
+    /// Velocity limits per joint.
+    pub fn velocity_limits(&self) -> &[f64] {
+        &self.velocity_limits
+    }
+
+    /// `[min, max]` position limits per joint.
+    pub fn position_limits(&self) -> &[[f64; 2]] {
+        &self.position_limits
+    }
+
+    /// Index of the body carrying the tool frame.
+    pub fn tool_body(&self) -> usize {
+        self.tool_body
+    }
+
+    /// The tool frame in the tool body's joint frame.
+    pub fn tool_placement(&self) -> Transform<f64> {
+        self.tool
+    }
+
+    /// Physical-consistency warnings found at construction (triangle inequality of the
+    /// principal moments, massless bodies with inertia). They are not errors: published
+    /// parameter sets (PUMA-560) violate them and must still reproduce their torques.
+    pub fn consistency_warnings(&self) -> &[ConsistencyWarning] {
+        &self.warnings
+    }
+
+    /// Link names.
+    pub fn link_names(&self) -> impl Iterator<Item = &str> {
+        self.bodies.iter().map(|b| b.name.as_str())
+    }
+
+    /// Armature (reflected rotor inertia) per joint.
+    pub fn armature(&self) -> impl Iterator<Item = f64> + '_ {
+        self.bodies.iter().map(|b| b.actuator.armature)
+    }
+
+    pub(crate) fn finish(mut self) -> Self {
+        self.torque_limits = self.bodies.iter().map(|b| b.limits.torque).collect();
+        self.velocity_limits = self.bodies.iter().map(|b| b.limits.velocity).collect();
+        self.position_limits = self.bodies.iter().map(|b| b.limits.position).collect();
+        self.warnings = consistency::check(&self.bodies);
+        self
+    }
+}

@@ -1,0 +1,183 @@
+//! [`Workspace`]: the f64 front end. It owns preallocated buffers for every scalar type the
+//! algorithms and their dual-number derivatives need, and output matrices, so repeated calls
+//! do not allocate. Matrices are `nalgebra::DMatrix<f64>` with row = output, column = input.
+
+use crate::algorithm::{self, cholesky_in_place, cholesky_solve_in_place};
+use crate::data::Data;
+use crate::error::DynamicsError;
+use crate::model::Model;
+use crate::spatial::Transform;
+use nalgebra::DMatrix;
+
+/// Reusable f64 workspace for one model size.
+#[derive(Clone, Debug)]
+pub struct Workspace {
+    pub(crate) n: usize,
+    pub(crate) data: Data<f64>,
+    pub(crate) mass: DMatrix<f64>,
+    pub(crate) minv: DMatrix<f64>,
+    pub(crate) col: Vec<f64>,
+}
+
+impl Workspace {
+    /// Buffers for `model`'s size.
+    pub fn new(model: &Model) -> Self {
+        let n = model.dof();
+        Workspace {
+            n,
+            data: Data::new(model),
+            mass: DMatrix::zeros(n, n),
+            minv: DMatrix::zeros(n, n),
+            col: vec![0.0; n],
+        }
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+
+    pub(crate) fn check(&self, model: &Model) -> Result<(), DynamicsError> {
+        if self.n != model.dof() {
+            return Err(DynamicsError::ModelMismatch {
+                workspace: self.n,
+                model: model.dof(),
+            });
+        }
+        Ok(())
+    }
+
+    /// The generic f64 data (for the lower-level [`algorithm`] functions).
+    pub fn data_mut(&mut self) -> &mut Data<f64> {
+        &mut self.data
+    }
+
+    /// Inverse dynamics `tau(q, qd, qdd)` with the model's armature and friction (eq. 3).
+    pub fn inverse_dynamics(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+    ) -> Result<&[f64], DynamicsError> {
+        self.check(model)?;
+        algorithm::rnea(model, &mut self.data, q, qd, qdd)
+    }
+
+    /// Gravity torques `g(q)`.
+    pub fn gravity_torques(&mut self, model: &Model, q: &[f64]) -> Result<&[f64], DynamicsError> {
+        self.check(model)?;
+        algorithm::gravity_torques(model, &mut self.data, q)
+    }
+
+    /// Coriolis/centripetal vector `C(q, qd) qd` (no gravity, no friction).
+    pub fn coriolis(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+    ) -> Result<&[f64], DynamicsError> {
+        self.check(model)?;
+        algorithm::coriolis(model, &mut self.data, q, qd)
+    }
+
+    /// Nonlinear effects `h(q, qd) = C(q, qd) qd + g(q) + friction(qd)`.
+    pub fn nonlinear_effects(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+    ) -> Result<&[f64], DynamicsError> {
+        self.check(model)?;
+        algorithm::nonlinear_effects(model, &mut self.data, q, qd)
+    }
+
+    /// The mass matrix `M(q)` (with armature).
+    pub fn mass_matrix(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+    ) -> Result<&DMatrix<f64>, DynamicsError> {
+        self.check(model)?;
+        let n = self.n;
+        let m = algorithm::crba(model, &mut self.data, q)?;
+        for i in 0..n {
+            for j in 0..n {
+                self.mass[(i, j)] = m[i * n + j];
+            }
+        }
+        Ok(&self.mass)
+    }
+
+    /// The inverse mass matrix `M(q)^-1` (Cholesky); errors if `M` is not positive definite.
+    pub fn mass_matrix_inverse(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+    ) -> Result<&DMatrix<f64>, DynamicsError> {
+        self.check(model)?;
+        let n = self.n;
+        algorithm::crba(model, &mut self.data, q)?;
+        self.data.chol.copy_from_slice(&self.data.mass);
+        cholesky_in_place(&mut self.data.chol, n)?;
+        for j in 0..n {
+            self.col.iter_mut().for_each(|c| *c = 0.0);
+            self.col[j] = 1.0;
+            cholesky_solve_in_place(&self.data.chol, n, &mut self.col);
+            for i in 0..n {
+                self.minv[(i, j)] = self.col[i];
+            }
+        }
+        Ok(&self.minv)
+    }
+
+    /// Forward dynamics `qdd = M^-1 (tau - h(q, qd))` (eq. 8).
+    pub fn forward_dynamics(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+    ) -> Result<&[f64], DynamicsError> {
+        self.check(model)?;
+        algorithm::forward_dynamics(model, &mut self.data, q, qd, tau)
+    }
+
+    /// Kinetic energy `1/2 qd^T M qd`.
+    pub fn kinetic_energy(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+    ) -> Result<f64, DynamicsError> {
+        self.check(model)?;
+        algorithm::kinetic_energy(model, &mut self.data, q, qd)
+    }
+
+    /// Potential energy (gravity).
+    pub fn potential_energy(&mut self, model: &Model, q: &[f64]) -> Result<f64, DynamicsError> {
+        self.check(model)?;
+        algorithm::potential_energy(model, &mut self.data, q)
+    }
+
+    /// Link frames (e.g. DH frames {i}) in the base frame.
+    pub fn forward_kinematics(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+    ) -> Result<&[Transform<f64>], DynamicsError> {
+        self.check(model)?;
+        algorithm::forward_kinematics(model, &mut self.data, q)
+    }
+
+    /// The tool frame in the base frame.
+    pub fn tool_frame(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+    ) -> Result<Transform<f64>, DynamicsError> {
+        self.check(model)?;
+        algorithm::forward_kinematics(model, &mut self.data, q)?;
+        Ok(*self.data.tool_frame())
+    }
+}
