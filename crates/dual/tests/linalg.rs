@@ -149,3 +149,63 @@ fn cholesky_rejects_indefinite_dual_matrix() {
     ));
     assert!(m.cholesky().is_none());
 }
+
+#[test]
+fn lu_reports_value_singular_dual_matrix() {
+    // value part singular (rank 1), derivative parts arbitrary: no inverse exists
+    type D = Dual<Dual<f64, 1>, 1>;
+    let v = |a: f64, d: f64| D::new(Dual::new(a, [d]), [Dual::new(d, [0.5])]);
+    let m = nalgebra::Matrix2::new(v(1.0, 0.3), v(2.0, -1.0), v(2.0, 0.7), v(4.0, 2.0));
+    let lu = m.lu();
+    assert!(!lu.is_invertible());
+    assert!(
+        lu.solve(&nalgebra::Vector2::new(v(1.0, 0.0), v(1.0, 0.0)))
+            .is_none()
+    );
+    // a regular one is fine and its inverse times itself is the identity, derivatives included
+    let r = nalgebra::Matrix2::new(v(3.0, 0.3), v(2.0, -1.0), v(2.0, 0.7), v(4.0, 2.0));
+    let inv = r.try_inverse().expect("regular");
+    let id = r * inv;
+    for i in 0..2 {
+        for j in 0..2 {
+            let e = id[(i, j)];
+            let target = if i == j { 1.0 } else { 0.0 };
+            assert!((e.re.re - target).abs() < 1e-15);
+            assert!(e.re.eps[0].abs() < 1e-15 && e.eps[0].re.abs() < 1e-15);
+            assert!(e.eps[0].eps[0].abs() < 1e-14);
+        }
+    }
+}
+
+/// Matrix arithmetic needs only `dual::Scalar` (nalgebra's `Scalar` is a blanket impl and the
+/// closed operators come from `NumAssign`); decompositions additionally need `RealField`.
+fn quadratic_form<S: Scalar>(q: [S; 2]) -> S {
+    let m = nalgebra::Matrix2::new(
+        S::from_real(2.0),
+        S::from_real(0.5),
+        S::from_real(0.5),
+        S::from_real(1.0),
+    );
+    let v = nalgebra::Vector2::new(q[0].sin(), q[1] * q[0]);
+    (v.transpose() * m * v)[(0, 0)]
+}
+
+#[test]
+fn generic_matrix_arithmetic_with_scalar_bound_only() {
+    let p = [0.4, -1.1];
+    let (v, g, hs) = dual::hessian(quadratic_form, p);
+    assert!((v - quadratic_form(p)).abs() < 1e-15);
+    let h = 1e-5;
+    for i in 0..2 {
+        let (mut pp, mut pm) = (p, p);
+        pp[i] += h;
+        pm[i] -= h;
+        let fd = (quadratic_form(pp) - quadratic_form(pm)) / (2.0 * h);
+        assert!((g[i] - fd).abs() < 1e-8);
+        let (_, gp) = dual::gradient(quadratic_form, pp);
+        let (_, gm) = dual::gradient(quadratic_form, pm);
+        for j in 0..2 {
+            assert!((hs[i][j] - (gp[j] - gm[j]) / (2.0 * h)).abs() < 1e-7);
+        }
+    }
+}
