@@ -22,6 +22,7 @@
 
 pub mod algorithm;
 mod data;
+pub mod derivatives;
 mod error;
 pub mod model;
 mod scalar;
@@ -29,6 +30,7 @@ pub mod spatial;
 mod workspace;
 
 pub use data::Data;
+pub use derivatives::{CostateHessian, Linearization, SecondOrder, StateSpace, Tensor3};
 pub use error::{DynamicsError, ModelError};
 pub use model::{
     Actuator, Body, BodySpec, ConsistencyWarning, Coulomb, CoulombMode, DhConvention, DhLink,

@@ -17,6 +17,7 @@ pub struct Workspace {
     pub(crate) mass: DMatrix<f64>,
     pub(crate) minv: DMatrix<f64>,
     pub(crate) col: Vec<f64>,
+    pub(crate) deriv: crate::derivatives::DerivativeBuffers,
 }
 
 impl Workspace {
@@ -29,6 +30,7 @@ impl Workspace {
             mass: DMatrix::zeros(n, n),
             minv: DMatrix::zeros(n, n),
             col: vec![0.0; n],
+            deriv: crate::derivatives::DerivativeBuffers::new(n),
         }
     }
 

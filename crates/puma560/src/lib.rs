@@ -22,7 +22,7 @@
 
 mod params;
 
-use dynamics::{Coulomb, DhLink, DhModelBuilder, JointLimits, Model, ModelError};
+use dynamics::{Actuator, DhLink, DhModelBuilder, JointLimits, Model, ModelError};
 pub use params::{LINKS, LinkParams};
 
 /// Zero joint angles ("L" shape; wrist singular).
@@ -64,19 +64,16 @@ pub fn model() -> Model {
 pub fn try_model() -> Result<Model, ModelError> {
     let mut b = DhModelBuilder::standard().gravity(GRAVITY);
     for (i, p) in LINKS.iter().enumerate() {
-        let g = p.gear_ratio;
         let link = DhLink::revolute(p.a, p.d, p.alpha)
             .name(format!("link{}", i + 1))
             .offset(p.offset)
             .inertial(p.mass, p.com, p.inertia)
-            .armature(g * g * p.motor_inertia)
-            .friction(
-                g * g * p.motor_viscous,
-                Coulomb {
-                    positive: g.abs() * p.motor_coulomb[0],
-                    negative: g.abs() * p.motor_coulomb[1],
-                },
-            )
+            .actuator(Actuator::from_motor(
+                p.motor_inertia,
+                p.gear_ratio,
+                p.motor_viscous,
+                p.motor_coulomb,
+            ))
             .limits(JointLimits {
                 position: p.qlim,
                 velocity: f64::INFINITY,

@@ -36,21 +36,18 @@ const fn diag(x: f64, y: f64, z: f64) -> [[f64; 3]; 3] {
     [[x, 0.0, 0.0], [0.0, y, 0.0], [0.0, 0.0, z]]
 }
 
-/// Degrees to radians, `x * pi / 180` (as RTB does).
-const fn deg(x: f64) -> f64 {
-    x * core::f64::consts::PI / 180.0
-}
-
 const PI_2: f64 = core::f64::consts::FRAC_PI_2;
 
-/// Joints 1..6.
+/// Joints 1..6. Joint limits are RTB's degrees converted with `deg * pi / 180`
+/// (-160..160, -45..225, -225..45, -110..170, -100..100, -266..266 degrees).
+#[allow(clippy::approx_constant)]
 pub const LINKS: [LinkParams; 6] = [
     LinkParams {
         a: 0.0,
         d: 0.6718299999999999, // 26.45 in
         alpha: PI_2,
         offset: 0.0,
-        qlim: [deg(-160.0), deg(160.0)],
+        qlim: [-2.792526803190927, 2.792526803190927],
         mass: 0.0,
         com: [0.0, 0.0, 0.0],
         inertia: diag(0.0, 0.35, 0.0),
@@ -64,7 +61,7 @@ pub const LINKS: [LinkParams; 6] = [
         d: 0.0,
         alpha: 0.0,
         offset: 0.0,
-        qlim: [deg(-45.0), deg(225.0)],
+        qlim: [-0.7853981633974483, 3.9269908169872414],
         mass: 17.4,
         com: [-0.3638, 0.006, 0.2275],
         inertia: diag(0.13, 0.524, 0.539),
@@ -78,7 +75,7 @@ pub const LINKS: [LinkParams; 6] = [
         d: 0.15005,
         alpha: -PI_2,
         offset: 0.0,
-        qlim: [deg(-225.0), deg(45.0)],
+        qlim: [-3.9269908169872414, 0.7853981633974483],
         mass: 4.8,
         com: [-0.0203, -0.0141, 0.070],
         inertia: diag(0.066, 0.086, 0.0125),
@@ -92,7 +89,7 @@ pub const LINKS: [LinkParams; 6] = [
         d: 0.4318,
         alpha: PI_2,
         offset: 0.0,
-        qlim: [deg(-110.0), deg(170.0)],
+        qlim: [-1.9198621771937625, 2.9670597283903604],
         mass: 0.82,
         com: [0.0, 0.019, 0.0],
         inertia: diag(1.8e-3, 1.3e-3, 1.8e-3),
@@ -106,7 +103,7 @@ pub const LINKS: [LinkParams; 6] = [
         d: 0.0,
         alpha: -PI_2,
         offset: 0.0,
-        qlim: [deg(-100.0), deg(100.0)],
+        qlim: [-1.7453292519943295, 1.7453292519943295],
         mass: 0.34,
         com: [0.0, 0.0, 0.0],
         inertia: diag(0.3e-3, 0.4e-3, 0.3e-3),
@@ -120,7 +117,7 @@ pub const LINKS: [LinkParams; 6] = [
         d: 0.0,
         alpha: 0.0,
         offset: 0.0,
-        qlim: [deg(-266.0), deg(266.0)],
+        qlim: [-4.642575810304916, 4.642575810304916],
         mass: 0.09,
         com: [0.0, 0.0, 0.032],
         inertia: diag(0.15e-3, 0.15e-3, 0.04e-3),

@@ -59,10 +59,8 @@ fn model_limits_and_armature() {
     for (i, p) in puma560::LINKS.iter().enumerate() {
         assert_eq!(m.position_limits()[i], p.qlim);
         let b = &m.bodies()[i];
-        assert_eq!(
-            b.actuator.armature,
-            p.gear_ratio * p.gear_ratio * p.motor_inertia
-        );
+        let expected = <f64 as core::ops::Mul>::mul(p.gear_ratio.powi(2), p.motor_inertia);
+        assert_eq!(b.actuator.armature, expected);
         assert!(b.actuator.coulomb.positive > 0.0 && b.actuator.coulomb.negative < 0.0);
     }
     let r = puma560::rigid_model();

@@ -15,3 +15,7 @@ pub use energy::{kinetic_energy, potential_energy};
 pub use forward::forward_dynamics;
 pub use kinematics::{forward_kinematics, joint_transform, motion_subspace};
 pub use rnea::{coriolis, gravity_torques, nonlinear_effects, rnea};
+
+pub(crate) use crba::crba_with;
+pub(crate) use forward::forward_unchecked;
+pub(crate) use rnea::rnea_with;

@@ -115,6 +115,12 @@ impl DhLink {
         self
     }
 
+    /// Sets all actuator parameters at once (see [`Actuator::from_motor`]).
+    pub fn actuator(mut self, actuator: Actuator) -> Self {
+        self.actuator = actuator;
+        self
+    }
+
     /// Sets the limits.
     pub fn limits(mut self, limits: JointLimits) -> Self {
         self.limits = limits;

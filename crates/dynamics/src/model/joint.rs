@@ -74,3 +74,25 @@ pub struct Actuator {
     /// Coulomb friction `|G| Tc`.
     pub coulomb: Coulomb,
 }
+
+impl Actuator {
+    /// Joint-side parameters from motor-side ones through a gear ratio `gear` (motor speed /
+    /// joint speed, may be negative): armature `G^2 Jm`, viscous `G^2 B`, Coulomb `|G| Tc`.
+    pub fn from_motor(
+        motor_inertia: f64,
+        gear: f64,
+        motor_viscous: f64,
+        motor_coulomb: [f64; 2],
+    ) -> Self {
+        let g2 = gear * gear;
+        let ga = gear.abs();
+        Actuator {
+            armature: g2 * motor_inertia,
+            viscous: g2 * motor_viscous,
+            coulomb: Coulomb {
+                positive: ga * motor_coulomb[0],
+                negative: ga * motor_coulomb[1],
+            },
+        }
+    }
+}

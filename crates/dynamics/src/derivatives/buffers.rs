@@ -1,0 +1,37 @@
+//! Preallocated dual-number workspaces and result buffers.
+
+use super::seed::{Hyper, Tangent};
+use super::types::{CostateHessian, Linearization, SecondOrder, StateSpace};
+use crate::data::Data;
+
+/// Everything the derivative passes need, allocated once per model size.
+#[derive(Clone, Debug)]
+pub(crate) struct DerivativeBuffers {
+    pub(crate) tangent: Data<Tangent>,
+    pub(crate) hyper: Data<Hyper>,
+    pub(crate) t_in: [Vec<Tangent>; 3],
+    pub(crate) h_in: [Vec<Hyper>; 3],
+    pub(crate) hess: Vec<f64>,
+    pub(crate) lin: Linearization,
+    pub(crate) ss: StateSpace,
+    pub(crate) so: SecondOrder,
+    pub(crate) ch: CostateHessian,
+}
+
+impl DerivativeBuffers {
+    pub(crate) fn new(n: usize) -> Self {
+        let t = vec![Tangent::constant(0.0); n];
+        let h = vec![Hyper::constant(dual::Dual::constant(0.0)); n];
+        DerivativeBuffers {
+            tangent: Data::with_dof(n),
+            hyper: Data::with_dof(n),
+            t_in: [t.clone(), t.clone(), t],
+            h_in: [h.clone(), h.clone(), h],
+            hess: vec![0.0; 9 * n * n],
+            lin: Linearization::zeros(n),
+            ss: StateSpace::zeros(n),
+            so: SecondOrder::zeros(n),
+            ch: CostateHessian::zeros(n),
+        }
+    }
+}

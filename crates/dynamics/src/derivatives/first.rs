@@ -1,0 +1,155 @@
+//! First order: the linearisation `A, B, C` of eq. (5)-(7) and the state-space `F, G` of
+//! eq. (12)-(13), by one `Dual<f64, 12>` RNEA pass over `(q, qd)` (chunked for larger `n`)
+//! plus the f64 CRBA for `A = M`.
+
+use super::seed::{FIRST_WIDTH, Tangent, chunks, seed1};
+use super::types::{Linearization, StateSpace};
+use crate::algorithm::{
+    cholesky_in_place, cholesky_solve_in_place, crba_with, forward_unchecked, rnea_with,
+};
+use crate::error::{DynamicsError, check_input};
+use crate::model::Model;
+use crate::workspace::Workspace;
+
+impl Workspace {
+    /// Eq. (5)-(7): `A = d tau / d qdd = M(q)`, `B = d tau / d qd`, `C = d tau / d q` at
+    /// `(q, qd, qdd)`, for the model as configured (armature in `A`, viscous friction and the
+    /// smooth Coulomb form's slope in `B`; the exact Coulomb step has zero slope).
+    ///
+    /// ```
+    /// use dynamics::{DhLink, DhModelBuilder, Workspace};
+    /// let m = DhModelBuilder::standard()
+    ///     .gravity([0.0, -9.81, 0.0])
+    ///     .link(DhLink::revolute(1.0, 0.0, 0.0).inertial(1.0, [0.0; 3], [[0.0; 3]; 3]))
+    ///     .build()
+    ///     .unwrap();
+    /// let mut ws = Workspace::new(&m);
+    /// let lin = ws.linearize(&m, &[0.3], &[0.0], &[0.0]).unwrap();
+    /// // tau = qdd + 9.81 cos(q): C = -9.81 sin(q), A = 1.
+    /// assert!((lin.c[(0, 0)] + 9.81 * 0.3f64.sin()).abs() < 1e-12);
+    /// assert!((lin.a[(0, 0)] - 1.0).abs() < 1e-12);
+    /// ```
+    pub fn linearize(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+    ) -> Result<&Linearization, DynamicsError> {
+        self.check(model)?;
+        let n = self.n;
+        check_input("q", q, n)?;
+        check_input("qd", qd, n)?;
+        check_input("qdd", qdd, n)?;
+        self.linearize_unchecked(model, q, qd, qdd)?;
+        Ok(&self.deriv.lin)
+    }
+
+    pub(crate) fn linearize_unchecked(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+    ) -> Result<(), DynamicsError> {
+        let n = self.n;
+        let d = &mut self.deriv;
+        let [tq, tqd, tqdd] = &mut d.t_in;
+        for i in 0..n {
+            tqdd[i] = Tangent::constant(qdd[i]);
+        }
+        for start in chunks(2 * n, FIRST_WIDTH) {
+            for i in 0..n {
+                tq[i] = seed1(q[i], i, start);
+                tqd[i] = seed1(qd[i], n + i, start);
+            }
+            rnea_with(model, &mut d.tangent, tq, Some(tqd), Some(tqdd), true, true);
+            for i in 0..n {
+                let t = &d.tangent.tau[i];
+                d.lin.tau[i] = t.re;
+                for (k, &e) in t.eps.iter().enumerate() {
+                    let z = start + k;
+                    if z < n {
+                        d.lin.c[(i, z)] = e;
+                    } else if z < 2 * n {
+                        d.lin.b[(i, z - n)] = e;
+                    }
+                }
+            }
+        }
+        crba_with(model, &mut self.data, q, true);
+        for i in 0..n {
+            for j in 0..n {
+                d.lin.a[(i, j)] = self.data.mass[i * n + j];
+            }
+        }
+        let l = &d.lin;
+        if !(l.tau.iter().all(|x| x.is_finite())
+            && l.b.iter().all(|x| x.is_finite())
+            && l.c.iter().all(|x| x.is_finite()))
+        {
+            return Err(DynamicsError::NonFiniteOutput { what: "linearize" });
+        }
+        Ok(())
+    }
+
+    /// Eq. (12)-(13) at `(q, qd, tau)`: with `qdd = f_2(q, qd, tau)` from forward dynamics and
+    /// `A, B, C` linearised there, `F = [[0, I], [-A^-1 C, -A^-1 B]]`, `G = [[0], [A^-1]]`.
+    /// Errors if `M` is not positive definite.
+    pub fn state_space(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+    ) -> Result<&StateSpace, DynamicsError> {
+        self.check(model)?;
+        let n = self.n;
+        check_input("q", q, n)?;
+        check_input("qd", qd, n)?;
+        check_input("tau", tau, n)?;
+        forward_unchecked(model, &mut self.data, q, qd, tau)?;
+        let mut qdd = std::mem::take(&mut self.deriv.ss.qdd);
+        qdd.copy_from_slice(&self.data.qdd);
+        let r = self.linearize_unchecked(model, q, qd, &qdd);
+        self.deriv.ss.qdd = qdd;
+        r?;
+        // Factor A = M once; solve for the columns of -A^-1 C, -A^-1 B and A^-1.
+        self.data.chol.copy_from_slice(&self.data.mass);
+        cholesky_in_place(&mut self.data.chol, n)?;
+        let d = &mut self.deriv;
+        let ss = &mut d.ss;
+        ss.f.fill(0.0);
+        ss.g.fill(0.0);
+        for i in 0..n {
+            ss.f[(i, n + i)] = 1.0;
+        }
+        for j in 0..3 * n {
+            for i in 0..n {
+                self.col[i] = if j < n {
+                    -d.lin.c[(i, j)]
+                } else if j < 2 * n {
+                    -d.lin.b[(i, j - n)]
+                } else if i == j - 2 * n {
+                    1.0
+                } else {
+                    0.0
+                };
+            }
+            cholesky_solve_in_place(&self.data.chol, n, &mut self.col);
+            for i in 0..n {
+                if j < 2 * n {
+                    ss.f[(n + i, j)] = self.col[i];
+                } else {
+                    ss.g[(n + i, j - 2 * n)] = self.col[i];
+                }
+            }
+        }
+        if !(ss.f.iter().all(|x| x.is_finite()) && ss.g.iter().all(|x| x.is_finite())) {
+            return Err(DynamicsError::NonFiniteOutput {
+                what: "state_space",
+            });
+        }
+        Ok(&self.deriv.ss)
+    }
+}

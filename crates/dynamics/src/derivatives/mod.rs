@@ -1,0 +1,20 @@
+//! Exact derivatives by dual numbers: the same generic RNEA / CRBA / forward-dynamics code runs
+//! on `Dual<f64, W>` (first order) and `Dual<Dual<f64, H>, H>` (second order). No derivative is
+//! written by hand.
+//!
+//! Inputs are seeded in chunks of the dual width, so any number of joints works; for the PUMA-560
+//! (n = 6) the first-order pass over `(q, qd)` is a single `Dual<f64, 12>` RNEA, and the
+//! second-order passes use `Dual<Dual<f64, 6>, 6>` blocks with the Hessian's symmetry.
+
+mod buffers;
+mod costate;
+mod first;
+mod second;
+mod seed;
+mod tensor;
+mod types;
+
+pub(crate) use buffers::DerivativeBuffers;
+pub use seed::{FIRST_WIDTH, HYPER_WIDTH, Hyper, Tangent};
+pub use tensor::Tensor3;
+pub use types::{CostateHessian, Linearization, SecondOrder, StateSpace};

@@ -1,0 +1,101 @@
+//! Second order: `d2 tau / dq2`, `d2 tau / dq dqd`, `d2 tau / dqd2` by hyper-dual RNEA passes
+//! over `(q, qd)` (blocks of `Dual<Dual<f64, 6>, 6>`, upper triangle of the symmetric Hessian),
+//! and `dM / dq` by a `Dual<f64, 12>` CRBA pass over `q`.
+
+use super::seed::{FIRST_WIDTH, HYPER_WIDTH, Hyper, chunks, seed1, seed2};
+use super::types::SecondOrder;
+use crate::algorithm::{crba_with, rnea_with};
+use crate::error::{DynamicsError, check_input};
+use crate::model::Model;
+use crate::workspace::Workspace;
+use dual::Dual;
+
+impl Workspace {
+    /// The second-order tensors of `tau(q, qd, qdd)` (first index = torque component); see
+    /// [`SecondOrder`].
+    pub fn second_order(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+    ) -> Result<&SecondOrder, DynamicsError> {
+        self.check(model)?;
+        let n = self.n;
+        check_input("q", q, n)?;
+        check_input("qd", qd, n)?;
+        check_input("qdd", qdd, n)?;
+        let d = &mut self.deriv;
+        let [hq, hqd, hqdd] = &mut d.h_in;
+        for i in 0..n {
+            hqdd[i] = Hyper::constant(Dual::constant(qdd[i]));
+        }
+        let so = &mut d.so;
+        for a in chunks(2 * n, HYPER_WIDTH) {
+            for b in chunks(2 * n, HYPER_WIDTH).filter(|&b| b >= a) {
+                for i in 0..n {
+                    hq[i] = seed2(q[i], i, a, b);
+                    hqd[i] = seed2(qd[i], n + i, a, b);
+                }
+                rnea_with(model, &mut d.hyper, hq, Some(hqd), Some(hqdd), true, true);
+                for i in 0..n {
+                    let t = &d.hyper.tau[i];
+                    for kb in 0..HYPER_WIDTH {
+                        let zb = b + kb;
+                        if zb >= 2 * n {
+                            break;
+                        }
+                        for ka in 0..HYPER_WIDTH {
+                            let za = a + ka;
+                            if za >= 2 * n {
+                                break;
+                            }
+                            let v = t.eps[kb].eps[ka];
+                            store(so, n, i, za, zb, v);
+                            store(so, n, i, zb, za, v);
+                        }
+                    }
+                }
+            }
+        }
+        // dM_ij / dq_k from the CRBA on dual q.
+        let tq = &mut d.t_in[0];
+        for start in chunks(n, FIRST_WIDTH) {
+            for i in 0..n {
+                tq[i] = seed1(q[i], i, start);
+            }
+            crba_with(model, &mut d.tangent, tq, true);
+            for i in 0..n {
+                for j in 0..n {
+                    let m = &d.tangent.mass[i * n + j];
+                    for (k, &e) in m.eps.iter().enumerate() {
+                        if start + k < n {
+                            so.dm_dq.set(i, j, start + k, e);
+                        }
+                    }
+                }
+            }
+        }
+        if !(so.d2tau_dq2.all_finite()
+            && so.d2tau_dq_dqd.all_finite()
+            && so.d2tau_dqd2.all_finite()
+            && so.dm_dq.all_finite())
+        {
+            return Err(DynamicsError::NonFiniteOutput {
+                what: "second_order",
+            });
+        }
+        Ok(&self.deriv.so)
+    }
+}
+
+/// Stores `d2 tau_i / dz_r dz_c` with `z = (q, qd)` into the right tensor.
+#[inline]
+fn store(so: &mut SecondOrder, n: usize, i: usize, r: usize, c: usize, v: f64) {
+    match (r < n, c < n) {
+        (true, true) => so.d2tau_dq2.set(i, r, c, v),
+        (true, false) => so.d2tau_dq_dqd.set(i, r, c - n, v),
+        (false, true) => {} // the transpose of the (q, qd) block, stored from the other entry
+        (false, false) => so.d2tau_dqd2.set(i, r - n, c - n, v),
+    }
+}

@@ -1,0 +1,68 @@
+//! A dense 3-index tensor `T[i][j][k]` (row-major), for second derivatives.
+
+/// A dense tensor of shape `[d0, d1, d2]`; `T[i][j][k]` with the first index the output
+/// (torque) component.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tensor3 {
+    shape: [usize; 3],
+    data: Vec<f64>,
+}
+
+impl Tensor3 {
+    /// A zero tensor.
+    pub fn zeros(shape: [usize; 3]) -> Self {
+        Tensor3 {
+            shape,
+            data: vec![0.0; shape[0] * shape[1] * shape[2]],
+        }
+    }
+
+    /// The shape `[d0, d1, d2]`.
+    pub fn shape(&self) -> [usize; 3] {
+        self.shape
+    }
+
+    #[inline]
+    fn index(&self, i: usize, j: usize, k: usize) -> usize {
+        debug_assert!(i < self.shape[0] && j < self.shape[1] && k < self.shape[2]);
+        (i * self.shape[1] + j) * self.shape[2] + k
+    }
+
+    /// `T[i][j][k]`.
+    #[inline]
+    pub fn get(&self, i: usize, j: usize, k: usize) -> f64 {
+        self.data[self.index(i, j, k)]
+    }
+
+    /// Sets `T[i][j][k]`.
+    #[inline]
+    pub fn set(&mut self, i: usize, j: usize, k: usize, v: f64) {
+        let idx = self.index(i, j, k);
+        self.data[idx] = v;
+    }
+
+    /// Row-major data.
+    pub fn as_slice(&self) -> &[f64] {
+        &self.data
+    }
+
+    /// The slice `T[i]` as a `d1 x d2` matrix (allocates).
+    pub fn matrix(&self, i: usize) -> nalgebra::DMatrix<f64> {
+        nalgebra::DMatrix::from_fn(self.shape[1], self.shape[2], |j, k| self.get(i, j, k))
+    }
+
+    /// Nested vectors `[i][j][k]` (allocates; for JSON output).
+    pub fn to_nested(&self) -> Vec<Vec<Vec<f64>>> {
+        (0..self.shape[0])
+            .map(|i| {
+                (0..self.shape[1])
+                    .map(|j| (0..self.shape[2]).map(|k| self.get(i, j, k)).collect())
+                    .collect()
+            })
+            .collect()
+    }
+
+    pub(crate) fn all_finite(&self) -> bool {
+        self.data.iter().all(|x| x.is_finite())
+    }
+}
