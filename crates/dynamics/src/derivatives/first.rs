@@ -26,7 +26,7 @@ impl Workspace {
     /// let mut ws = Workspace::new(&m);
     /// let lin = ws.linearize(&m, &[0.3], &[0.0], &[0.0]).unwrap();
     /// // tau = qdd + 9.81 cos(q): C = -9.81 sin(q), A = 1.
-    /// assert!((lin.c[(0, 0)] + 9.81 * 0.3f64.sin()).abs() < 1e-12);
+    /// assert!(0.3f64.sin().mul_add(9.81, lin.c[(0, 0)]).abs() < 1e-12);
     /// assert!((lin.a[(0, 0)] - 1.0).abs() < 1e-12);
     /// ```
     pub fn linearize(
