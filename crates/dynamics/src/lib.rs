@@ -34,6 +34,6 @@ pub use derivatives::{CostateHessian, Linearization, SecondOrder, StateSpace, Te
 pub use error::{DynamicsError, ModelError};
 pub use model::{
     Actuator, Body, BodySpec, ConsistencyWarning, Coulomb, CoulombMode, DhConvention, DhLink,
-    DhModelBuilder, JointKind, JointLimits, Model, ModelBuilder,
+    DhModelBuilder, JointKind, JointLimits, Model, ModelBuilder, from_urdf_file, from_urdf_str,
 };
 pub use workspace::Workspace;

@@ -54,6 +54,15 @@ pub const TORQUE_LIMITS: [f64; 6] = [97.6, 186.4, 89.4, 24.2, 20.1, 21.3];
 /// Gravity (m/s^2), base frame, z up.
 pub const GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
 
+/// The URDF of the same robot, written from the DH table (link frames = joint frames, the
+/// same inertias; no armature or friction, which URDF cannot express).
+pub const URDF: &str = include_str!("../urdf/puma560.urdf");
+
+/// The rigid-body model parsed from [`URDF`] (for cross-checking the URDF builder).
+pub fn urdf_rigid_model() -> Result<Model, ModelError> {
+    dynamics::from_urdf_str(URDF)
+}
+
 /// The full model: rigid bodies, armature `G^2 Jm`, viscous `G^2 B` and exact-sign Coulomb
 /// `|G| Tc` friction, joint and torque limits.
 pub fn model() -> Model {

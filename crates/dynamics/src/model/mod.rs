@@ -5,12 +5,14 @@ mod builder;
 mod consistency;
 mod dh;
 mod joint;
+mod urdf;
 mod variants;
 
 pub use builder::{BodySpec, ModelBuilder};
 pub use consistency::ConsistencyWarning;
 pub use dh::{DhConvention, DhLink, DhModelBuilder};
 pub use joint::{Actuator, Coulomb, CoulombMode, JointKind, JointLimits};
+pub use urdf::{from_urdf_file, from_urdf_str};
 
 use crate::spatial::{Inertia, Transform, Vec3};
 

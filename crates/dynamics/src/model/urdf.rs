@@ -1,0 +1,239 @@
+//! URDF builder (the `urdf-rs` parser): fixed-base trees of revolute, continuous and prismatic
+//! joints; fixed joints are merged into their parent body (their inertia moved into its joint
+//! frame). Floating, planar and spherical joints are rejected.
+//!
+//! In URDF a joint's child link frame is the joint frame, so a moving joint's placement in its
+//! parent body's joint frame is `bodyM_parentlink * origin`, its axis is given in the joint
+//! frame, and the link's inertia `(mass, origin, I)` is moved into the joint frame by the
+//! inertial origin. Joint `<dynamics damping friction>` become viscous and symmetric Coulomb
+//! friction; `<limit>` becomes position (not for continuous), velocity and effort limits
+//! (0 or missing = unlimited). The tool frame is the last link of the tree (in depth-first
+//! order), so a trailing fixed `tool` link sets it.
+
+use super::{Actuator, BodySpec, Coulomb, JointKind, JointLimits, Model, ModelBuilder};
+use crate::error::ModelError;
+use crate::spatial::{Inertia, Mat3, Transform, Vec3};
+use std::collections::HashMap;
+
+/// Reads and builds a URDF file. Errors name the offending link or joint; a missing file is
+/// [`ModelError::MissingFile`].
+pub fn from_urdf_file(path: impl AsRef<std::path::Path>) -> Result<Model, ModelError> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path).map_err(|e| ModelError::MissingFile {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    from_urdf_str(&text)
+}
+
+/// Builds a model from URDF text.
+pub fn from_urdf_str(text: &str) -> Result<Model, ModelError> {
+    let robot = urdf_rs::read_from_string(text).map_err(|e| ModelError::UrdfParse {
+        message: e.to_string(),
+    })?;
+    build(&robot)
+}
+
+fn pose(p: &urdf_rs::Pose) -> Transform<f64> {
+    Transform::from_rpy_xyz(p.rpy.0, p.xyz.0)
+}
+
+fn finite_pose(p: &urdf_rs::Pose) -> bool {
+    p.rpy.0.iter().chain(p.xyz.0.iter()).all(|v| v.is_finite())
+}
+
+/// The link's inertia in its own frame (validated raw first).
+fn link_inertia(l: &urdf_rs::Link) -> Result<Inertia<f64>, ModelError> {
+    let i = &l.inertial.inertia;
+    let tensor = [
+        [i.ixx, i.ixy, i.ixz],
+        [i.ixy, i.iyy, i.iyz],
+        [i.ixz, i.iyz, i.izz],
+    ];
+    let origin = &l.inertial.origin;
+    if !finite_pose(origin) {
+        return Err(ModelError::NonFinite {
+            link: l.name.clone(),
+            field: "inertial.origin",
+        });
+    }
+    super::builder::validate_inertial(&l.name, l.inertial.mass.value, &origin.xyz.0, &tensor)?;
+    let t = pose(origin);
+    let local = Inertia::from_com(l.inertial.mass.value, Vec3::zeros(), Mat3(tensor));
+    Ok(t.act_inertia(&local))
+}
+
+fn build(robot: &urdf_rs::Robot) -> Result<Model, ModelError> {
+    let mut links: HashMap<&str, &urdf_rs::Link> = HashMap::new();
+    for l in &robot.links {
+        if links.insert(l.name.as_str(), l).is_some() {
+            return Err(ModelError::DuplicateLink {
+                link: l.name.clone(),
+            });
+        }
+    }
+    let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
+    for j in &robot.joints {
+        match j.joint_type {
+            urdf_rs::JointType::Floating
+            | urdf_rs::JointType::Planar
+            | urdf_rs::JointType::Spherical => {
+                return Err(ModelError::UnsupportedJoint {
+                    joint: j.name.clone(),
+                    kind: format!("{:?}", j.joint_type).to_lowercase(),
+                });
+            }
+            _ => {}
+        }
+        if !links.contains_key(j.child.link.as_str()) {
+            return Err(ModelError::UnknownParent {
+                link: j.child.link.clone(),
+                parent: format!("(child of joint `{}`)", j.name),
+            });
+        }
+        if !links.contains_key(j.parent.link.as_str()) {
+            return Err(ModelError::UnknownParent {
+                link: j.child.link.clone(),
+                parent: j.parent.link.clone(),
+            });
+        }
+        if parent_joint.insert(j.child.link.as_str(), j).is_some() {
+            return Err(ModelError::KinematicLoop {
+                link: j.child.link.clone(),
+            });
+        }
+        if !finite_pose(&j.origin) {
+            return Err(ModelError::NonFinite {
+                link: j.name.clone(),
+                field: "origin",
+            });
+        }
+    }
+    // Validate every link's inertia up front (also those merged or fixed to the base).
+    let mut inertias: HashMap<&str, Inertia<f64>> = HashMap::new();
+    for l in &robot.links {
+        inertias.insert(l.name.as_str(), link_inertia(l)?);
+    }
+    let roots: Vec<&urdf_rs::Link> = robot
+        .links
+        .iter()
+        .filter(|l| !parent_joint.contains_key(l.name.as_str()))
+        .collect();
+    let root = match roots.as_slice() {
+        [] => {
+            let name = robot
+                .links
+                .first()
+                .map(|l| l.name.clone())
+                .unwrap_or_default();
+            return Err(ModelError::KinematicLoop { link: name });
+        }
+        [r] => *r,
+        [_, second, ..] => {
+            return Err(ModelError::InvalidParameter {
+                link: second.name.clone(),
+                field: "parent",
+                reason: "a second root link: the tree is not connected".into(),
+            });
+        }
+    };
+    // Depth-first walk: each link is attached to a moving body (None = base) at `body_m_link`.
+    struct Pending {
+        spec: BodySpec,
+        inertia: Inertia<f64>,
+    }
+    let mut bodies: Vec<Pending> = Vec::new();
+    let mut visited = 0usize;
+    let mut last: (Option<usize>, Transform<f64>) = (None, Transform::identity());
+    let mut stack: Vec<(&str, Option<usize>, Transform<f64>)> =
+        vec![(root.name.as_str(), None, Transform::identity())];
+    while let Some((link, body, body_m_link)) = stack.pop() {
+        visited += 1;
+        last = (body, body_m_link);
+        let children: Vec<&urdf_rs::Joint> = robot
+            .joints
+            .iter()
+            .filter(|j| j.parent.link == link)
+            .collect();
+        // Push in reverse so the first child is visited first.
+        for j in children.into_iter().rev() {
+            let child = j.child.link.as_str();
+            let placement = body_m_link * pose(&j.origin);
+            let kind = match j.joint_type {
+                urdf_rs::JointType::Fixed => None,
+                urdf_rs::JointType::Prismatic => Some(JointKind::Prismatic),
+                _ => Some(JointKind::Revolute),
+            };
+            match kind {
+                None => {
+                    if let Some(b) = body {
+                        bodies[b].inertia += placement.act_inertia(&inertias[child]);
+                    }
+                    stack.push((child, body, placement));
+                }
+                Some(kind) => {
+                    let lim = &j.limit;
+                    let continuous = matches!(j.joint_type, urdf_rs::JointType::Continuous);
+                    let unlimited = |v: f64| if v > 0.0 { v } else { f64::INFINITY };
+                    let limits = JointLimits {
+                        position: if continuous {
+                            [f64::NEG_INFINITY, f64::INFINITY]
+                        } else {
+                            [lim.lower, lim.upper]
+                        },
+                        velocity: unlimited(lim.velocity),
+                        torque: unlimited(lim.effort),
+                    };
+                    let actuator = match &j.dynamics {
+                        Some(d) => Actuator {
+                            armature: 0.0,
+                            viscous: d.damping,
+                            coulomb: Coulomb::symmetric(d.friction),
+                        },
+                        None => Actuator::default(),
+                    };
+                    let mut spec = BodySpec::new(child);
+                    spec.joint_name = j.name.clone();
+                    spec.parent = body.map(|b| bodies[b].spec.name.clone());
+                    spec.kind = kind;
+                    spec.axis = j.axis.xyz.0;
+                    spec.placement = placement;
+                    spec.actuator = actuator;
+                    spec.limits = limits;
+                    bodies.push(Pending {
+                        spec,
+                        inertia: inertias[child],
+                    });
+                    stack.push((child, Some(bodies.len() - 1), Transform::identity()));
+                }
+            }
+        }
+    }
+    if visited != robot.links.len() {
+        let stray = robot
+            .links
+            .iter()
+            .find(|l| l.name != root.name && parent_joint.contains_key(l.name.as_str()));
+        return Err(ModelError::KinematicLoop {
+            link: stray.map(|l| l.name.clone()).unwrap_or_default(),
+        });
+    }
+    if bodies.is_empty() {
+        return Err(ModelError::Empty);
+    }
+    let mut builder = ModelBuilder::new();
+    for p in &bodies {
+        let mut spec = p.spec.clone();
+        spec.mass = p.inertia.mass;
+        spec.com = p.inertia.com().0;
+        spec.inertia = p.inertia.rot_com().0;
+        builder = builder.body(spec);
+    }
+    let (tool_body, tool) = match last {
+        (Some(b), t) => (b, t),
+        (None, _) => (bodies.len() - 1, Transform::identity()),
+    };
+    builder
+        .tool(bodies[tool_body].spec.name.clone(), tool)
+        .build()
+}
