@@ -1,0 +1,195 @@
+//! Random robots for property tests: DH chains (standard or modified) with revolute and
+//! prismatic joints, positive-definite physically consistent inertias, armature and friction.
+#![allow(dead_code)]
+
+use dynamics::spatial::{Mat3, Transform, Vec3};
+use dynamics::{Actuator, Coulomb, CoulombMode, DhLink, DhModelBuilder, Model};
+use proptest::prelude::*;
+
+/// One random link.
+#[derive(Clone, Debug)]
+pub struct LinkGen {
+    pub prismatic: bool,
+    pub a: f64,
+    pub d: f64,
+    pub alpha: f64,
+    pub theta: f64,
+    pub mass: f64,
+    pub com: [f64; 3],
+    /// Principal moments: two free, the third between |l1 - l2| and l1 + l2 (triangle inequality).
+    pub moments: [f64; 3],
+    /// Rotation of the principal axes (z-y-x angles).
+    pub axes: [f64; 3],
+    pub armature: f64,
+    pub viscous: f64,
+    pub coulomb: [f64; 2],
+}
+
+fn link_gen() -> impl Strategy<Value = LinkGen> {
+    (
+        prop::bool::weighted(0.25),
+        (-0.6..0.6f64, -0.6..0.6f64, -3.2..3.2f64, -3.2..3.2f64),
+        (0.1..4.0f64, prop::array::uniform3(-0.3..0.3f64)),
+        (0.01..0.3f64, 0.01..0.3f64, 0.0..1.0f64),
+        prop::array::uniform3(-3.2..3.2f64),
+        (0.0..0.2f64, 0.0..0.5f64, 0.0..0.3f64, 0.0..0.3f64),
+    )
+        .prop_map(
+            |(
+                prismatic,
+                (a, d, alpha, theta),
+                (mass, com),
+                (l1, l2, t),
+                axes,
+                (armature, viscous, cp, cn),
+            )| {
+                let lo = (l1 - l2).abs();
+                let hi = l1 + l2;
+                let l3 = t.mul_add(hi - lo, lo);
+                LinkGen {
+                    prismatic,
+                    a,
+                    d,
+                    alpha,
+                    theta,
+                    mass,
+                    com,
+                    moments: [l1, l2, l3.max(1e-3)],
+                    axes,
+                    armature,
+                    viscous,
+                    coulomb: [cp, -cn],
+                }
+            },
+        )
+}
+
+/// A chain of 1..=max links; `modified` picks the DH convention.
+pub fn robot_gen(max: usize) -> impl Strategy<Value = (bool, Vec<LinkGen>)> {
+    (prop::bool::ANY, prop::collection::vec(link_gen(), 1..=max))
+}
+
+/// The inertia tensor `R diag(l) R^T`.
+pub fn tensor(l: &LinkGen) -> [[f64; 3]; 3] {
+    let r = Mat3::rotation(&Vec3([0.0, 0.0, 1.0]), l.axes[0])
+        * Mat3::rotation(&Vec3([0.0, 1.0, 0.0]), l.axes[1])
+        * Mat3::rotation(&Vec3([1.0, 0.0, 0.0]), l.axes[2]);
+    Mat3::diagonal(l.moments).congruence(&r).0
+}
+
+/// Builds the model; `smooth` selects tanh Coulomb friction (differentiable), `base` a base
+/// transform, `gravity` the gravity vector.
+pub fn build(
+    modified: bool,
+    links: &[LinkGen],
+    smooth: bool,
+    base: Transform<f64>,
+    gravity: [f64; 3],
+) -> Model {
+    let mut b = if modified {
+        DhModelBuilder::modified()
+    } else {
+        DhModelBuilder::standard()
+    };
+    b = b.gravity(gravity).base(base);
+    if smooth {
+        b = b.coulomb_mode(CoulombMode::Smooth { eps: 0.5 });
+    }
+    for l in links {
+        let row = if l.prismatic {
+            DhLink::prismatic(l.a, l.theta, l.alpha).offset(l.d)
+        } else {
+            DhLink::revolute(l.a, l.d, l.alpha).offset(l.theta)
+        };
+        let act = Actuator {
+            armature: l.armature,
+            viscous: l.viscous,
+            coulomb: Coulomb {
+                positive: l.coulomb[0],
+                negative: l.coulomb[1],
+            },
+        };
+        b = b.link(row.inertial(l.mass, l.com, tensor(l)).actuator(act));
+    }
+    b.build().expect("random robot is valid")
+}
+
+/// A random robot model with smooth friction, identity base, gravity -z.
+pub fn model_of(modified: bool, links: &[LinkGen]) -> Model {
+    build(
+        modified,
+        links,
+        true,
+        Transform::identity(),
+        [0.0, 0.0, -9.81],
+    )
+}
+
+/// A state vector strategy of length `n` in `[-r, r]`.
+pub fn state(n: usize, r: f64) -> impl Strategy<Value = Vec<f64>> {
+    prop::collection::vec(-r..r, n)
+}
+
+/// Largest `|a - b| / max(1, |b|)`.
+pub fn rel(a: &[f64], b: &[f64]) -> f64 {
+    let mut worst = 0.0f64;
+    for (x, y) in a.iter().zip(b) {
+        let e: f64 = (*x - *y).abs();
+        let s: f64 = y.abs().max(1.0);
+        worst = worst.max(<f64 as core::ops::Div>::div(e, s));
+    }
+    worst
+}
+
+/// Row-major copy of a matrix.
+pub fn flat(m: &nalgebra::DMatrix<f64>) -> Vec<f64> {
+    let mut v = Vec::with_capacity(m.len());
+    for i in 0..m.nrows() {
+        for j in 0..m.ncols() {
+            v.push(m[(i, j)]);
+        }
+    }
+    v
+}
+
+/// `x + h e_k`.
+pub fn bump(x: &[f64], k: usize, h: f64) -> Vec<f64> {
+    let mut y = x.to_vec();
+    y[k] += h;
+    y
+}
+
+/// Central difference `(f(+) - f(-)) / 2h` of two vectors.
+pub fn central(plus: &[f64], minus: &[f64], h: f64) -> Vec<f64> {
+    plus.iter()
+        .zip(minus)
+        .map(|(p, m)| <f64 as core::ops::Div>::div(*p - *m, h + h))
+        .collect()
+}
+
+/// `a . b` (typed, to keep rustc's operator inference away from dual's recursive impls).
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut s = 0.0f64;
+    for (x, y) in a.iter().zip(b) {
+        let (x, y): (f64, f64) = (*x, *y);
+        s = x.mul_add(y, s);
+    }
+    s
+}
+
+/// `a * b` spelled out: with `dual` and `nalgebra` both loaded, rustc 1.95 can overflow (E0275)
+/// resolving a plain `f64 * f64` against dual's recursive `impl Mul<Dual<T, N>> for f64`.
+pub fn mul(a: f64, b: f64) -> f64 {
+    <f64 as core::ops::Mul<f64>>::mul(a, b)
+}
+
+/// A random robot `(modified DH?, links)` with three state vectors of its size.
+pub type Case = ((bool, Vec<LinkGen>), Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// Robots of up to `max` links with `q` in [-1.5, 1.5], `qd` in [-2, 2], a third vector in [-3, 3].
+pub fn cases(max: usize) -> impl Strategy<Value = Case> {
+    robot_gen(max).prop_flat_map(|r| {
+        let n = r.1.len();
+        (Just(r), state(n, 1.5), state(n, 2.0), state(n, 3.0))
+    })
+}
