@@ -99,14 +99,6 @@ pub enum ModelError {
         /// The parser's message.
         message: String,
     },
-    /// A body index (tool frame, payload) out of range.
-    #[error("body index {index} out of range (model has {dof} bodies)")]
-    BodyIndex {
-        /// The index.
-        index: usize,
-        /// Number of bodies.
-        dof: usize,
-    },
 }
 
 /// A failure of a dynamics algorithm.

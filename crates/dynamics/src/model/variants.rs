@@ -72,3 +72,19 @@ impl Model {
         Ok(m)
     }
 }
+
+impl Model {
+    /// The same model with another gravity vector (base frame), e.g. for URDF models, which
+    /// carry none (the default is `[0, 0, -9.81]`).
+    pub fn with_gravity(&self, gravity: [f64; 3]) -> Result<Model, ModelError> {
+        if gravity.iter().any(|g| !g.is_finite()) {
+            return Err(ModelError::NonFinite {
+                link: "<model>".into(),
+                field: "gravity",
+            });
+        }
+        let mut m = self.clone();
+        m.gravity = Vec3(gravity);
+        Ok(m)
+    }
+}
