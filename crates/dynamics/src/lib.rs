@@ -25,7 +25,7 @@ mod data;
 pub mod derivatives;
 mod error;
 pub mod model;
-mod scalar;
+pub mod scalar;
 pub mod spatial;
 mod workspace;
 
@@ -36,4 +36,5 @@ pub use model::{
     Actuator, Body, BodySpec, ConsistencyWarning, Coulomb, CoulombMode, DhConvention, DhLink,
     DhModelBuilder, JointKind, JointLimits, Model, ModelBuilder, from_urdf_file, from_urdf_str,
 };
+pub use scalar::Real;
 pub use workspace::Workspace;

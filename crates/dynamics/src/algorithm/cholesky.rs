@@ -1,15 +1,15 @@
 //! Cholesky factorisation `M = L L^T` and solves, generic over the scalar, in place.
 
 use crate::error::DynamicsError;
+use crate::scalar::Real;
 use crate::scalar::re;
-use dual::Scalar;
 
 /// Relative pivot threshold: a pivot `<= PIVOT_TOL * max_i M_ii` means not positive definite.
 const PIVOT_TOL: f64 = 1e-13;
 
 /// Factors the row-major symmetric `a` (`n x n`) in place into its lower Cholesky factor `L`
 /// (upper part left unspecified). Errors if a pivot (real part) is not clearly positive.
-pub fn cholesky_in_place<S: Scalar>(a: &mut [S], n: usize) -> Result<(), DynamicsError> {
+pub fn cholesky_in_place<S: Real>(a: &mut [S], n: usize) -> Result<(), DynamicsError> {
     if a.len() != n * n {
         return Err(DynamicsError::Dimension {
             what: "matrix",
@@ -47,7 +47,7 @@ pub fn cholesky_in_place<S: Scalar>(a: &mut [S], n: usize) -> Result<(), Dynamic
 }
 
 /// Solves `L L^T x = b` in place (`b` becomes `x`) with the factor from [`cholesky_in_place`].
-pub fn cholesky_solve_in_place<S: Scalar>(l: &[S], n: usize, b: &mut [S]) {
+pub fn cholesky_solve_in_place<S: Real>(l: &[S], n: usize, b: &mut [S]) {
     for i in 0..n {
         let mut s = b[i];
         for k in 0..i {

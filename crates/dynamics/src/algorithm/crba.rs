@@ -4,17 +4,17 @@
 //! Backward pass: composite inertia `Ic_p += pXi* Ic_i iXp`; column i: `F = Ic_i S_i`,
 //! `M_ii = S_i . F`, then up the chain `F = pXj* F`, `M_ji = M_ij = S_j . F`.
 
-use super::kinematics::{motion_subspace, update_placements};
+use super::kinematics::{motion_subspace, subspace_dot, update_placements};
 use crate::data::Data;
 use crate::error::{DynamicsError, check_input};
 use crate::model::Model;
+use crate::scalar::Real;
 use crate::scalar::cst;
 use crate::spatial::Inertia;
-use dual::Scalar;
 
 /// Fills `data.mass` (row-major) for configuration `q`; `armature` adds the reflected rotor
 /// inertias. Inputs are assumed checked.
-pub(crate) fn crba_with<S: Scalar>(model: &Model, data: &mut Data<S>, q: &[S], armature: bool) {
+pub(crate) fn crba_with<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], armature: bool) {
     let n = model.dof();
     update_placements(model, data, q);
     for (i, b) in model.bodies.iter().enumerate() {
@@ -24,7 +24,7 @@ pub(crate) fn crba_with<S: Scalar>(model: &Model, data: &mut Data<S>, q: &[S], a
         let bi = &model.bodies[i];
         let si = motion_subspace::<S>(bi);
         let mut f = data.ycrb[i].mul_motion(&si);
-        let mut mii = si.dot(&f);
+        let mut mii = subspace_dot(bi, &f);
         if armature {
             mii += cst::<S>(bi.actuator.armature);
         }
@@ -33,7 +33,7 @@ pub(crate) fn crba_with<S: Scalar>(model: &Model, data: &mut Data<S>, q: &[S], a
         while let Some(p) = model.bodies[j].parent {
             f = data.li_m_i[j].act_force(&f);
             j = p;
-            let m = motion_subspace::<S>(&model.bodies[j]).dot(&f);
+            let m = subspace_dot(&model.bodies[j], &f);
             data.mass[i * n + j] = m;
             data.mass[j * n + i] = m;
         }
@@ -63,7 +63,7 @@ fn is_ancestor(model: &Model, k: usize, i: usize) -> bool {
 }
 
 /// The mass matrix `M(q)` (row-major `n x n`, symmetric), including armature if the model has it.
-pub fn crba<'a, S: Scalar>(
+pub fn crba<'a, S: Real>(
     model: &Model,
     data: &'a mut Data<S>,
     q: &[S],

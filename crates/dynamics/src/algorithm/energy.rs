@@ -5,12 +5,12 @@ use super::rnea::rnea_with;
 use crate::data::Data;
 use crate::error::{DynamicsError, check_input};
 use crate::model::Model;
+use crate::scalar::Real;
 use crate::scalar::cst;
 use crate::spatial::{Inertia, Vec3};
-use dual::Scalar;
 
 /// Kinetic energy `T = 1/2 qd^T M(q) qd = sum_i 1/2 v_i . I_i v_i + 1/2 sum_j armature_j qd_j^2`.
-pub fn kinetic_energy<S: Scalar>(
+pub fn kinetic_energy<S: Real>(
     model: &Model,
     data: &mut Data<S>,
     q: &[S],
@@ -33,7 +33,7 @@ pub fn kinetic_energy<S: Scalar>(
 
 /// Potential energy `V = -sum_i m_i g . c_i` (`c_i` the centre of mass in the base frame), so
 /// that `dV/dq = g(q)`, the gravity torques.
-pub fn potential_energy<S: Scalar>(
+pub fn potential_energy<S: Real>(
     model: &Model,
     data: &mut Data<S>,
     q: &[S],

@@ -7,11 +7,11 @@ use super::rnea::rnea_with;
 use crate::data::Data;
 use crate::error::{DynamicsError, check_input};
 use crate::model::Model;
+use crate::scalar::Real;
 use crate::scalar::re;
-use dual::Scalar;
 
 /// Joint accelerations for torques `tau`. Errors if `M` is not positive definite.
-pub fn forward_dynamics<'a, S: Scalar>(
+pub fn forward_dynamics<'a, S: Real>(
     model: &Model,
     data: &'a mut Data<S>,
     q: &[S],
@@ -28,7 +28,7 @@ pub fn forward_dynamics<'a, S: Scalar>(
 }
 
 /// Forward dynamics into `data.qdd` (and the factor into `data.chol`); inputs assumed checked.
-pub(crate) fn forward_unchecked<S: Scalar>(
+pub(crate) fn forward_unchecked<S: Real>(
     model: &Model,
     data: &mut Data<S>,
     q: &[S],

@@ -6,22 +6,17 @@
 //! Body force: `f_i = I_i a_i + v_i x* I_i v_i`. Backward pass: `tau_i = S_i . f_i`,
 //! `f_p += pXi* f_i`. Motor terms: `+ armature qdd + viscous qd + coulomb(qd)`.
 
-use super::kinematics::{motion_subspace, update_placements};
+use super::kinematics::{joint_motion, subspace_dot, update_placements};
 use crate::data::Data;
 use crate::error::{DynamicsError, check_input};
 use crate::model::{CoulombMode, Model};
+use crate::scalar::Real;
 use crate::scalar::{cst, re};
-use crate::spatial::{Inertia, Motion, Vec3};
-use dual::Scalar;
+use crate::spatial::{Motion, Vec3};
 
 /// Coulomb friction torque for velocity `qd` under `mode`.
 #[inline]
-pub(crate) fn coulomb_torque<S: Scalar>(
-    mode: CoulombMode,
-    positive: f64,
-    negative: f64,
-    qd: S,
-) -> S {
+pub(crate) fn coulomb_torque<S: Real>(mode: CoulombMode, positive: f64, negative: f64, qd: S) -> S {
     match mode {
         CoulombMode::Exact => {
             let r = re(qd);
@@ -43,7 +38,7 @@ pub(crate) fn coulomb_torque<S: Scalar>(
 
 /// The RNEA core writing `data.tau`. `qd`/`qdd` `None` mean zero; `gravity` includes the base
 /// acceleration `-g`; `motor` adds armature and friction. Inputs are assumed checked.
-pub(crate) fn rnea_with<S: Scalar>(
+pub(crate) fn rnea_with<S: Real>(
     model: &Model,
     data: &mut Data<S>,
     q: &[S],
@@ -60,7 +55,6 @@ pub(crate) fn rnea_with<S: Scalar>(
     };
     let zero = S::zero();
     for (i, b) in model.bodies.iter().enumerate() {
-        let s = motion_subspace::<S>(b);
         let x = &data.li_m_i[i];
         let (vp, ap) = match b.parent {
             None => (Motion::zeros(), a0),
@@ -68,19 +62,17 @@ pub(crate) fn rnea_with<S: Scalar>(
         };
         let qdi = qd.map_or(zero, |v| v[i]);
         let qddi = qdd.map_or(zero, |v| v[i]);
-        let vj = s.scale(qdi);
+        let vj = joint_motion(b, qdi);
         let v = x.act_inv_motion(&vp) + vj;
-        let a = x.act_inv_motion(&ap) + s.scale(qddi) + v.cross_motion(&vj);
-        let inertia = Inertia::from_f64(&b.inertia);
-        let hv = inertia.mul_motion(&v);
-        data.f[i] = inertia.mul_motion(&a) + v.cross_force(&hv);
+        let a = x.act_inv_motion(&ap) + joint_motion(b, qddi) + v.cross_motion(&vj);
+        let hv = b.inertia.mul_motion_s(&v);
+        data.f[i] = b.inertia.mul_motion_s(&a) + v.cross_force(&hv);
         data.v[i] = v;
         data.a[i] = a;
     }
     for (i, b) in model.bodies.iter().enumerate().rev() {
-        let s = motion_subspace::<S>(b);
         let fi = data.f[i];
-        let mut t = s.dot(&fi);
+        let mut t = subspace_dot(b, &fi);
         if motor {
             let act = &b.actuator;
             let qdi = qd.map_or(zero, |v| v[i]);
@@ -110,7 +102,7 @@ pub(crate) fn rnea_with<S: Scalar>(
 
 /// Inverse dynamics `tau(q, qd, qdd)` of the model as configured (rigid bodies, plus armature
 /// `armature * qdd`, viscous `viscous * qd` and Coulomb friction if the model has them).
-pub fn rnea<'a, S: Scalar>(
+pub fn rnea<'a, S: Real>(
     model: &Model,
     data: &'a mut Data<S>,
     q: &[S],
@@ -127,7 +119,7 @@ pub fn rnea<'a, S: Scalar>(
 }
 
 /// Gravity torques `g(q) = rnea(q, 0, 0)`: the torques that hold the arm static.
-pub fn gravity_torques<'a, S: Scalar>(
+pub fn gravity_torques<'a, S: Real>(
     model: &Model,
     data: &'a mut Data<S>,
     q: &[S],
@@ -140,7 +132,7 @@ pub fn gravity_torques<'a, S: Scalar>(
 
 /// Coriolis/centripetal vector `C(q, qd) qd` = rigid `rnea(q, qd, 0)` without gravity (no
 /// friction).
-pub fn coriolis<'a, S: Scalar>(
+pub fn coriolis<'a, S: Real>(
     model: &Model,
     data: &'a mut Data<S>,
     q: &[S],
@@ -154,7 +146,7 @@ pub fn coriolis<'a, S: Scalar>(
 }
 
 /// Nonlinear effects `h(q, qd) = rnea(q, qd, 0) = C(q, qd) qd + g(q) + friction(qd)`.
-pub fn nonlinear_effects<'a, S: Scalar>(
+pub fn nonlinear_effects<'a, S: Real>(
     model: &Model,
     data: &'a mut Data<S>,
     q: &[S],

@@ -6,6 +6,7 @@
 mod force;
 mod inertia;
 mod mat3;
+mod mixed;
 mod motion;
 mod transform;
 mod vec3;
