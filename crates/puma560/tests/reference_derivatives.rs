@@ -141,3 +141,65 @@ fn second_order_tensors_match_reference() {
     assert_eq!(count, 5);
     worst.report_and_check();
 }
+
+/// The costate-weighted Hessian of forward dynamics at the reference points (rigid model,
+/// `tau = tau_rigid`) against central differences of the exact gradient `(F^T l, G^T l)`.
+#[test]
+fn costate_hessian_matches_differences_of_state_space() {
+    let rigid = puma560::rigid_model();
+    let mut ws = Workspace::new(&rigid);
+    let lambda: Vec<f64> = (0..12).map(|i| (0.7 * i as f64 + 0.3).sin()).collect();
+    let h = 1e-6;
+    let mut worst = 0.0f64;
+    for p in points().iter().take(6) {
+        let (q, qd, tau) = (vec(p, "q"), vec(p, "qd"), vec(p, "tau_rigid"));
+        let ch = ws
+            .costate_hessian(&rigid, &q, &qd, &tau, &lambda)
+            .unwrap()
+            .clone();
+        let z: Vec<f64> = q.iter().chain(&qd).chain(&tau).copied().collect();
+        let mut grad = |z: &[f64]| -> Vec<f64> {
+            let ss = ws
+                .state_space(&rigid, &z[..6], &z[6..12], &z[12..])
+                .unwrap();
+            (0..18)
+                .map(|c| {
+                    (0..12)
+                        .map(|r| {
+                            mul(
+                                lambda[r],
+                                if c < 12 {
+                                    ss.f[(r, c)]
+                                } else {
+                                    ss.g[(r, c - 12)]
+                                },
+                            )
+                        })
+                        .sum()
+                })
+                .collect()
+        };
+        for k in 0..18 {
+            let mut zp = z.clone();
+            zp[k] += h;
+            let mut zm = z.clone();
+            zm[k] -= h;
+            let (gp, gm) = (grad(&zp), grad(&zm));
+            let scale = gp.iter().fold(1.0f64, |a, v| a.max(v.abs()));
+            for r in 0..18 {
+                let fd = div(gp[r] - gm[r], h + h);
+                let got = match (r < 12, k < 12) {
+                    (true, true) => ch.xx[(r, k)],
+                    (true, false) => ch.xtau[(r, k - 12)],
+                    (false, true) => ch.xtau[(k, r - 12)],
+                    (false, false) => ch.tautau[(r - 12, k - 12)],
+                };
+                worst = worst.max(div((got - fd).abs(), scale));
+            }
+        }
+    }
+    println!(
+        "costate Hessian vs FD of exact gradient: max error {worst:.3e} (relative to the column's largest entry)"
+    );
+    assert!(worst < 1e-6, "{worst}");
+}
