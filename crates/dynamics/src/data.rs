@@ -3,7 +3,6 @@
 
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, Motion, Transform};
-use dual::Scalar;
 
 /// Preallocated buffers for the recursive algorithms over scalar `S`.
 ///
@@ -12,6 +11,7 @@ use dual::Scalar;
 pub struct Data<S> {
     pub(crate) n: usize,
     pub(crate) li_m_i: Vec<Transform<S>>,
+    pub(crate) joint: Vec<crate::algorithm::JointXf<S>>,
     pub(crate) o_m_i: Vec<Transform<S>>,
     pub(crate) link_frames: Vec<Transform<S>>,
     pub(crate) tool: Transform<S>,
@@ -26,7 +26,7 @@ pub struct Data<S> {
     pub(crate) qdd: Vec<S>,
 }
 
-impl<S: Scalar> Data<S> {
+impl<S: crate::Real> Data<S> {
     /// Buffers sized for `model`.
     pub fn new(model: &Model) -> Self {
         Self::with_dof(model.dof())
@@ -38,6 +38,7 @@ impl<S: Scalar> Data<S> {
         Data {
             n,
             li_m_i: vec![Transform::identity(); n],
+            joint: vec![crate::algorithm::JointXf::RevZ { c: S::one(), s: z }; n],
             o_m_i: vec![Transform::identity(); n],
             link_frames: vec![Transform::identity(); n],
             tool: Transform::identity(),

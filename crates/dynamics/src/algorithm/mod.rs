@@ -6,6 +6,7 @@ mod cholesky;
 mod crba;
 mod energy;
 mod forward;
+mod joint;
 mod kinematics;
 mod rnea;
 
@@ -18,4 +19,5 @@ pub use rnea::{coriolis, gravity_torques, nonlinear_effects, rnea};
 
 pub(crate) use crba::crba_with;
 pub(crate) use forward::forward_unchecked;
+pub(crate) use joint::JointXf;
 pub(crate) use rnea::rnea_with;

@@ -6,7 +6,8 @@
 //! Body force: `f_i = I_i a_i + v_i x* I_i v_i`. Backward pass: `tau_i = S_i . f_i`,
 //! `f_p += pXi* f_i`. Motor terms: `+ armature qdd + viscous qd + coulomb(qd)`.
 
-use super::kinematics::{joint_motion, subspace_dot, update_placements};
+use super::joint::JointXf;
+use super::kinematics::{joint_motion, subspace_dot};
 use crate::data::Data;
 use crate::error::{DynamicsError, check_input};
 use crate::model::{CoulombMode, Model};
@@ -47,7 +48,6 @@ pub(crate) fn rnea_with<S: Real>(
     gravity: bool,
     motor: bool,
 ) {
-    update_placements(model, data, q);
     let a0 = if gravity {
         Motion::new(Vec3::zeros(), -Vec3::from_f64(&model.gravity))
     } else {
@@ -55,7 +55,8 @@ pub(crate) fn rnea_with<S: Real>(
     };
     let zero = S::zero();
     for (i, b) in model.bodies.iter().enumerate() {
-        let x = &data.li_m_i[i];
+        let jx = JointXf::new(b, q[i]);
+        data.joint[i] = jx;
         let (vp, ap) = match b.parent {
             None => (Motion::zeros(), a0),
             Some(p) => (data.v[p], data.a[p]),
@@ -63,8 +64,11 @@ pub(crate) fn rnea_with<S: Real>(
         let qdi = qd.map_or(zero, |v| v[i]);
         let qddi = qdd.map_or(zero, |v| v[i]);
         let vj = joint_motion(b, qdi);
-        let v = x.act_inv_motion(&vp) + vj;
-        let a = x.act_inv_motion(&ap) + joint_motion(b, qddi) + v.cross_motion(&vj);
+        // iXp = J(q)^-1 placement^-1: the constant part by mixed products.
+        let v = jx.act_inv_motion(&b.placement.act_inv_motion_s(&vp)) + vj;
+        let a = jx.act_inv_motion(&b.placement.act_inv_motion_s(&ap))
+            + joint_motion(b, qddi)
+            + v.cross_motion(&vj);
         let hv = b.inertia.mul_motion_s(&v);
         data.f[i] = b.inertia.mul_motion_s(&a) + v.cross_force(&hv);
         data.v[i] = v;
@@ -94,7 +98,7 @@ pub(crate) fn rnea_with<S: Real>(
         }
         data.tau[i] = t;
         if let Some(p) = b.parent {
-            let fp = data.li_m_i[i].act_force(&fi);
+            let fp = b.placement.act_force_s(&data.joint[i].act_force(&fi));
             data.f[p] += fp;
         }
     }

@@ -105,3 +105,42 @@ impl<S: Real> FromConst for S {
         crate::scalar::cst(x)
     }
 }
+
+impl Mat3<f64> {
+    /// `self^T v`.
+    #[inline]
+    pub fn tr_mul_vec_s<S: Real>(&self, v: &Vec3<S>) -> Vec3<S> {
+        let m = &self.0;
+        let mut r = [S::zero(); 3];
+        for (j, rj) in r.iter_mut().enumerate() {
+            *rj = v.0[0].mul_f64(m[0][j]) + v.0[1].mul_f64(m[1][j]) + v.0[2].mul_f64(m[2][j]);
+        }
+        Vec3(r)
+    }
+}
+
+impl Transform<f64> {
+    /// Motion from a to b for a constant `aMb`: `w' = R^T w`, `v' = R^T (v - p x w)`.
+    #[inline]
+    pub fn act_inv_motion_s<S: Real>(&self, m: &Motion<S>) -> Motion<S> {
+        let w = self.rotation.tr_mul_vec_s(&m.angular);
+        let v = self
+            .rotation
+            .tr_mul_vec_s(&(m.linear - self.translation.cross_s(&m.angular)));
+        Motion {
+            angular: w,
+            linear: v,
+        }
+    }
+
+    /// Force from b to a for a constant `aMb`: `f' = R f`, `n' = R n + p x f'`.
+    #[inline]
+    pub fn act_force_s<S: Real>(&self, f: &Force<S>) -> Force<S> {
+        let lin = self.rotation.mul_vec_s(&f.linear);
+        let ang = self.rotation.mul_vec_s(&f.angular) + self.translation.cross_s(&lin);
+        Force {
+            angular: ang,
+            linear: lin,
+        }
+    }
+}
