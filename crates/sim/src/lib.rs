@@ -1,2 +1,20 @@
 //! Closed-loop simulation of optimal trajectory tracking: scenario, nominal trajectory,
-//! linearization, sweep, gain schedule, closed loop and outputs.
+//! linearization, sweep, gain schedule, closed loop and outputs; the `dualtrack` program.
+//!
+//! Pipeline (paper eq. 1-2, 41): a nominal [`trajectory`] is tabulated with the control model's
+//! inverse dynamics ([`nominal`], eq. 2); [`controller`]s compute the torque at the controller
+//! ticks; the [`closed_loop`] integrates a separate plant model with RK4 under zero-order hold;
+//! [`metrics`] summarise each run.
+
+pub mod atomic;
+pub mod closed_loop;
+pub mod controller;
+pub mod error;
+pub mod metrics;
+pub mod nominal;
+pub mod rng;
+pub mod robot;
+pub mod scenario;
+pub mod trajectory;
+
+pub use error::{Result, SimError};

@@ -1,0 +1,230 @@
+//! Closed loop: the plant model integrated with classical RK4 (`substeps` steps per control
+//! period) while the controller runs at its own rate with zero-order hold, the commanded torque
+//! optionally clipped at the torque limits (and the clipped ticks counted).
+//!
+//! The plant is a separate [`RobotDynamics`] object: model/plant mismatch is always explicit.
+
+use crate::controller::Controller;
+use crate::error::{Result, SimError};
+use crate::nominal::Nominal;
+use crate::rng::Gaussian;
+use crate::robot::RobotDynamics;
+
+/// Loop options.
+#[derive(Debug, Clone)]
+pub struct LoopOptions {
+    /// RK4 substeps per control period.
+    pub substeps: usize,
+    /// Clip the commanded torque at the plant's torque limits.
+    pub saturation: bool,
+    /// Position measurement noise standard deviation (rad).
+    pub noise_q: f64,
+    /// Velocity measurement noise standard deviation (rad/s).
+    pub noise_qd: f64,
+    /// Noise seed.
+    pub seed: u64,
+    /// A position beyond this magnitude (rad) counts as divergence.
+    pub max_position: f64,
+    /// A velocity beyond this magnitude (rad/s) counts as divergence.
+    pub max_velocity: f64,
+}
+
+impl Default for LoopOptions {
+    fn default() -> Self {
+        Self {
+            substeps: 10,
+            saturation: false,
+            noise_q: 0.0,
+            noise_qd: 0.0,
+            seed: 0,
+            max_position: 1e3,
+            max_velocity: 1e4,
+        }
+    }
+}
+
+/// Sampled closed-loop history on the controller ticks `t_k = k h`, `k = 0..=N`.
+#[derive(Debug, Clone)]
+pub struct Trace {
+    /// Number of joints.
+    pub n: usize,
+    /// Tick times (N + 1).
+    pub t: Vec<f64>,
+    /// True plant state (q, qd) at the ticks, row-major (N + 1) x 2n.
+    pub x: Vec<f64>,
+    /// Applied (after saturation) torque held over [t_k, t_k+1), row-major N x n.
+    pub tau: Vec<f64>,
+    /// Ticks at which at least one joint was clipped.
+    pub saturated_samples: usize,
+}
+
+impl Trace {
+    /// State row at tick k.
+    pub fn state(&self, k: usize) -> &[f64] {
+        &self.x[k * 2 * self.n..(k + 1) * 2 * self.n]
+    }
+    /// Torque row over interval k.
+    pub fn torque(&self, k: usize) -> &[f64] {
+        &self.tau[k * self.n..(k + 1) * self.n]
+    }
+}
+
+/// Reusable RK4 buffers.
+#[derive(Debug, Clone)]
+struct Rk4 {
+    k: [Vec<f64>; 4],
+    tmp: Vec<f64>,
+    qdd: Vec<f64>,
+}
+
+impl Rk4 {
+    fn new(n: usize) -> Self {
+        Self {
+            k: std::array::from_fn(|_| vec![0.0; 2 * n]),
+            tmp: vec![0.0; 2 * n],
+            qdd: vec![0.0; n],
+        }
+    }
+
+    /// xdot = (qd, FD(q, qd, tau)).
+    fn deriv(
+        plant: &mut dyn RobotDynamics,
+        x: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+        out: &mut [f64],
+    ) -> Result<()> {
+        let n = tau.len();
+        plant.forward_dynamics(&x[..n], &x[n..], tau, qdd)?;
+        out[..n].copy_from_slice(&x[n..]);
+        out[n..].copy_from_slice(qdd);
+        Ok(())
+    }
+
+    /// One classical RK4 step of length `dt` with constant torque.
+    fn step(
+        &mut self,
+        plant: &mut dyn RobotDynamics,
+        x: &mut [f64],
+        tau: &[f64],
+        dt: f64,
+    ) -> Result<()> {
+        let len = x.len();
+        let [k1, k2, k3, k4] = &mut self.k;
+        Self::deriv(plant, x, tau, &mut self.qdd, k1)?;
+        for i in 0..len {
+            self.tmp[i] = x[i] + 0.5 * dt * k1[i];
+        }
+        Self::deriv(plant, &self.tmp, tau, &mut self.qdd, k2)?;
+        for i in 0..len {
+            self.tmp[i] = x[i] + 0.5 * dt * k2[i];
+        }
+        Self::deriv(plant, &self.tmp, tau, &mut self.qdd, k3)?;
+        for i in 0..len {
+            self.tmp[i] = x[i] + dt * k3[i];
+        }
+        Self::deriv(plant, &self.tmp, tau, &mut self.qdd, k4)?;
+        for i in 0..len {
+            x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        Ok(())
+    }
+}
+
+fn check_state(x: &[f64], t: f64, opts: &LoopOptions) -> Result<()> {
+    let n = x.len() / 2;
+    for i in 0..2 * n {
+        let (joint, is_pos) = (i % n + 1, i < n);
+        let lim = if is_pos {
+            opts.max_position
+        } else {
+            opts.max_velocity
+        };
+        let v = x[i];
+        if !v.is_finite() || v.abs() > lim {
+            let what = format!(
+                "{} {} = {v}",
+                if v.is_finite() { "huge" } else { "non-finite" },
+                if is_pos { "position" } else { "velocity" }
+            );
+            return Err(SimError::Diverged { t, joint, what });
+        }
+    }
+    Ok(())
+}
+
+/// Simulates from `x0` (length 2n, the true initial state) over the nominal's grid.
+pub fn simulate(
+    plant: &mut dyn RobotDynamics,
+    controller: &mut dyn Controller,
+    nominal: &Nominal,
+    x0: &[f64],
+    opts: &LoopOptions,
+) -> Result<Trace> {
+    let n = nominal.n;
+    if plant.dof() != n || x0.len() != 2 * n {
+        return Err(SimError::Dimension {
+            what: "plant joints / initial state",
+            expected: 2 * n,
+            got: 2 * plant.dof().min(x0.len() / 2),
+        });
+    }
+    let ticks = nominal.intervals;
+    let h = nominal.h;
+    let dt = h / opts.substeps.max(1) as f64;
+    let mut tr = Trace {
+        n,
+        t: nominal.times(),
+        x: vec![0.0; (ticks + 1) * 2 * n],
+        tau: vec![0.0; ticks * n],
+        saturated_samples: 0,
+    };
+    let mut rk = Rk4::new(n);
+    let mut x = x0.to_vec();
+    let mut meas = vec![0.0; 2 * n];
+    let mut tau = vec![0.0; n];
+    let mut noise = Gaussian::new(opts.seed);
+    let limits = plant.torque_limits().to_vec();
+    check_state(&x, 0.0, opts)?;
+    tr.x[..2 * n].copy_from_slice(&x);
+    for k in 0..ticks {
+        let t = k as f64 * h;
+        for i in 0..2 * n {
+            let s = if i < n { opts.noise_q } else { opts.noise_qd };
+            meas[i] = if s > 0.0 {
+                x[i] + s * noise.normal()
+            } else {
+                x[i]
+            };
+        }
+        controller.torque(t, &meas, &mut tau)?;
+        if let Some(i) = tau.iter().position(|v| !v.is_finite()) {
+            return Err(SimError::Diverged {
+                t,
+                joint: i + 1,
+                what: format!("controller {} gave a non-finite torque", controller.name()),
+            });
+        }
+        if opts.saturation {
+            let mut clipped = false;
+            for i in 0..n {
+                let c = tau[i].clamp(-limits[i], limits[i]);
+                clipped |= c != tau[i];
+                tau[i] = c;
+            }
+            tr.saturated_samples += usize::from(clipped);
+        }
+        tr.tau[k * n..(k + 1) * n].copy_from_slice(&tau);
+        for s in 0..opts.substeps.max(1) {
+            rk.step(plant, &mut x, &tau, dt).map_err(|e| match e {
+                SimError::Dynamics(m) => {
+                    SimError::Dynamics(format!("at t = {:.6} s: {m}", t + s as f64 * dt))
+                }
+                e => e,
+            })?;
+            check_state(&x, t + (s + 1) as f64 * dt, opts)?;
+        }
+        tr.x[(k + 1) * 2 * n..(k + 2) * 2 * n].copy_from_slice(&x);
+    }
+    Ok(tr)
+}
