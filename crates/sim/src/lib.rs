@@ -12,9 +12,13 @@ pub mod controller;
 pub mod error;
 pub mod metrics;
 pub mod nominal;
+pub mod output;
+pub mod plots;
+pub mod provider;
 pub mod rng;
 pub mod robot;
 pub mod scenario;
+pub mod study;
 pub mod trajectory;
 
 pub use error::{Result, SimError};

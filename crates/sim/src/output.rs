@@ -1,0 +1,398 @@
+//! Files written by `dualtrack run`: `metrics.json`, `metrics.md`, `run_info.json`,
+//! `timeseries/*.csv` and `plots/*.{png,svg}`. Everything is computed in memory first and each
+//! file is written atomically, so a failure never leaves a half-written file.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::atomic;
+use crate::error::{Result, SimError};
+use crate::metrics::{self, MetricsFile};
+use crate::plots::{Figure, Panel, Series};
+use crate::study::{RunResult, StudyResult};
+
+/// At most this many rows per time-series CSV (every `stride`-th tick, last tick included).
+pub const CSV_MAX_ROWS: usize = 501;
+
+fn json<T: serde::Serialize>(v: &T) -> Result<Vec<u8>> {
+    let mut s = serde_json::to_string_pretty(v).map_err(|e| SimError::Io {
+        path: "json".into(),
+        message: e.to_string(),
+    })?;
+    s.push('\n');
+    Ok(s.into_bytes())
+}
+
+fn slug(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// File stem of one run's CSV.
+pub fn run_stem(r: &RunResult) -> String {
+    slug(&format!(
+        "{}_d{}_{}",
+        r.metrics.plant, r.metrics.disturbance, r.metrics.controller
+    ))
+}
+
+fn ticks_to_write(intervals: usize) -> Vec<usize> {
+    let stride = intervals.div_ceil(CSV_MAX_ROWS - 1).max(1);
+    let mut ks: Vec<usize> = (0..=intervals).step_by(stride).collect();
+    if *ks.last().unwrap_or(&usize::MAX) != intervals {
+        ks.push(intervals);
+    }
+    ks
+}
+
+/// CSV of one run: t, q, qd, desired q and qd, applied tau and tau0 (held over [t_k, t_k+1);
+/// the last row repeats the last held torque).
+pub fn run_csv(res: &StudyResult, r: &RunResult) -> String {
+    let nom = &res.nominal;
+    let n = nom.n;
+    let mut s = String::from("t");
+    for name in ["q", "qd", "q_des", "qd_des", "tau", "tau0"] {
+        for i in 1..=n {
+            let _ = write!(s, ",{name}{i}");
+        }
+    }
+    s.push('\n');
+    for k in ticks_to_write(nom.intervals) {
+        let x = r.trace.state(k);
+        let kt = k.min(nom.intervals - 1);
+        let _ = write!(s, "{}", r.trace.t[k]);
+        for v in x
+            .iter()
+            .chain(nom.row(&nom.q, k))
+            .chain(nom.row(&nom.qd, k))
+            .chain(r.trace.torque(kt))
+            .chain(nom.row(&nom.tau0, kt))
+        {
+            let _ = write!(s, ",{v:.9e}");
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// K1(t) at the ticks, one column per entry `K1_i_j` (1-based).
+fn gains_csv(res: &StudyResult) -> Result<Option<String>> {
+    let Some(g) = &res.gains else { return Ok(None) };
+    let nom = &res.nominal;
+    let (m, nx) = (g.gains.inputs(), g.gains.states());
+    let mut k1 = vec![0.0; m * nx];
+    let mut s = String::from("t");
+    for i in 1..=m {
+        for j in 1..=nx {
+            let _ = write!(s, ",K1_{i}_{j}");
+        }
+    }
+    s.push('\n');
+    for k in ticks_to_write(nom.intervals.saturating_sub(1)) {
+        let t = k as f64 * nom.h;
+        g.gains.k1(t, &mut k1)?;
+        let _ = write!(s, "{t}");
+        for v in &k1 {
+            let _ = write!(s, ",{v:.9e}");
+        }
+        s.push('\n');
+    }
+    Ok(Some(s))
+}
+
+/// The runs shown in the per-joint figures: the plot plant and plot magnitude.
+pub fn plot_case(res: &StudyResult) -> (String, f64) {
+    let d = &res.scenario.disturbances;
+    let plant = d
+        .plot_plant
+        .clone()
+        .unwrap_or_else(|| res.scenario.plants[0].name.clone());
+    let mag = d
+        .plot_magnitude
+        .unwrap_or_else(|| d.magnitudes.iter().cloned().fold(0.0, f64::max));
+    (plant, mag)
+}
+
+fn joint_figure(res: &StudyResult, quantity: usize) -> Figure {
+    let nom = &res.nominal;
+    let n = nom.n;
+    let (plant, mag) = plot_case(res);
+    let runs: Vec<&RunResult> = res
+        .runs
+        .iter()
+        .filter(|r| r.metrics.plant == plant && r.metrics.disturbance == mag)
+        .collect();
+    let (what, unit, des_label) = match quantity {
+        0 => ("position", "q (rad)", "desired q0"),
+        1 => ("velocity", "qd (rad/s)", "desired qd0"),
+        _ => ("torque", "tau (N m)", "nominal tau0"),
+    };
+    let t = &runs.first().map(|r| r.trace.t.clone()).unwrap_or_default();
+    let panels = (0..n)
+        .map(|i| {
+            let desired: Vec<(f64, f64)> = match quantity {
+                0 => (0..=nom.intervals)
+                    .map(|k| (t[k], nom.row(&nom.q, k)[i]))
+                    .collect(),
+                1 => (0..=nom.intervals)
+                    .map(|k| (t[k], nom.row(&nom.qd, k)[i]))
+                    .collect(),
+                _ => (0..nom.intervals)
+                    .map(|k| (t[k], nom.row(&nom.tau0, k)[i]))
+                    .collect(),
+            };
+            let mut series = vec![Series {
+                label: des_label.into(),
+                points: desired,
+                color: 0,
+                dashed: true,
+            }];
+            for (c, r) in runs.iter().enumerate() {
+                let pts = match quantity {
+                    0 | 1 => (0..=nom.intervals)
+                        .map(|k| (t[k], r.trace.state(k)[quantity * n + i]))
+                        .collect(),
+                    _ => (0..nom.intervals)
+                        .map(|k| (t[k], r.trace.torque(k)[i]))
+                        .collect(),
+                };
+                series.push(Series {
+                    label: r.metrics.controller.clone(),
+                    points: pts,
+                    color: c + 1,
+                    dashed: false,
+                });
+            }
+            Panel {
+                title: format!("joint {}", i + 1),
+                x_label: "t (s)".into(),
+                y_label: unit.into(),
+                series,
+            }
+        })
+        .collect();
+    Figure {
+        title: format!(
+            "{}: desired and actual {what}, plant {plant}, d = {mag} rad",
+            res.scenario.name
+        ),
+        rows: n.div_ceil(2),
+        cols: 2,
+        panels,
+        size: (1400, 420 * n.div_ceil(2) as u32),
+    }
+}
+
+fn error_figure(res: &StudyResult) -> Figure {
+    let nom = &res.nominal;
+    let mut panels = Vec::new();
+    for p in &res.scenario.plants {
+        for &d in &res.scenario.disturbances.magnitudes {
+            let series = res
+                .runs
+                .iter()
+                .filter(|r| r.metrics.plant == p.name && r.metrics.disturbance == d)
+                .enumerate()
+                .map(|(c, r)| Series {
+                    label: r.metrics.controller.clone(),
+                    points: metrics::error_norm(&r.trace, nom)
+                        .iter()
+                        .enumerate()
+                        .map(|(k, e)| (r.trace.t[k], e.max(1e-16).log10()))
+                        .collect(),
+                    color: c + 1,
+                    dashed: false,
+                })
+                .collect();
+            panels.push(Panel {
+                title: format!("plant {}, d = {d} rad", p.name),
+                x_label: "t (s)".into(),
+                y_label: "log10 |q - q0| (rad)".into(),
+                series,
+            });
+        }
+    }
+    let cols = res.scenario.disturbances.magnitudes.len().min(4);
+    let rows = panels.len().div_ceil(cols);
+    Figure {
+        title: format!("{}: position error norm", res.scenario.name),
+        rows,
+        cols,
+        panels,
+        size: (420 * cols as u32 + 100, 380 * rows as u32 + 40),
+    }
+}
+
+fn gains_figure(res: &StudyResult) -> Result<Option<Figure>> {
+    let Some(g) = &res.gains else { return Ok(None) };
+    let nom = &res.nominal;
+    let (m, nx) = (g.gains.inputs(), g.gains.states());
+    let n = m;
+    let mut k1 = vec![0.0; m * nx];
+    let mut pos: Vec<Vec<(f64, f64)>> = vec![Vec::new(); n];
+    let mut vel: Vec<Vec<(f64, f64)>> = vec![Vec::new(); n];
+    // K1 at every tick the controller uses (t_0 .. t_{N-1}).
+    for k in 0..nom.intervals {
+        let t = k as f64 * nom.h;
+        g.gains.k1(t, &mut k1)?;
+        for i in 0..n {
+            pos[i].push((t, k1[i * nx + i]));
+            vel[i].push((t, k1[i * nx + n + i]));
+        }
+    }
+    let mk = |v: Vec<Vec<(f64, f64)>>, label: &str| -> Vec<Series> {
+        v.into_iter()
+            .enumerate()
+            .map(|(i, points)| Series {
+                label: format!(
+                    "{label}[{}][{}]",
+                    i + 1,
+                    if label == "Kq" { i + 1 } else { n + i + 1 }
+                ),
+                points,
+                color: i + 1,
+                dashed: false,
+            })
+            .collect()
+    };
+    Ok(Some(Figure {
+        title: format!(
+            "{}: optimal gains K1(t) (diagonal blocks)",
+            res.scenario.name
+        ),
+        rows: 1,
+        cols: 2,
+        panels: vec![
+            Panel {
+                title: "position gains K1[i][i]".into(),
+                x_label: "t (s)".into(),
+                y_label: "N m / rad".into(),
+                series: mk(pos, "Kq"),
+            },
+            Panel {
+                title: "velocity gains K1[i][n+i]".into(),
+                x_label: "t (s)".into(),
+                y_label: "N m s / rad".into(),
+                series: mk(vel, "Kqd"),
+            },
+        ],
+        size: (1400, 520),
+    }))
+}
+
+/// `run_info.json`: wall times and sizes (kept out of `metrics.json`, whose schema is fixed).
+#[derive(Debug, serde::Serialize)]
+pub struct RunInfo {
+    /// Scenario name.
+    pub scenario: String,
+    /// Wall time of the gain precompute (linearization, costate, sweep), s.
+    pub precompute_wall_time: Option<f64>,
+    /// Wall time of all closed-loop runs, s.
+    pub simulation_wall_time: f64,
+    /// Number of runs.
+    pub runs: usize,
+    /// Controller ticks per run.
+    pub ticks: usize,
+}
+
+/// Writes every output of a study into `dir`.
+pub fn write_all(res: &StudyResult, dir: &Path) -> Result<()> {
+    let rows: Vec<_> = res.runs.iter().map(|r| r.metrics.clone()).collect();
+    // Build everything that can fail before the first file is written.
+    let metrics_json = json(&MetricsFile { runs: rows.clone() })?;
+    let info = RunInfo {
+        scenario: res.scenario.name.clone(),
+        precompute_wall_time: res.gains.as_ref().map(|g| g.wall_time),
+        simulation_wall_time: res.sim_wall_time,
+        runs: res.runs.len(),
+        ticks: res.nominal.intervals,
+    };
+    let info_json = json(&info)?;
+    let mut md = format!(
+        "# {}\n\n{}\n\nPrecompute (gains) wall time: {}; closed-loop runs: {:.3} s.\n\n",
+        res.scenario.name,
+        res.scenario.description,
+        info.precompute_wall_time
+            .map(|t| format!("{t:.3} s"))
+            .unwrap_or_else(|| "none".into()),
+        res.sim_wall_time
+    );
+    md.push_str(&metrics::markdown(&rows));
+    let gains = gains_csv(res)?;
+    let figs = [
+        joint_figure(res, 0),
+        joint_figure(res, 1),
+        joint_figure(res, 2),
+        error_figure(res),
+    ];
+    let gfig = gains_figure(res)?;
+
+    atomic::write(&dir.join("metrics.json"), &metrics_json)?;
+    atomic::write(&dir.join("metrics.md"), md.as_bytes())?;
+    atomic::write(&dir.join("run_info.json"), &info_json)?;
+    let ts = dir.join("timeseries");
+    for r in &res.runs {
+        atomic::write(
+            &ts.join(format!("{}.csv", run_stem(r))),
+            run_csv(res, r).as_bytes(),
+        )?;
+    }
+    if let Some(g) = gains {
+        atomic::write(&ts.join("gains_K1.csv"), g.as_bytes())?;
+    }
+    let plots = dir.join("plots");
+    for (fig, name) in figs
+        .iter()
+        .zip(["position", "velocity", "torque", "error_norm"])
+    {
+        fig.save(&plots.join(name))?;
+    }
+    if let Some(g) = gfig {
+        g.save(&plots.join("gains_k1"))?;
+    }
+    Ok(())
+}
+
+/// One-screen terminal summary.
+pub fn summary(res: &StudyResult, dir: &Path) -> String {
+    let mut s = format!(
+        "dualtrack run: {} ({} runs, {} ticks each)\n",
+        res.scenario.name,
+        res.runs.len(),
+        res.nominal.intervals
+    );
+    if let Some(g) = &res.gains {
+        let _ = writeln!(s, "gain precompute: {:.3} s", g.wall_time);
+    }
+    let _ = writeln!(s, "closed-loop runs: {:.3} s\n", res.sim_wall_time);
+    let _ = writeln!(
+        s,
+        "{:<16} {:<10} {:>6} {:>11} {:>11} {:>11} {:>8} {:>5}",
+        "controller", "plant", "d", "rms err", "final q err", "final qd er", "peak", "sat"
+    );
+    for r in &res.runs {
+        let m = &r.metrics;
+        let peak = m.peak_torque_ratio.iter().cloned().fold(0.0, f64::max);
+        let _ = writeln!(
+            s,
+            "{:<16} {:<10} {:>6} {:>11.3e} {:>11.3e} {:>11.3e} {:>8.3} {:>5}",
+            m.controller,
+            m.plant,
+            m.disturbance,
+            m.rms_position_error,
+            m.final_position_error,
+            m.final_velocity_error,
+            peak,
+            m.saturated_samples
+        );
+    }
+    let _ = writeln!(s, "\noutputs in {}", dir.display());
+    s
+}

@@ -1,0 +1,44 @@
+//! Where robots come from: a [`RobotProvider`] builds the control model, the plants (with their
+//! explicit mismatches) and the optimal gains for one robot. The study runner only sees this
+//! trait, so it runs any robot the dynamics crate can describe.
+
+use std::sync::Arc;
+
+use crate::controller::FeedbackGains;
+use crate::error::Result;
+use crate::nominal::Nominal;
+use crate::robot::RobotDynamics;
+use crate::scenario::{PlantSpec, Scenario};
+
+/// Gains plus what the outputs need to show them.
+#[derive(Clone)]
+pub struct OptimalGains {
+    /// The schedule used by the optimal controller.
+    pub gains: Arc<dyn FeedbackGains>,
+    /// Wall time of the precompute (linearization + costate + sweep), s.
+    pub wall_time: f64,
+}
+
+impl std::fmt::Debug for OptimalGains {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("OptimalGains")
+            .field("wall_time", &self.wall_time)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Builds the models and gains of one robot for a scenario.
+pub trait RobotProvider: Sync {
+    /// Number of joints.
+    fn dof(&self) -> usize;
+    /// Joint position limits (min, max), rad.
+    fn position_limits(&self) -> Vec<(f64, f64)>;
+    /// Torque limits, N m.
+    fn torque_limits(&self) -> Vec<f64>;
+    /// A fresh copy of the control model (with its own workspace).
+    fn control_model(&self) -> Result<Box<dyn RobotDynamics>>;
+    /// A fresh plant: the control model with the mismatches of `spec` applied explicitly.
+    fn plant(&self, spec: &PlantSpec) -> Result<Box<dyn RobotDynamics>>;
+    /// The optimal gain schedule along `nominal` for the scenario's cost and sweep method.
+    fn optimal_gains(&self, scenario: &Scenario, nominal: &Nominal) -> Result<OptimalGains>;
+}

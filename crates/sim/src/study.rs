@@ -1,0 +1,312 @@
+//! The tracking study of `dualtrack run`: every controller on every plant and every initial
+//! disturbance, from one scenario.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+
+use crate::closed_loop::{LoopOptions, Trace, simulate};
+use crate::controller::{ComputedTorque, Controller, Feedforward, Optimal, Pd};
+use crate::error::{Result, SimError};
+use crate::metrics::{self, RunMetrics};
+use crate::nominal::Nominal;
+use crate::provider::{OptimalGains, RobotProvider};
+use crate::scenario::{ControllerSpec, Scenario};
+use crate::trajectory::Path;
+
+/// One simulated case with its trace.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// Metrics row.
+    pub metrics: RunMetrics,
+    /// The sampled history.
+    pub trace: Trace,
+}
+
+/// Everything the outputs need.
+#[derive(Debug)]
+pub struct StudyResult {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Nominal trajectory and control.
+    pub nominal: Arc<Nominal>,
+    /// Optimal gains, if an optimal controller was asked for.
+    pub gains: Option<OptimalGains>,
+    /// Torque limits of the robot.
+    pub torque_limits: Vec<f64>,
+    /// Runs in the order plant, disturbance, controller.
+    pub runs: Vec<RunResult>,
+    /// Wall time of the closed-loop runs, s.
+    pub sim_wall_time: f64,
+}
+
+/// The nominal path of a scenario (quintic, or quintic segments through the vias).
+pub fn path_of(s: &Scenario) -> Result<Path> {
+    let tr = &s.trajectory;
+    let mut points = vec![tr.q0.clone()];
+    let mut times = vec![0.0];
+    for v in &tr.vias {
+        points.push(v.q.clone());
+        times.push(v.t);
+    }
+    points.push(tr.qf.clone());
+    times.push(tr.tf);
+    Path::through(&points, &times)
+}
+
+/// Validates the scenario against the robot and tabulates the nominal.
+pub fn prepare(s: &Scenario, robot: &dyn RobotProvider) -> Result<Arc<Nominal>> {
+    s.validate(robot.dof(), &robot.position_limits())?;
+    let mut control = robot.control_model()?;
+    Ok(Arc::new(Nominal::tabulate(
+        path_of(s)?,
+        s.ticks(),
+        control.as_mut(),
+    )?))
+}
+
+fn make_controller(
+    spec: &ControllerSpec,
+    nominal: &Arc<Nominal>,
+    robot: &dyn RobotProvider,
+    gains: Option<&OptimalGains>,
+) -> Result<Box<dyn Controller>> {
+    Ok(match spec {
+        ControllerSpec::Feedforward { name } => Box::new(Feedforward::new(name, nominal.clone())),
+        ControllerSpec::Pd { name, kp, kd } => {
+            Box::new(Pd::new(name, nominal.clone(), kp.clone(), kd.clone())?)
+        }
+        ControllerSpec::ComputedTorque { name, omega, zeta } => Box::new(ComputedTorque::new(
+            name,
+            nominal.clone(),
+            robot.control_model()?,
+            omega,
+            zeta,
+        )?),
+        ControllerSpec::Optimal { name } => {
+            let g =
+                gains.ok_or_else(|| SimError::Sweep("optimal gains were not computed".into()))?;
+            Box::new(Optimal::new(name, nominal.clone(), g.gains.clone())?)
+        }
+    })
+}
+
+/// Runs the whole study (in parallel; a progress bar on stderr when `progress`).
+pub fn run_study(s: &Scenario, robot: &dyn RobotProvider, progress: bool) -> Result<StudyResult> {
+    let nominal = prepare(s, robot)?;
+    let gains = if s
+        .controllers
+        .iter()
+        .any(|c| matches!(c, ControllerSpec::Optimal { .. }))
+    {
+        Some(robot.optimal_gains(s, &nominal)?)
+    } else {
+        None
+    };
+    let n = robot.dof();
+    let limits = robot.torque_limits();
+    let mut cases = Vec::new();
+    for p in &s.plants {
+        for &d in &s.disturbances.magnitudes {
+            for c in &s.controllers {
+                cases.push((p, d, c));
+            }
+        }
+    }
+    let bar = if progress && cases.len() > 1 {
+        let b = ProgressBar::new(cases.len() as u64);
+        if let Ok(style) =
+            ProgressStyle::with_template("{msg:>12} [{bar:40}] {pos}/{len} runs ({elapsed})")
+        {
+            b.set_style(style.progress_chars("=> "));
+        }
+        b.set_message("simulating");
+        b
+    } else {
+        ProgressBar::hidden()
+    };
+    let start = Instant::now();
+    let runs: Vec<Result<RunResult>> = cases
+        .par_iter()
+        .map(|(p, d, c)| {
+            let mut plant = robot.plant(p)?;
+            let mut ctrl = make_controller(c, &nominal, robot, gains.as_ref())?;
+            let mut x0 = vec![0.0; 2 * n];
+            for i in 0..n {
+                x0[i] = s.trajectory.q0[i] + d * s.disturbances.direction[i];
+            }
+            let opts = LoopOptions {
+                substeps: s.timing.substeps,
+                saturation: s.timing.saturation,
+                noise_q: p.noise_q,
+                noise_qd: p.noise_qd,
+                seed: p.seed,
+                ..LoopOptions::default()
+            };
+            let trace = simulate(plant.as_mut(), ctrl.as_mut(), &nominal, &x0, &opts).map_err(
+                |e| match e {
+                    SimError::Diverged { t, joint, what } => SimError::Diverged {
+                        t,
+                        joint,
+                        what: format!("{what}; controller {}, plant {}, d = {d}", c.name(), p.name),
+                    },
+                    e => e,
+                },
+            )?;
+            let m = metrics::compute(c.name(), &p.name, *d, &trace, &nominal, &limits);
+            bar.inc(1);
+            Ok(RunResult { metrics: m, trace })
+        })
+        .collect();
+    bar.finish_and_clear();
+    let runs = runs.into_iter().collect::<Result<Vec<_>>>()?;
+    Ok(StudyResult {
+        scenario: s.clone(),
+        nominal,
+        gains,
+        torque_limits: limits,
+        runs,
+        sim_wall_time: start.elapsed().as_secs_f64(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller::ConstantGains;
+    use crate::robot::{Pendulums, RobotDynamics};
+    use crate::scenario::PlantSpec;
+
+    struct TwoPendulums;
+
+    impl RobotProvider for TwoPendulums {
+        fn dof(&self) -> usize {
+            2
+        }
+        fn position_limits(&self) -> Vec<(f64, f64)> {
+            vec![(-3.0, 3.0); 2]
+        }
+        fn torque_limits(&self) -> Vec<f64> {
+            vec![20.0, 20.0]
+        }
+        fn control_model(&self) -> Result<Box<dyn RobotDynamics>> {
+            Ok(Box::new(Pendulums {
+                m: vec![1.0, 0.5],
+                b: vec![0.0, 0.0],
+                k: vec![2.0, 1.0],
+                limits: self.torque_limits(),
+            }))
+        }
+        fn plant(&self, spec: &PlantSpec) -> Result<Box<dyn RobotDynamics>> {
+            let f = if spec.friction { 0.3 } else { 0.0 };
+            Ok(Box::new(Pendulums {
+                m: vec![spec.mass_scale, 0.5 * spec.mass_scale],
+                b: vec![f, f],
+                k: vec![2.0 * spec.mass_scale, spec.mass_scale],
+                limits: self.torque_limits(),
+            }))
+        }
+        fn optimal_gains(&self, _s: &Scenario, _n: &Nominal) -> Result<OptimalGains> {
+            let k = vec![60.0, 0.0, 12.0, 0.0, 0.0, 30.0, 0.0, 6.0];
+            Ok(OptimalGains {
+                gains: Arc::new(ConstantGains { k, m: 2 }),
+                wall_time: 0.0,
+            })
+        }
+    }
+
+    pub(crate) const TWO_JOINTS: &str = r#"
+name = "two_pendulums"
+[robot]
+name = "test"
+[trajectory]
+q0 = [0.0, 0.5]
+qf = [1.0, -0.5]
+tf = 1.0
+[timing]
+rate_hz = 200.0
+substeps = 4
+[cost]
+q_diag = [1.0, 1.0, 1.0, 1.0]
+r_diag = [1.0, 1.0]
+[disturbances]
+magnitudes = [0.1, 0.3]
+direction = [1.0, -1.0]
+[[plants]]
+name = "nominal"
+[[plants]]
+name = "friction"
+friction = true
+[[controllers]]
+kind = "feedforward"
+name = "ff"
+[[controllers]]
+kind = "pd"
+name = "pd"
+kp = [60.0, 30.0]
+kd = [12.0, 6.0]
+[[controllers]]
+kind = "computed_torque"
+name = "ct"
+omega = [8.0, 8.0]
+zeta = [1.0, 1.0]
+[[controllers]]
+kind = "optimal"
+name = "opt"
+"#;
+
+    #[test]
+    fn study_runs_every_case_and_writes_outputs() {
+        let s = Scenario::from_toml(TWO_JOINTS).unwrap();
+        let res = run_study(&s, &TwoPendulums, false).unwrap();
+        assert_eq!(res.runs.len(), 2 * 2 * 4);
+        let get = |c: &str, p: &str, d: f64| {
+            res.runs
+                .iter()
+                .find(|r| {
+                    r.metrics.controller == c && r.metrics.plant == p && r.metrics.disturbance == d
+                })
+                .unwrap()
+                .metrics
+                .clone()
+        };
+        // Feedback beats feedforward on a disturbed start.
+        assert!(
+            get("pd", "nominal", 0.3).final_position_error
+                < get("ff", "nominal", 0.3).final_position_error
+        );
+        assert!(
+            get("opt", "friction", 0.3).rms_position_error
+                < get("ff", "friction", 0.3).rms_position_error
+        );
+        let dir = std::env::temp_dir().join(format!("dualtrack-study-{}", std::process::id()));
+        crate::output::write_all(&res, &dir).unwrap();
+        let text = std::fs::read_to_string(dir.join("metrics.json")).unwrap();
+        let back: crate::metrics::MetricsFile = serde_json::from_str(&text).unwrap();
+        assert_eq!(back.runs.len(), 16);
+        for f in ["position", "velocity", "torque", "error_norm", "gains_k1"] {
+            assert!(dir.join("plots").join(format!("{f}.png")).is_file(), "{f}");
+            assert!(dir.join("plots").join(format!("{f}.svg")).is_file(), "{f}");
+        }
+        let csv = std::fs::read_to_string(dir.join("timeseries/nominal_d0.3_opt.csv")).unwrap();
+        assert!(csv.starts_with("t,q1,q2,qd1,qd2,q_des1"));
+        assert_eq!(csv.lines().count(), 1 + 201);
+        // No temporary files are left behind.
+        let leftovers = std::fs::read_dir(dir.join("plots"))
+            .unwrap()
+            .filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .starts_with(".tmp")
+            })
+            .count();
+        assert_eq!(leftovers, 0);
+        if std::env::var_os("DUALTRACK_KEEP_TEST_OUTPUT").is_none() {
+            let _ = std::fs::remove_dir_all(&dir);
+        }
+    }
+}
