@@ -22,7 +22,7 @@
 
 mod params;
 
-use dynamics::{Coulomb, DhLink, DhModelBuilder, JointLimits, Model, ModelError};
+use dynamics::{Actuator, DhLink, DhModelBuilder, JointLimits, Model, ModelError};
 pub use params::{LINKS, LinkParams};
 
 /// Zero joint angles ("L" shape; wrist singular).
@@ -54,6 +54,15 @@ pub const TORQUE_LIMITS: [f64; 6] = [97.6, 186.4, 89.4, 24.2, 20.1, 21.3];
 /// Gravity (m/s^2), base frame, z up.
 pub const GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
 
+/// The URDF of the same robot, written from the DH table (link frames = joint frames, the
+/// same inertias; no armature or friction, which URDF cannot express).
+pub const URDF: &str = include_str!("../urdf/puma560.urdf");
+
+/// The rigid-body model parsed from [`URDF`] (for cross-checking the URDF builder).
+pub fn urdf_rigid_model() -> Result<Model, ModelError> {
+    dynamics::from_urdf_str(URDF)
+}
+
 /// The full model: rigid bodies, armature `G^2 Jm`, viscous `G^2 B` and exact-sign Coulomb
 /// `|G| Tc` friction, joint and torque limits.
 pub fn model() -> Model {
@@ -64,19 +73,16 @@ pub fn model() -> Model {
 pub fn try_model() -> Result<Model, ModelError> {
     let mut b = DhModelBuilder::standard().gravity(GRAVITY);
     for (i, p) in LINKS.iter().enumerate() {
-        let g = p.gear_ratio;
         let link = DhLink::revolute(p.a, p.d, p.alpha)
             .name(format!("link{}", i + 1))
             .offset(p.offset)
             .inertial(p.mass, p.com, p.inertia)
-            .armature(g * g * p.motor_inertia)
-            .friction(
-                g * g * p.motor_viscous,
-                Coulomb {
-                    positive: g.abs() * p.motor_coulomb[0],
-                    negative: g.abs() * p.motor_coulomb[1],
-                },
-            )
+            .actuator(Actuator::from_motor(
+                p.motor_inertia,
+                p.gear_ratio,
+                p.motor_viscous,
+                p.motor_coulomb,
+            ))
             .limits(JointLimits {
                 position: p.qlim,
                 velocity: f64::INFINITY,
