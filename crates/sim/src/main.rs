@@ -1,5 +1,207 @@
-//! The `dualtrack` command-line program.
+//! The `dualtrack` program: `run`, `gains`, `eval`, `study`.
 
-fn main() {
-    println!("dualtrack: subcommands arrive with the sim crate");
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use dualtrack_sim::error::{Result, SimError};
+use dualtrack_sim::robots::{ModelRobot, full_model};
+use dualtrack_sim::scenario::{Scenario, SweepMethod};
+use dualtrack_sim::{atomic, eval, gains, montecarlo, output, study};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "dualtrack",
+    version,
+    about = "Optimal trajectory tracking of robot manipulators with exact dual-number derivatives"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Method {
+    Continuous,
+    Discrete,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum ModelKind {
+    /// Rigid bodies only.
+    Rigid,
+    /// With armature and friction.
+    Full,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a tracking study (default: the built-in PUMA-560 scenario of the paper).
+    Run {
+        /// Scenario TOML file (default: the built-in scenarios/puma560_paper.toml).
+        scenario: Option<PathBuf>,
+        /// Output directory.
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+        /// Override the scenario's sweep method.
+        #[arg(long, value_enum)]
+        method: Option<Method>,
+    },
+    /// Compute the optimal gain schedule and write it as JSON.
+    Gains {
+        /// Scenario TOML file (default: built-in).
+        scenario: Option<PathBuf>,
+        /// Sweep method (default: the scenario's).
+        #[arg(long, value_enum)]
+        method: Option<Method>,
+        /// Output JSON file.
+        #[arg(long)]
+        output: PathBuf,
+    },
+    /// Evaluate dynamics and derivatives at the points of a JSON file.
+    Eval {
+        /// `puma560` or a URDF file.
+        #[arg(long)]
+        robot: String,
+        /// Dynamics model.
+        #[arg(long, value_enum, default_value = "full")]
+        model: ModelKind,
+        /// Also output the second-order tensors.
+        #[arg(long)]
+        second_order: bool,
+        /// Input JSON `{"points": [{"q","qd","qdd"}...]}`.
+        #[arg(long)]
+        input: PathBuf,
+        /// Output JSON (default: standard output).
+        #[arg(long)]
+        output: Option<PathBuf>,
+    },
+    /// Monte Carlo robustness map (seeded, parallel).
+    Study {
+        /// Scenario TOML file (default: built-in).
+        scenario: Option<PathBuf>,
+        /// Output directory.
+        #[arg(long, default_value = "results/study")]
+        out: PathBuf,
+        /// Samples per grid cell.
+        #[arg(long, default_value_t = 8)]
+        samples: usize,
+        /// Random seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Success tolerance on the final position error (rad).
+        #[arg(long, default_value_t = 1e-3)]
+        tolerance: f64,
+    },
+}
+
+fn load(path: &Option<PathBuf>, method: Option<Method>) -> Result<Scenario> {
+    let mut s = match path {
+        Some(p) => Scenario::from_file(p)?,
+        None => Scenario::builtin()?,
+    };
+    if let Some(m) = method {
+        s.cost.method = match m {
+            Method::Continuous => SweepMethod::Continuous,
+            Method::Discrete => SweepMethod::Discrete,
+        };
+    }
+    Ok(s)
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Run {
+            scenario,
+            out,
+            method,
+        } => {
+            let s = load(&scenario, method)?;
+            let robot = ModelRobot::from_spec(&s.robot)?;
+            let res = study::run_study(&s, &robot, true)?;
+            output::write_all(&res, &out)?;
+            print!("{}", output::summary(&res, &out));
+        }
+        Command::Gains {
+            scenario,
+            method,
+            output,
+        } => {
+            let s = load(&scenario, method)?;
+            let robot = ModelRobot::from_spec(&s.robot)?;
+            let nominal = study::prepare(&s, &robot)?;
+            let sched = gains::gain_schedule(&robot.control, &s, &nominal, s.cost.method)?;
+            let json = sched
+                .to_json()
+                .map_err(|e| SimError::Sweep(e.to_string()))?;
+            atomic::write(&output, json.as_bytes())?;
+            eprintln!(
+                "wrote {} ({} knots, K1 {}x{})",
+                output.display(),
+                sched.len(),
+                sched.dims().0,
+                sched.dims().1
+            );
+        }
+        Command::Eval {
+            robot,
+            model,
+            second_order,
+            input,
+            output,
+        } => {
+            let full = full_model(&robot).map_err(|e| match e {
+                SimError::Invalid { message, .. } => SimError::invalid("--robot", message),
+                e => e,
+            })?;
+            let m = match model {
+                ModelKind::Rigid => full.rigid(),
+                ModelKind::Full => full,
+            };
+            let text = std::fs::read_to_string(&input)
+                .map_err(|e| SimError::invalid("--input", format!("{}: {e}", input.display())))?;
+            let pts = eval::parse_points(&text, m.dof())?;
+            let res = eval::evaluate(&m, &pts, second_order)?;
+            let mut json = serde_json::to_string(&res).map_err(|e| SimError::Io {
+                path: "output".into(),
+                message: e.to_string(),
+            })?;
+            json.push('\n');
+            match output {
+                Some(p) => atomic::write(&p, json.as_bytes())?,
+                None => print!("{json}"),
+            }
+        }
+        Command::Study {
+            scenario,
+            out,
+            samples,
+            seed,
+            tolerance,
+        } => {
+            let s = load(&scenario, None)?;
+            let robot = ModelRobot::from_spec(&s.robot)?;
+            let opts = montecarlo::StudyOptions {
+                samples,
+                seed,
+                tolerance,
+                ..montecarlo::StudyOptions::default()
+            };
+            let res = montecarlo::run(&s, &robot, &opts)?;
+            montecarlo::write(&res, &out)?;
+            print!("{}", montecarlo::summary(&res));
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("dualtrack: error: {e}");
+            ExitCode::from(e.exit_code() as u8)
+        }
+    }
 }

@@ -148,12 +148,7 @@ fn joint_figure(res: &StudyResult, quantity: usize) -> Figure {
                     .map(|k| (t[k], nom.row(&nom.tau0, k)[i]))
                     .collect(),
             };
-            let mut series = vec![Series {
-                label: des_label.into(),
-                points: desired,
-                color: 0,
-                dashed: true,
-            }];
+            let mut series = Vec::with_capacity(runs.len() + 1);
             for (c, r) in runs.iter().enumerate() {
                 let pts = match quantity {
                     0 | 1 => (0..=nom.intervals)
@@ -170,6 +165,13 @@ fn joint_figure(res: &StudyResult, quantity: usize) -> Figure {
                     dashed: false,
                 });
             }
+            // The reference last, so that it stays visible on top of the curves.
+            series.push(Series {
+                label: des_label.into(),
+                points: desired,
+                color: 0,
+                dashed: true,
+            });
             Panel {
                 title: format!("joint {}", i + 1),
                 x_label: "t (s)".into(),

@@ -1,0 +1,423 @@
+//! `dualtrack study`: a seeded Monte Carlo robustness map beyond the paper.
+//!
+//! The grid is disturbance magnitude (up to `max_disturbance` rad) x link-mass factor
+//! (1 +- `max_mass_error`). In every cell `samples` cases are drawn with a seeded generator:
+//! the magnitude and mass factor uniform in the cell, a random sign per joint for the
+//! disturbance direction, a payload uniform in [0, `max_payload`] kg at the tool, and friction on
+//! with probability 1/2. Every controller of the scenario runs every case (in parallel with
+//! rayon). Success: final position error below `tolerance`, no torque limit exceeded
+//! (peak |tau| / limit <= 1) and no divergence.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::sync::Arc;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::atomic;
+use crate::closed_loop::{LoopOptions, simulate};
+use crate::controller::{ComputedTorque, Controller, Feedforward, Optimal, Pd};
+use crate::error::{Result, SimError};
+use crate::heatmap::{self, HeatPanel};
+use crate::metrics;
+use crate::nominal::Nominal;
+use crate::provider::{OptimalGains, RobotProvider};
+use crate::rng::Gaussian;
+use crate::scenario::{ControllerSpec, PlantSpec, Scenario};
+use crate::study::prepare;
+
+/// Options of the robustness study.
+#[derive(Debug, Clone)]
+pub struct StudyOptions {
+    /// Cases per grid cell.
+    pub samples: usize,
+    /// Seed of the case generator.
+    pub seed: u64,
+    /// Success tolerance on the final position error (rad).
+    pub tolerance: f64,
+    /// Largest disturbance magnitude (rad).
+    pub max_disturbance: f64,
+    /// Largest relative link-mass error.
+    pub max_mass_error: f64,
+    /// Largest payload (kg).
+    pub max_payload: f64,
+    /// Cells along the disturbance axis.
+    pub disturbance_cells: usize,
+    /// Cells along the mass axis.
+    pub mass_cells: usize,
+    /// Show a progress bar.
+    pub progress: bool,
+}
+
+impl Default for StudyOptions {
+    fn default() -> Self {
+        Self {
+            samples: 8,
+            seed: 1,
+            tolerance: 1e-3,
+            max_disturbance: 1.0,
+            max_mass_error: 0.3,
+            max_payload: 2.0,
+            disturbance_cells: 5,
+            mass_cells: 5,
+            progress: true,
+        }
+    }
+}
+
+/// One drawn case.
+#[derive(Debug, Clone, Serialize)]
+pub struct Case {
+    /// Grid cell (disturbance index, mass index).
+    pub cell: (usize, usize),
+    /// Disturbance magnitude (rad).
+    pub disturbance: f64,
+    /// Direction signs.
+    pub direction: Vec<f64>,
+    /// Link-mass factor.
+    pub mass_scale: f64,
+    /// Payload (kg).
+    pub payload: f64,
+    /// Friction on.
+    pub friction: bool,
+}
+
+/// Outcome of one controller on one case.
+#[derive(Debug, Clone, Serialize)]
+pub struct Outcome {
+    /// Controller name.
+    pub controller: String,
+    /// Case index.
+    pub case: usize,
+    /// Final position error (rad); infinite when diverged.
+    pub final_position_error: f64,
+    /// Max peak torque ratio over joints.
+    pub peak_torque_ratio: f64,
+    /// Diverged.
+    pub diverged: bool,
+    /// Success by the study's criterion.
+    pub success: bool,
+}
+
+/// Per-controller statistics.
+#[derive(Debug, Clone, Serialize)]
+pub struct ControllerStats {
+    /// Controller name.
+    pub controller: String,
+    /// Fraction of successful cases.
+    pub success_rate: f64,
+    /// Median final position error (rad).
+    pub median_final_error: f64,
+    /// 95th percentile of the final position error (rad).
+    pub p95_final_error: f64,
+    /// Success rate per cell, [disturbance][mass].
+    pub cell_success: Vec<Vec<f64>>,
+}
+
+/// The whole study.
+#[derive(Debug, Clone, Serialize)]
+pub struct StudyReport {
+    /// Scenario name.
+    pub scenario: String,
+    /// Seed.
+    pub seed: u64,
+    /// Tolerance (rad).
+    pub tolerance: f64,
+    /// Disturbance cell edges (rad).
+    pub disturbance_edges: Vec<f64>,
+    /// Mass-factor cell edges.
+    pub mass_edges: Vec<f64>,
+    /// Drawn cases.
+    pub cases: Vec<Case>,
+    /// Outcomes, controller-major.
+    pub outcomes: Vec<Outcome>,
+    /// Per-controller statistics.
+    pub stats: Vec<ControllerStats>,
+    /// Wall time (s).
+    pub wall_time: f64,
+}
+
+fn edges(lo: f64, hi: f64, cells: usize) -> Vec<f64> {
+    (0..=cells)
+        .map(|i| lo + (hi - lo) * i as f64 / cells as f64)
+        .collect()
+}
+
+/// Draws the cases (deterministic in the seed).
+pub fn draw_cases(n: usize, opts: &StudyOptions) -> Vec<Case> {
+    let de = edges(0.0, opts.max_disturbance, opts.disturbance_cells);
+    let me = edges(
+        1.0 - opts.max_mass_error,
+        1.0 + opts.max_mass_error,
+        opts.mass_cells,
+    );
+    let mut g = Gaussian::new(opts.seed);
+    let mut cases = Vec::new();
+    for i in 0..opts.disturbance_cells {
+        for j in 0..opts.mass_cells {
+            for _ in 0..opts.samples {
+                let d = de[i] + (de[i + 1] - de[i]) * g.uniform();
+                let m = me[j] + (me[j + 1] - me[j]) * g.uniform();
+                let direction = (0..n)
+                    .map(|_| if g.uniform() < 0.5 { -1.0 } else { 1.0 })
+                    .collect();
+                cases.push(Case {
+                    cell: (i, j),
+                    disturbance: d,
+                    direction,
+                    mass_scale: m,
+                    payload: opts.max_payload * g.uniform(),
+                    friction: g.uniform() < 0.5,
+                });
+            }
+        }
+    }
+    cases
+}
+
+fn controller(
+    spec: &ControllerSpec,
+    nominal: &Arc<Nominal>,
+    robot: &dyn RobotProvider,
+    gains: Option<&OptimalGains>,
+) -> Result<Box<dyn Controller>> {
+    Ok(match spec {
+        ControllerSpec::Feedforward { name } => Box::new(Feedforward::new(name, nominal.clone())),
+        ControllerSpec::Pd { name, kp, kd } => {
+            Box::new(Pd::new(name, nominal.clone(), kp.clone(), kd.clone())?)
+        }
+        ControllerSpec::ComputedTorque { name, omega, zeta } => Box::new(ComputedTorque::new(
+            name,
+            nominal.clone(),
+            robot.control_model()?,
+            omega,
+            zeta,
+        )?),
+        ControllerSpec::Optimal { name } => {
+            let g =
+                gains.ok_or_else(|| SimError::Sweep("optimal gains were not computed".into()))?;
+            Box::new(Optimal::new(name, nominal.clone(), g.gains.clone())?)
+        }
+    })
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let i = ((sorted.len() - 1) as f64 * p).round() as usize;
+    sorted[i]
+}
+
+/// Runs the study.
+pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Result<StudyReport> {
+    if opts.samples == 0 || opts.disturbance_cells == 0 || opts.mass_cells == 0 {
+        return Err(SimError::invalid("--samples", "must be >= 1"));
+    }
+    if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
+        return Err(SimError::invalid("--tolerance", "must be > 0"));
+    }
+    let start = std::time::Instant::now();
+    let nominal = prepare(s, robot)?;
+    let gains = if s
+        .controllers
+        .iter()
+        .any(|c| matches!(c, ControllerSpec::Optimal { .. }))
+    {
+        Some(robot.optimal_gains(s, &nominal)?)
+    } else {
+        None
+    };
+    let n = robot.dof();
+    let limits = robot.torque_limits();
+    let cases = draw_cases(n, opts);
+    let jobs: Vec<(usize, usize)> = (0..s.controllers.len())
+        .flat_map(|c| (0..cases.len()).map(move |k| (c, k)))
+        .collect();
+    let bar = if opts.progress {
+        let b = ProgressBar::new(jobs.len() as u64);
+        if let Ok(st) =
+            ProgressStyle::with_template("{msg:>12} [{bar:40}] {pos}/{len} runs ({eta})")
+        {
+            b.set_style(st.progress_chars("=> "));
+        }
+        b.set_message("monte carlo");
+        b
+    } else {
+        ProgressBar::hidden()
+    };
+    let outcomes: Vec<Result<Outcome>> = jobs
+        .par_iter()
+        .map(|&(ci, k)| {
+            let case = &cases[k];
+            let spec = PlantSpec {
+                name: format!("case{k}"),
+                friction: case.friction,
+                mass_scale: case.mass_scale,
+                payload_mass: case.payload,
+                payload_com: vec![0.0; 3],
+                noise_q: 0.0,
+                noise_qd: 0.0,
+                seed: 0,
+            };
+            let mut plant = robot.plant(&spec)?;
+            let mut ctrl = controller(&s.controllers[ci], &nominal, robot, gains.as_ref())?;
+            let mut x0 = vec![0.0; 2 * n];
+            for i in 0..n {
+                x0[i] = s.trajectory.q0[i] + case.disturbance * case.direction[i];
+            }
+            let lo = LoopOptions {
+                substeps: s.timing.substeps,
+                saturation: s.timing.saturation,
+                ..LoopOptions::default()
+            };
+            let name = s.controllers[ci].name().to_string();
+            let out = match simulate(plant.as_mut(), ctrl.as_mut(), &nominal, &x0, &lo) {
+                Ok(tr) => {
+                    let m = metrics::compute(
+                        &name,
+                        &spec.name,
+                        case.disturbance,
+                        &tr,
+                        &nominal,
+                        &limits,
+                    );
+                    let peak = m.peak_torque_ratio.iter().cloned().fold(0.0, f64::max);
+                    Outcome {
+                        controller: name,
+                        case: k,
+                        final_position_error: m.final_position_error,
+                        peak_torque_ratio: peak,
+                        diverged: false,
+                        success: m.final_position_error < opts.tolerance && peak <= 1.0,
+                    }
+                }
+                Err(SimError::Diverged { .. }) | Err(SimError::Dynamics(_)) => Outcome {
+                    controller: name,
+                    case: k,
+                    final_position_error: f64::INFINITY,
+                    peak_torque_ratio: f64::INFINITY,
+                    diverged: true,
+                    success: false,
+                },
+                Err(e) => return Err(e),
+            };
+            bar.inc(1);
+            Ok(out)
+        })
+        .collect();
+    bar.finish_and_clear();
+    let outcomes = outcomes.into_iter().collect::<Result<Vec<_>>>()?;
+    let mut stats = Vec::new();
+    for c in &s.controllers {
+        let mine: Vec<&Outcome> = outcomes
+            .iter()
+            .filter(|o| o.controller == c.name())
+            .collect();
+        let mut errs: Vec<f64> = mine.iter().map(|o| o.final_position_error).collect();
+        errs.sort_by(f64::total_cmp);
+        let mut cell = vec![vec![0.0; opts.mass_cells]; opts.disturbance_cells];
+        for o in &mine {
+            let (i, j) = cases[o.case].cell;
+            if o.success {
+                cell[i][j] += 1.0 / opts.samples as f64;
+            }
+        }
+        stats.push(ControllerStats {
+            controller: c.name().to_string(),
+            success_rate: mine.iter().filter(|o| o.success).count() as f64
+                / mine.len().max(1) as f64,
+            median_final_error: percentile(&errs, 0.5),
+            p95_final_error: percentile(&errs, 0.95),
+            cell_success: cell,
+        });
+    }
+    Ok(StudyReport {
+        scenario: s.name.clone(),
+        seed: opts.seed,
+        tolerance: opts.tolerance,
+        disturbance_edges: edges(0.0, opts.max_disturbance, opts.disturbance_cells),
+        mass_edges: edges(
+            1.0 - opts.max_mass_error,
+            1.0 + opts.max_mass_error,
+            opts.mass_cells,
+        ),
+        cases,
+        outcomes,
+        stats,
+        wall_time: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// Markdown table of the per-controller statistics.
+pub fn table(r: &StudyReport) -> String {
+    let mut s = String::from(
+        "| controller | success rate | median final error (rad) | 95th pct final error (rad) |\n| --- | ---: | ---: | ---: |\n",
+    );
+    for c in &r.stats {
+        let _ = writeln!(
+            s,
+            "| {} | {:.1}% | {:.3e} | {:.3e} |",
+            c.controller,
+            100.0 * c.success_rate,
+            c.median_final_error,
+            c.p95_final_error
+        );
+    }
+    s
+}
+
+/// Terminal summary.
+pub fn summary(r: &StudyReport) -> String {
+    format!(
+        "dualtrack study: {} ({} cases x {} controllers, seed {}, tolerance {} rad, {:.1} s)\n\n{}",
+        r.scenario,
+        r.cases.len(),
+        r.stats.len(),
+        r.seed,
+        r.tolerance,
+        r.wall_time,
+        table(r)
+    )
+}
+
+/// Writes `study.json`, `study.md` and `plots/robustness.{png,svg}` into `dir`.
+pub fn write(r: &StudyReport, dir: &Path) -> Result<()> {
+    let mut json = serde_json::to_string_pretty(r).map_err(|e| SimError::Io {
+        path: "study.json".into(),
+        message: e.to_string(),
+    })?;
+    json.push('\n');
+    let md = format!(
+        "# Robustness study: {}\n\nSeed {}, success = final position error < {} rad and no torque limit exceeded.\nWall time {:.1} s.\n\n{}",
+        r.scenario,
+        r.seed,
+        r.tolerance,
+        r.wall_time,
+        table(r)
+    );
+    let panels: Vec<HeatPanel> = r
+        .stats
+        .iter()
+        .map(|c| HeatPanel {
+            title: format!("{} ({:.0}% overall)", c.controller, 100.0 * c.success_rate),
+            x_label: "initial disturbance d (rad)".into(),
+            y_label: "link mass factor".into(),
+            x_edges: r.disturbance_edges.clone(),
+            y_edges: r.mass_edges.clone(),
+            values: c.cell_success.clone(),
+        })
+        .collect();
+    atomic::write(&dir.join("study.json"), json.as_bytes())?;
+    atomic::write(&dir.join("study.md"), md.as_bytes())?;
+    heatmap::save(
+        &dir.join("plots").join("robustness"),
+        &format!(
+            "{}: success rate (payload 0-{} kg, friction random)",
+            r.scenario, 2
+        ),
+        &panels,
+    )
+}

@@ -1,0 +1,121 @@
+//! Robots known to the program (`puma560`, or a URDF file) as [`RobotProvider`]s built on the
+//! dynamics crate. Plants are built from the robot's full model with the scenario's mismatches
+//! applied explicitly (`without_friction`, `with_mass_scale`, `with_payload`); the control model
+//! is a separate object, never shared with a plant.
+
+use dynamics::Model;
+
+use crate::error::{Result, SimError};
+use crate::model_dynamics::ModelDynamics;
+use crate::nominal::Nominal;
+use crate::provider::{OptimalGains, RobotProvider};
+use crate::robot::RobotDynamics;
+use crate::scenario::{PlantSpec, RobotSpec, Scenario};
+
+/// A robot described by a dynamics `Model` (its full model: armature and friction).
+#[derive(Debug, Clone)]
+pub struct ModelRobot {
+    /// The full model (armature and friction as described).
+    pub full: Model,
+    /// The control model derived from it by the scenario's `robot` options.
+    pub control: Model,
+}
+
+fn model_err(key: &str, e: dynamics::ModelError) -> SimError {
+    SimError::invalid(key, e.to_string())
+}
+
+/// The full model of a robot name: `puma560` or a URDF path.
+pub fn full_model(name: &str) -> Result<Model> {
+    if name == "puma560" {
+        return Ok(puma560::model());
+    }
+    if name.ends_with(".urdf") {
+        return dynamics::from_urdf_file(name).map_err(|e| model_err("robot.name", e));
+    }
+    Err(SimError::invalid(
+        "robot.name",
+        format!("unknown robot {name:?} (known: puma560, or a path ending in .urdf)"),
+    ))
+}
+
+impl ModelRobot {
+    /// From the scenario's robot options.
+    pub fn from_spec(spec: &RobotSpec) -> Result<Self> {
+        let full = full_model(&spec.name)?;
+        let control = match (spec.armature, spec.friction) {
+            (true, true) => full.clone(),
+            (true, false) => full.without_friction(),
+            (false, false) => full.rigid(),
+            (false, true) => {
+                return Err(SimError::invalid(
+                    "robot.friction",
+                    "a control model with friction but without armature is not supported",
+                ));
+            }
+        };
+        Ok(Self { full, control })
+    }
+
+    /// The plant model of `spec` (see the module docs).
+    pub fn plant_model(&self, spec: &PlantSpec, index: Option<usize>) -> Result<Model> {
+        let key = |f: &str| match index {
+            Some(k) => format!("plants[{k}].{f}"),
+            None => format!("plant.{f}"),
+        };
+        // Start from the control model's armature choice; friction as the plant asks.
+        let has_armature = self.control.armature().any(|a| a != 0.0);
+        let mut m = match (has_armature, spec.friction) {
+            (true, true) => self.full.clone(),
+            (true, false) => self.full.without_friction(),
+            (false, false) => self.full.rigid(),
+            (false, true) => {
+                return Err(SimError::invalid(
+                    key("friction"),
+                    "friction on a rigid (armature-free) control model is not supported",
+                ));
+            }
+        };
+        if spec.mass_scale != 1.0 {
+            m = m
+                .with_mass_scale(spec.mass_scale)
+                .map_err(|e| model_err(&key("mass_scale"), e))?;
+        }
+        if spec.payload_mass != 0.0 {
+            let c = [
+                spec.payload_com[0],
+                spec.payload_com[1],
+                spec.payload_com[2],
+            ];
+            m = m
+                .with_payload(spec.payload_mass, c)
+                .map_err(|e| model_err(&key("payload_mass"), e))?;
+        }
+        Ok(m)
+    }
+}
+
+impl RobotProvider for ModelRobot {
+    fn dof(&self) -> usize {
+        self.control.dof()
+    }
+    fn position_limits(&self) -> Vec<(f64, f64)> {
+        self.control
+            .position_limits()
+            .iter()
+            .map(|l| (l[0], l[1]))
+            .collect()
+    }
+    fn torque_limits(&self) -> Vec<f64> {
+        self.control.torque_limits().to_vec()
+    }
+    fn control_model(&self) -> Result<Box<dyn RobotDynamics>> {
+        Ok(Box::new(ModelDynamics::new(self.control.clone())))
+    }
+    fn plant(&self, spec: &PlantSpec) -> Result<Box<dyn RobotDynamics>> {
+        Ok(Box::new(ModelDynamics::new(self.plant_model(spec, None)?)))
+    }
+    fn optimal_gains(&self, scenario: &Scenario, nominal: &Nominal) -> Result<OptimalGains> {
+        crate::gains::optimal_gains(&self.control, scenario, nominal)
+    }
+}

@@ -1,0 +1,206 @@
+//! The `dualtrack` program end to end: `eval` against the reference vectors, and the error
+//! contract (exit code 2, a message naming the point and field, nothing written).
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use serde_json::Value;
+
+const REF: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../../shared/reference/puma560_vectors.json"
+);
+
+fn exe() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_dualtrack"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("dualtrack-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn flat(v: &Value, out: &mut Vec<f64>) {
+    match v {
+        Value::Array(a) => a.iter().for_each(|x| flat(x, out)),
+        Value::Number(n) => out.push(n.as_f64().unwrap()),
+        _ => panic!("not numeric: {v}"),
+    }
+}
+
+/// Max of |ours - ref| / scale over entries; `relative_to_max` scales by the largest |ref|.
+fn err(ours: &Value, reference: &Value, relative_to_max: bool) -> f64 {
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    flat(ours, &mut a);
+    flat(reference, &mut b);
+    assert_eq!(a.len(), b.len());
+    let big = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    a.iter()
+        .zip(&b)
+        .map(|(x, y)| {
+            (x - y).abs()
+                / if relative_to_max {
+                    big
+                } else {
+                    y.abs().max(1.0)
+                }
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn eval_rigid_second_order_matches_reference() {
+    let dir = tmp("eval");
+    let out = dir.join("out.json");
+    let st = exe()
+        .args([
+            "eval",
+            "--robot",
+            "puma560",
+            "--model",
+            "rigid",
+            "--second-order",
+            "--input",
+            REF,
+        ])
+        .arg("--output")
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let ours: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let reference: Value = serde_json::from_str(&std::fs::read_to_string(REF).unwrap()).unwrap();
+    let (op, rp) = (
+        ours["points"].as_array().unwrap(),
+        reference["points"].as_array().unwrap(),
+    );
+    assert_eq!(op.len(), 20);
+    let mut worst: f64 = 0.0;
+    let mut n_second = 0;
+    for (o, r) in op.iter().zip(rp) {
+        for (mine, theirs, rel) in [
+            ("tau", "tau_rigid", false),
+            ("mass_matrix", "M_rigid", false),
+            ("gravity", "g", false),
+            ("coriolis", "c", false),
+            ("dtau_dq", "dtau_dq", false),
+            ("dtau_dqd", "dtau_dqd", false),
+            ("ddq_dq", "ddq_dq", true),
+            ("ddq_dqd", "ddq_dqd", true),
+            ("minv", "Minv", true),
+        ] {
+            let e = err(&o[mine], &r[theirs], rel);
+            assert!(e < 1e-9, "{} {mine}: {e:e}", r["label"]);
+            worst = worst.max(e);
+        }
+        if let Some(so) = r.get("second_order") {
+            n_second += 1;
+            for f in ["d2tau_dq2", "d2tau_dq_dqd", "d2tau_dqd2"] {
+                let e = err(&o[f], &so[f], false);
+                assert!(e < 1e-9, "{} {f}: {e:e}", r["label"]);
+            }
+            let e = err(&o["dM_dq"], &so["dM_dq"], false);
+            assert!(e < 1e-9, "{} dM_dq: {e:e}", r["label"]);
+        }
+    }
+    assert!(n_second >= 5);
+    eprintln!("eval vs reference: worst scaled error {worst:e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn eval_full_model_adds_armature_and_friction() {
+    let dir = tmp("evalfull");
+    let out = dir.join("out.json");
+    let st = exe()
+        .args(["eval", "--robot", "puma560", "--input", REF])
+        .arg("--output")
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let ours: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let reference: Value = serde_json::from_str(&std::fs::read_to_string(REF).unwrap()).unwrap();
+    for (o, r) in ours["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(reference["points"].as_array().unwrap())
+    {
+        assert!(
+            err(&o["tau"], &r["tau_full"], false) < 1e-9,
+            "{}",
+            r["label"]
+        );
+        assert!(
+            err(&o["mass_matrix"], &r["M_full"], false) < 1e-9,
+            "{}",
+            r["label"]
+        );
+        assert!(o.get("d2tau_dq2").is_none());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_eval_input_names_point_and_field_and_writes_nothing() {
+    let dir = tmp("bad");
+    let input = dir.join("in.json");
+    let out = dir.join("out.json");
+    let z = "[0,0,0,0,0,0]";
+    std::fs::write(
+        &input,
+        format!(r#"{{"points": [{{"q": {z}, "qd": {z}, "qdd": {z}}}, {{"q": {z}, "qd": [0,0,0,0,0], "qdd": {z}}}]}}"#),
+    )
+    .unwrap();
+    let o = exe()
+        .args(["eval", "--robot", "puma560", "--input"])
+        .arg(&input)
+        .arg("--output")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let msg = String::from_utf8_lossy(&o.stderr);
+    assert!(msg.contains("points[1].qd"), "{msg}");
+    assert!(!out.exists());
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        1,
+        "only the input is left"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn invalid_scenario_exits_with_code_2_naming_the_key() {
+    let dir = tmp("scen");
+    let text = dualtrack_sim::scenario::BUILTIN_PAPER.replace("tf = 2.0", "tf = 0.0");
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, text).unwrap();
+    let o = exe()
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("trajectory.tf"));
+    assert!(!dir.join("out").exists());
+    let unknown = dualtrack_sim::scenario::BUILTIN_PAPER.replace("[timing]", "[timing]\nrate = 5");
+    std::fs::write(&path, unknown).unwrap();
+    let o = exe()
+        .arg("gains")
+        .arg(&path)
+        .arg("--output")
+        .arg(dir.join("g.json"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("rate"));
+    assert!(!dir.join("g.json").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
