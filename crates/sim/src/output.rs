@@ -60,7 +60,9 @@ pub fn run_csv(res: &StudyResult, r: &RunResult) -> String {
     let mut s = String::from("t");
     for name in ["q", "qd", "q_des", "qd_des", "tau", "tau0"] {
         for i in 1..=n {
-            let _ = write!(s, ",{name}{i}");
+            // `tau0_i` keeps the nominal torque apart from `tau`.
+            let sep = if name == "tau0" { "_" } else { "" };
+            let _ = write!(s, ",{name}{sep}{i}");
         }
     }
     s.push('\n');
@@ -177,6 +179,7 @@ fn joint_figure(res: &StudyResult, quantity: usize) -> Figure {
                 x_label: "t (s)".into(),
                 y_label: unit.into(),
                 series,
+                legend_lower_left: false,
             }
         })
         .collect();
@@ -218,6 +221,7 @@ fn error_figure(res: &StudyResult) -> Figure {
                 x_label: "t (s)".into(),
                 y_label: "log10 |q - q0| (rad)".into(),
                 series,
+                legend_lower_left: true,
             });
         }
     }
@@ -245,8 +249,9 @@ fn gains_figure(res: &StudyResult) -> Result<Option<Figure>> {
         let t = k as f64 * nom.h;
         g.gains.k1(t, &mut k1)?;
         for i in 0..n {
-            pos[i].push((t, k1[i * nx + i]));
-            vel[i].push((t, k1[i * nx + n + i]));
+            // log10 |K|: the gains grow like 1/(tf - t)^2 and 1/(tf - t) near tf.
+            pos[i].push((t, k1[i * nx + i].abs().max(1e-16).log10()));
+            vel[i].push((t, k1[i * nx + n + i].abs().max(1e-16).log10()));
         }
     }
     let mk = |v: Vec<Vec<(f64, f64)>>, label: &str| -> Vec<Series> {
@@ -254,7 +259,7 @@ fn gains_figure(res: &StudyResult) -> Result<Option<Figure>> {
             .enumerate()
             .map(|(i, points)| Series {
                 label: format!(
-                    "{label}[{}][{}]",
+                    "K1[{}][{}]",
                     i + 1,
                     if label == "Kq" { i + 1 } else { n + i + 1 }
                 ),
@@ -266,23 +271,25 @@ fn gains_figure(res: &StudyResult) -> Result<Option<Figure>> {
     };
     Ok(Some(Figure {
         title: format!(
-            "{}: optimal gains K1(t) (diagonal blocks)",
+            "{}: optimal gains K1(t), diagonals of the position and velocity blocks (log scale)",
             res.scenario.name
         ),
         rows: 1,
         cols: 2,
         panels: vec![
             Panel {
-                title: "position gains K1[i][i]".into(),
+                title: "position gains |K1[i][i]|".into(),
                 x_label: "t (s)".into(),
-                y_label: "N m / rad".into(),
+                y_label: "log10 |K1| (N m / rad)".into(),
                 series: mk(pos, "Kq"),
+                legend_lower_left: false,
             },
             Panel {
-                title: "velocity gains K1[i][n+i]".into(),
+                title: "velocity gains |K1[i][n+i]|".into(),
                 x_label: "t (s)".into(),
-                y_label: "N m s / rad".into(),
+                y_label: "log10 |K1| (N m s / rad)".into(),
                 series: mk(vel, "Kqd"),
+                legend_lower_left: false,
             },
         ],
         size: (1400, 520),

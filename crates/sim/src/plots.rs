@@ -50,6 +50,8 @@ pub struct Panel {
     pub y_label: String,
     /// Curves.
     pub series: Vec<Series>,
+    /// Put the legend in the lower left corner (default: upper right).
+    pub legend_lower_left: bool,
 }
 
 /// A titled grid of panels.
@@ -118,7 +120,7 @@ where
         .caption(&panel.title, ("sans-serif", 18))
         .margin(8)
         .x_label_area_size(38)
-        .y_label_area_size(62)
+        .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|e| e.to_string())?;
     chart
@@ -156,7 +158,11 @@ where
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 12))
-        .position(SeriesLabelPosition::UpperRight)
+        .position(if panel.legend_lower_left {
+            SeriesLabelPosition::LowerLeft
+        } else {
+            SeriesLabelPosition::UpperRight
+        })
         .draw()
         .map_err(|e| e.to_string())?;
     Ok(())
@@ -235,6 +241,7 @@ mod tests {
                         color: k,
                         dashed: k == 0,
                     }],
+                    legend_lower_left: k == 1,
                 })
                 .collect(),
         };
