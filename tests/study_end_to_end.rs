@@ -111,3 +111,17 @@ fn short_study_converges_and_writes_every_output() {
     assert!(info["precompute_wall_time"].as_f64().unwrap() > 0.0);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn discrete_sweep_gains_also_meet_the_terminal_constraint() {
+    let mut s = short_scenario();
+    s.cost.method = dualtrack::sim::scenario::SweepMethod::Discrete;
+    s.disturbances.magnitudes = vec![0.2];
+    s.controllers
+        .retain(|c| matches!(c, ControllerSpec::Optimal { .. }));
+    let robot = ModelRobot::from_spec(&s.robot).unwrap();
+    let res = run_study(&s, &robot, false).unwrap();
+    let m = &res.runs[0].metrics;
+    assert!(m.final_position_error < 1e-6, "{m:?}");
+    assert!(m.peak_torque_ratio.iter().all(|p| *p < 1.0), "{m:?}");
+}

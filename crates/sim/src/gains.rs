@@ -184,11 +184,7 @@ pub fn gain_schedule(
     });
     let mut sched = match method {
         SweepMethod::Continuous => sweep::sweep_continuous(&mut sm, &terminal, &grid, &opts),
-        SweepMethod::Discrete => {
-            return Err(SimError::Sweep(
-                "the discrete sweep (sweep::sweep_discrete) is not in the sweep crate yet".into(),
-            ));
-        }
+        SweepMethod::Discrete => sweep::sweep_discrete(&mut sm, &terminal, &grid, &opts),
     }
     .map_err(|e| SimError::Sweep(e.to_string()))?;
     let x0 = (0..=nominal.intervals)

@@ -84,7 +84,7 @@ enum Command {
         #[arg(long, default_value = "results/study")]
         out: PathBuf,
         /// Samples per grid cell.
-        #[arg(long, default_value_t = 8)]
+        #[arg(long, default_value_t = 4)]
         samples: usize,
         /// Random seed.
         #[arg(long, default_value_t = 1)]

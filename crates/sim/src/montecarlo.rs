@@ -54,7 +54,7 @@ pub struct StudyOptions {
 impl Default for StudyOptions {
     fn default() -> Self {
         Self {
-            samples: 8,
+            samples: 4,
             seed: 1,
             tolerance: 1e-3,
             max_disturbance: 1.0,
@@ -108,6 +108,10 @@ pub struct ControllerStats {
     pub controller: String,
     /// Fraction of successful cases.
     pub success_rate: f64,
+    /// Fraction of cases with the final position error below the tolerance (torque ignored).
+    pub converged_rate: f64,
+    /// Fraction of cases that stayed within the torque limits (error ignored).
+    pub within_limits_rate: f64,
     /// Median final position error (rad).
     pub median_final_error: f64,
     /// 95th percentile of the final position error (rad).
@@ -316,6 +320,9 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
             .iter()
             .filter(|o| o.controller == c.name())
             .collect();
+        let rate = |f: &dyn Fn(&Outcome) -> bool| {
+            mine.iter().filter(|o| f(o)).count() as f64 / mine.len().max(1) as f64
+        };
         let mut errs: Vec<f64> = mine.iter().map(|o| o.final_position_error).collect();
         errs.sort_by(f64::total_cmp);
         let mut cell = vec![vec![0.0; opts.mass_cells]; opts.disturbance_cells];
@@ -327,8 +334,9 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
         }
         stats.push(ControllerStats {
             controller: c.name().to_string(),
-            success_rate: mine.iter().filter(|o| o.success).count() as f64
-                / mine.len().max(1) as f64,
+            success_rate: rate(&|o: &Outcome| o.success),
+            converged_rate: rate(&|o: &Outcome| o.final_position_error < opts.tolerance),
+            within_limits_rate: rate(&|o: &Outcome| o.peak_torque_ratio <= 1.0),
             median_final_error: percentile(&errs, 0.5),
             p95_final_error: percentile(&errs, 0.95),
             cell_success: cell,
@@ -354,14 +362,16 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
 /// Markdown table of the per-controller statistics.
 pub fn table(r: &StudyReport) -> String {
     let mut s = String::from(
-        "| controller | success rate | median final error (rad) | 95th pct final error (rad) |\n| --- | ---: | ---: | ---: |\n",
+        "| controller | success rate | final error < tol | within torque limits | median final error (rad) | 95th pct final error (rad) |\n| --- | ---: | ---: | ---: | ---: | ---: |\n",
     );
     for c in &r.stats {
         let _ = writeln!(
             s,
-            "| {} | {:.1}% | {:.3e} | {:.3e} |",
+            "| {} | {:.1}% | {:.1}% | {:.1}% | {:.3e} | {:.3e} |",
             c.controller,
             100.0 * c.success_rate,
+            100.0 * c.converged_rate,
+            100.0 * c.within_limits_rate,
             c.median_final_error,
             c.p95_final_error
         );
