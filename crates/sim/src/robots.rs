@@ -119,3 +119,56 @@ impl RobotProvider for ModelRobot {
         crate::gains::optimal_gains(&self.control, scenario, nominal)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+
+    fn plant(s: &Scenario, f: impl FnOnce(&mut PlantSpec)) -> Model {
+        let robot = ModelRobot::from_spec(&s.robot).unwrap();
+        let mut spec = s.plants[0].clone();
+        f(&mut spec);
+        robot.plant_model(&spec, Some(0)).unwrap()
+    }
+
+    fn tau(m: &Model, qd: f64) -> Vec<f64> {
+        let mut md = ModelDynamics::new(m.clone());
+        let mut t = vec![0.0; 6];
+        md.inverse_dynamics(&puma560::QN, &[qd; 6], &[0.5; 6], &mut t)
+            .unwrap();
+        t
+    }
+
+    #[test]
+    fn plants_apply_their_mismatch_explicitly() {
+        let s = Scenario::builtin().unwrap();
+        let robot = ModelRobot::from_spec(&s.robot).unwrap();
+        let nominal = tau(&plant(&s, |_| {}), 0.3);
+        // The nominal plant equals the control model (armature, no friction) ...
+        assert_eq!(nominal, tau(&robot.control, 0.3));
+        // ... friction adds exactly the full model's torque ...
+        let fr = tau(&plant(&s, |p| p.friction = true), 0.3);
+        assert_eq!(fr, tau(&puma560::model(), 0.3));
+        assert!(fr.iter().zip(&nominal).any(|(a, b)| (a - b).abs() > 1e-3));
+        // ... heavier links need more torque on the shoulder, and so does a payload.
+        let heavy = tau(&plant(&s, |p| p.mass_scale = 1.3), 0.3);
+        assert!((heavy[1] - nominal[1]).abs() > 1.0);
+        let load = tau(&plant(&s, |p| p.payload_mass = 2.0), 0.3);
+        assert!((load[1] - nominal[1]).abs() > 0.5);
+        // Invalid mismatches are errors naming the key.
+        let mut spec = s.plants[0].clone();
+        spec.payload_mass = -1.0;
+        match robot.plant_model(&spec, Some(0)).unwrap_err() {
+            SimError::Invalid { key, .. } => assert_eq!(key, "plants[0].payload_mass"),
+            e => panic!("{e}"),
+        }
+    }
+
+    #[test]
+    fn unknown_robot_is_an_input_error() {
+        let e = full_model("stanford").unwrap_err();
+        assert_eq!(e.exit_code(), 2);
+        assert!(full_model("/nonexistent/robot.urdf").is_err());
+    }
+}

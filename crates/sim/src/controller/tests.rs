@@ -129,3 +129,36 @@ fn pendulum_model_is_consistent() {
     r.forward_dynamics(&q, &qd, &tau, &mut back).unwrap();
     assert!((back[0] - qdd[0]).abs() < 1e-14 && (back[1] - qdd[1]).abs() < 1e-14);
 }
+
+#[test]
+fn measurement_noise_is_seeded() {
+    let nom = nominal();
+    let run = |seed: u64| {
+        let mut pd = Pd::new("pd", nom.clone(), vec![100.0; 2], vec![20.0; 2]).unwrap();
+        let opts = LoopOptions {
+            noise_q: 1e-3,
+            noise_qd: 1e-2,
+            seed,
+            ..LoopOptions::default()
+        };
+        simulate(&mut robot(), &mut pd, &nom, &[0.1, 0.4, 0.0, 0.0], &opts).unwrap()
+    };
+    let (a, b, c) = (run(3), run(3), run(4));
+    assert_eq!(a.x, b.x);
+    assert_ne!(a.x, c.x);
+    let mut clean = Pd::new("pd", nom.clone(), vec![100.0; 2], vec![20.0; 2]).unwrap();
+    let d = simulate(
+        &mut robot(),
+        &mut clean,
+        &nom,
+        &[0.1, 0.4, 0.0, 0.0],
+        &LoopOptions::default(),
+    )
+    .unwrap();
+    let diff =
+        a.x.iter()
+            .zip(&d.x)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max);
+    assert!(diff > 1e-6 && diff < 0.05, "{diff}");
+}
