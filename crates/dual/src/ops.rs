@@ -1,6 +1,13 @@
 //! Arithmetic operators: dual ⊕ dual, dual ⊕ `T`, `f64`/`f32` ⊕ dual, inner dual ⊕ nested dual,
 //! their assign forms, `Neg`, `Sum` and `Product`.
 //!
+//! A primitive `f64`/`f32` on the left of a dual (and on the right of a nested dual) has
+//! *concrete* impls for nesting depths 1, 2 and 3, not one recursive impl
+//! `impl<T, N> Mul<Dual<T, N>> for f64 where f64: Mul<T, Output = T>`: that where-clause made
+//! rustc 1.95 fail with `error[E0275]: overflow evaluating the requirement f64: Mul<Dual<_, _>>`
+//! on plain `f64 * f64` in downstream crates (see the comment at `impl_scalar_lhs!`). For a deeper
+//! nest promote the primitive: `Dual::from_real(2.0) * x`.
+//!
 //! Rules (product, quotient): `(a + a'ε)(b + b'ε) = ab + (a'b + ab')ε`,
 //! `(a + a'ε)/(b + b'ε) = a/b + (a' - (a/b) b')/b ε`. The remainder `a % b = a - q b` with the
 //! integer `q = trunc(a/b)` (piecewise constant) has derivative `a' - q b'`.
@@ -10,7 +17,7 @@ use core::iter::{Product, Sum};
 use core::ops::{
     Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Rem, RemAssign, Sub, SubAssign,
 };
-use num_traits::{Float, Num, NumCast};
+use num_traits::{Float, Num, NumCast, One};
 
 // ---------------------------------------------------------------- dual ⊕ dual
 
@@ -162,98 +169,116 @@ impl_assign! {
 
 // ---------------------------------------------------------------- scalar ⊕ dual (scalar on the left)
 
-/// `S ⊕ Dual<T, N>` for a primitive `S` (`f64`, `f32`), recursively: it needs `S ⊕ T`, which
-/// holds for `T = S` and, through this same impl, for every nested dual over `S`.
+// Why these impls are concrete. The natural recursive form
+//
+//     impl<T, const N: usize> Mul<Dual<T, N>> for f64 where f64: Mul<T, Output = T> { .. }
+//
+// breaks plain float code in every crate that loads `dual` (and, in practice, `nalgebra`):
+// rustc checks `x * y` as `f64: Mul<?R>` *before* the right operand's type is known, the
+// where-clause turns that into `f64: Mul<?T>` with `?R = Dual<?T, ?N>`, and so on through
+// `Dual<Dual<Dual<..>>>` until rustc 1.95 gives up with `error[E0275]: overflow evaluating the
+// requirement f64: Mul<Dual<_, _>>` on an ordinary `f64 * f64`, `f64 / f64` or `1e-9 * x.abs()`
+// (whether it fires depends on unrelated code in the same crate; `tests/inference.rs` is the
+// regression test). The impls below have no where-clauses, so `f64 ⊕ ?R` never recurses: one impl
+// per primitive `S` (`f64`, `f32`) and nesting depth 1, 2, 3 (`Dual<S, N>`, `Dual<Dual<S, M>, N>`,
+// `Dual<Dual<Dual<S, L>, M>, N>`); deeper nests take a promoted constant (`Dual::from_real(s)`).
+// The same holds for a primitive on the right of a nested dual (further below).
+
+/// `S ⊕ Dual<T, N>` for the primitive `S` and the concrete inner type `T` (`S` itself or a dual
+/// over `S` of depth 1 or 2): each body uses the impl of the level below (`S ⊕ T`), never a
+/// where-clause.
 macro_rules! impl_scalar_lhs {
-    ($($S:ty),+) => {$(
-        impl<T, const N: usize> Add<Dual<T, N>> for $S
-        where
-            $S: Add<T, Output = T>,
-        {
-            type Output = Dual<T, N>;
+    ($S:ty: $([$($c:ident),+] $T:ty, $N:ident;)+) => {$(
+        impl<$(const $c: usize),+> Add<Dual<$T, $N>> for $S {
+            type Output = Dual<$T, $N>;
             #[inline]
-            fn add(self, rhs: Dual<T, N>) -> Dual<T, N> {
+            fn add(self, rhs: Dual<$T, $N>) -> Dual<$T, $N> {
                 Dual::new(self + rhs.re, rhs.eps)
             }
         }
 
-        impl<T: Copy + Neg<Output = T>, const N: usize> Sub<Dual<T, N>> for $S
-        where
-            $S: Sub<T, Output = T>,
-        {
-            type Output = Dual<T, N>;
+        impl<$(const $c: usize),+> Sub<Dual<$T, $N>> for $S {
+            type Output = Dual<$T, $N>;
             #[inline]
-            fn sub(self, rhs: Dual<T, N>) -> Dual<T, N> {
+            fn sub(self, rhs: Dual<$T, $N>) -> Dual<$T, $N> {
                 Dual::new(self - rhs.re, rhs.eps.map(|e| -e))
             }
         }
 
-        impl<T: Copy, const N: usize> Mul<Dual<T, N>> for $S
-        where
-            $S: Mul<T, Output = T>,
-        {
-            type Output = Dual<T, N>;
+        impl<$(const $c: usize),+> Mul<Dual<$T, $N>> for $S {
+            type Output = Dual<$T, $N>;
             #[inline]
-            fn mul(self, rhs: Dual<T, N>) -> Dual<T, N> {
+            fn mul(self, rhs: Dual<$T, $N>) -> Dual<$T, $N> {
                 Dual::new(self * rhs.re, rhs.eps.map(|e| self * e))
             }
         }
 
-        impl<T: Copy + Num + Neg<Output = T>, const N: usize> Div<Dual<T, N>> for $S
-        where
-            $S: Mul<T, Output = T>,
-        {
-            type Output = Dual<T, N>;
+        impl<$(const $c: usize),+> Div<Dual<$T, $N>> for $S {
+            type Output = Dual<$T, $N>;
             /// `s / b = s b⁻¹`, derivative `-s b' / b²`.
             #[inline]
-            fn div(self, rhs: Dual<T, N>) -> Dual<T, N> {
-                let inv = T::one() / rhs.re;
+            fn div(self, rhs: Dual<$T, $N>) -> Dual<$T, $N> {
+                let inv = <$T as One>::one() / rhs.re;
                 let q = self * inv;
                 let dq = -(q * inv);
                 Dual::new(q, rhs.eps.map(|e| e * dq))
             }
         }
 
-        impl<T: Float, const N: usize> Rem<Dual<T, N>> for $S {
-            type Output = Dual<T, N>;
+        impl<$(const $c: usize),+> Rem<Dual<$T, $N>> for $S {
+            type Output = Dual<$T, $N>;
+            /// `s % b` as the promoted constant's remainder (derivative `-q b'`).
             #[inline]
-            fn rem(self, rhs: Dual<T, N>) -> Dual<T, N> {
-                let lhs = <T as NumCast>::from(self).unwrap_or_else(T::nan);
+            fn rem(self, rhs: Dual<$T, $N>) -> Dual<$T, $N> {
+                let lhs = <$T as NumCast>::from(self).unwrap_or_else(<$T as Float>::nan);
                 Dual::constant(lhs) % rhs
             }
         }
     )+};
 }
 
-impl_scalar_lhs!(f64, f32);
+impl_scalar_lhs! {
+    f64:
+    [N] f64, N;
+    [M, N] Dual<f64, M>, N;
+    [L, M, N] Dual<Dual<f64, L>, M>, N;
+}
+
+impl_scalar_lhs! {
+    f32:
+    [N] f32, N;
+    [M, N] Dual<f32, M>, N;
+    [L, M, N] Dual<Dual<f32, L>, M>, N;
+}
 
 // ---------------------------------------------------------------- nested dual ⊕ primitive (right)
 
-/// `Dual<Dual<S, M>, N> ⊕ S` for a primitive `S` (the generic `Dual<T, N> ⊕ T` covers one level).
+/// `Dual<T, N> ⊕ S` for a primitive `S` and `T` a dual over `S` of depth 1 or 2 (the generic
+/// `Dual<T, N> ⊕ T` covers `T = S`), concrete for the same reason as the scalar-on-the-left impls.
 macro_rules! impl_nested_scalar_rhs {
-    ($($S:ty),+) => {$(
-        impl<const M: usize, const N: usize> Add<$S> for Dual<Dual<$S, M>, N> {
+    ($S:ty: $([$($c:ident),+] $T:ty, $N:ident;)+) => {$(
+        impl<$(const $c: usize),+> Add<$S> for Dual<$T, $N> {
             type Output = Self;
             #[inline]
             fn add(self, rhs: $S) -> Self {
                 Dual::new(self.re + rhs, self.eps)
             }
         }
-        impl<const M: usize, const N: usize> Sub<$S> for Dual<Dual<$S, M>, N> {
+        impl<$(const $c: usize),+> Sub<$S> for Dual<$T, $N> {
             type Output = Self;
             #[inline]
             fn sub(self, rhs: $S) -> Self {
                 Dual::new(self.re - rhs, self.eps)
             }
         }
-        impl<const M: usize, const N: usize> Mul<$S> for Dual<Dual<$S, M>, N> {
+        impl<$(const $c: usize),+> Mul<$S> for Dual<$T, $N> {
             type Output = Self;
             #[inline]
             fn mul(self, rhs: $S) -> Self {
                 Dual::new(self.re * rhs, self.eps.map(|e| e * rhs))
             }
         }
-        impl<const M: usize, const N: usize> Div<$S> for Dual<Dual<$S, M>, N> {
+        impl<$(const $c: usize),+> Div<$S> for Dual<$T, $N> {
             type Output = Self;
             #[inline]
             fn div(self, rhs: $S) -> Self {
@@ -261,25 +286,25 @@ macro_rules! impl_nested_scalar_rhs {
                 Dual::new(self.re * inv, self.eps.map(|e| e * inv))
             }
         }
-        impl<const M: usize, const N: usize> AddAssign<$S> for Dual<Dual<$S, M>, N> {
+        impl<$(const $c: usize),+> AddAssign<$S> for Dual<$T, $N> {
             #[inline]
             fn add_assign(&mut self, rhs: $S) {
                 *self = *self + rhs;
             }
         }
-        impl<const M: usize, const N: usize> SubAssign<$S> for Dual<Dual<$S, M>, N> {
+        impl<$(const $c: usize),+> SubAssign<$S> for Dual<$T, $N> {
             #[inline]
             fn sub_assign(&mut self, rhs: $S) {
                 *self = *self - rhs;
             }
         }
-        impl<const M: usize, const N: usize> MulAssign<$S> for Dual<Dual<$S, M>, N> {
+        impl<$(const $c: usize),+> MulAssign<$S> for Dual<$T, $N> {
             #[inline]
             fn mul_assign(&mut self, rhs: $S) {
                 *self = *self * rhs;
             }
         }
-        impl<const M: usize, const N: usize> DivAssign<$S> for Dual<Dual<$S, M>, N> {
+        impl<$(const $c: usize),+> DivAssign<$S> for Dual<$T, $N> {
             #[inline]
             fn div_assign(&mut self, rhs: $S) {
                 *self = *self / rhs;
@@ -288,7 +313,17 @@ macro_rules! impl_nested_scalar_rhs {
     )+};
 }
 
-impl_nested_scalar_rhs!(f64, f32);
+impl_nested_scalar_rhs! {
+    f64:
+    [M, N] Dual<f64, M>, N;
+    [L, M, N] Dual<Dual<f64, L>, M>, N;
+}
+
+impl_nested_scalar_rhs! {
+    f32:
+    [M, N] Dual<f32, M>, N;
+    [L, M, N] Dual<Dual<f32, L>, M>, N;
+}
 
 // ---------------------------------------------------------------- inner dual ⊕ nested dual
 
