@@ -92,6 +92,10 @@ struct RhsWork<B: LinAlg> {
     a: B::Mat,
     sd: B::Mat,
     dr: B::Mat,
+    /// n×n factor of the R (or W) equation.
+    f: B::Mat,
+    /// n×n scratch.
+    f2: B::Mat,
 }
 
 /// Eq. (34)-(36): `Ṡ = -MᵀS - SM + SDS - E`, `Ṙ = (SD - Mᵀ)R`, `Q̇ = RᵀDR`.
@@ -103,8 +107,10 @@ fn rhs<B: LinAlg>(c: &Coeffs<B>, y: &Srq<B>, w: &mut RhsWork<B>, dy: &mut Srq<B>
     la::axpy::<B>(&mut dy.s, -1.0, &c.e);
     la::symmetrize::<B>(&mut dy.s);
     if B::shape(&y.r).1 > 0 {
-        B::mul(&mut dy.r, false, 1.0, &w.sd, false, &y.r);
-        B::mul(&mut dy.r, true, -1.0, &c.mm, true, &y.r);
+        // Ṙ = (SD - Mᵀ) R: form the n×n factor (n² adds) and multiply once.
+        la::transpose_into::<B>(&mut w.f, &c.mm);
+        la::add_scaled::<B>(&mut w.f2, &w.sd, -1.0, &w.f);
+        B::mul(&mut dy.r, false, 1.0, &w.f2, false, &y.r);
         B::mul(&mut w.dr, false, 1.0, &c.d, false, &y.r);
         B::mul(&mut dy.q, false, 1.0, &y.r, true, &w.dr);
         la::symmetrize::<B>(&mut dy.q);
@@ -121,8 +127,9 @@ fn rhs_inverse<B: LinAlg>(c: &Coeffs<B>, y: &Srq<B>, w: &mut RhsWork<B>, dy: &mu
     la::add_sym_part::<B>(&mut dy.s, 1.0, &w.a);
     la::axpy::<B>(&mut dy.s, -1.0, &c.d);
     la::symmetrize::<B>(&mut dy.s);
-    B::mul(&mut dy.r, false, 1.0, &c.mm, false, &y.r);
-    B::mul(&mut dy.r, true, 1.0, &w.sd, false, &y.r);
+    // Ẇ = (M + PE) W: form the n×n factor (n² adds) and multiply once.
+    la::add_scaled::<B>(&mut w.f, &c.mm, 1.0, &w.sd);
+    B::mul(&mut dy.r, false, 1.0, &w.f, false, &y.r);
 }
 
 /// Gains from the inverse formulation: with `X = P⁻¹ G`,
@@ -262,6 +269,8 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
         a: B::zeros(n, n),
         sd: B::zeros(n, n),
         dr: B::zeros(n, p),
+        f: B::zeros(n, n),
+        f2: B::zeros(n, n),
     };
     let mut gw = GainWork::<B>::new(n, m, p);
     let inverse = match opts.formulation {

@@ -51,6 +51,45 @@ pub use model::{FnModel, Stage, StageModel, Tabulated, Terminal};
 pub use options::{Backend, FAER_CROSSOVER, Formulation, SweepOptions};
 pub use schedule::GainSchedule;
 
+/// Runs `$run` with the type alias `$B` set to the compile-time-sized backend
+/// [`linalg::Fixed`] when `(n, m)` is one of the compiled sizes (`n = 2m`, `m = 1..=6`: arms of
+/// one to six joints with state `(q, q̇)`), else to [`linalg::NalgebraStack`]. Both are nalgebra
+/// on the stack and give the same results up to round-off (tested).
+macro_rules! with_fixed {
+    ($n:expr, $m:expr, |$B:ident| $run:expr) => {
+        match ($n, $m) {
+            (12, 6) => {
+                type $B = linalg::Fixed<12, 6>;
+                $run
+            }
+            (10, 5) => {
+                type $B = linalg::Fixed<10, 5>;
+                $run
+            }
+            (8, 4) => {
+                type $B = linalg::Fixed<8, 4>;
+                $run
+            }
+            (6, 3) => {
+                type $B = linalg::Fixed<6, 3>;
+                $run
+            }
+            (4, 2) => {
+                type $B = linalg::Fixed<4, 2>;
+                $run
+            }
+            (2, 1) => {
+                type $B = linalg::Fixed<2, 1>;
+                $run
+            }
+            _ => {
+                type $B = linalg::NalgebraStack;
+                $run
+            }
+        }
+    };
+}
+
 /// Which concrete backend a problem of dims (n, m, p) runs on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ResolvedBackend {
@@ -96,7 +135,9 @@ pub fn sweep_continuous_traced<Mdl: StageModel + ?Sized>(
     let (n, m) = model.dims();
     match resolve_backend(opts.backend, n, m, terminal.p()) {
         ResolvedBackend::NalgebraStack => {
-            continuous::run::<linalg::NalgebraStack, _>(model, terminal, grid, opts, keep_trace)
+            with_fixed!(n, m, |B| continuous::run::<B, _>(
+                model, terminal, grid, opts, keep_trace
+            ))
         }
         ResolvedBackend::NalgebraHeap => {
             continuous::run::<linalg::NalgebraHeap, _>(model, terminal, grid, opts, keep_trace)
@@ -131,7 +172,9 @@ pub fn sweep_discrete_traced<Mdl: StageModel + ?Sized>(
     let (n, m) = model.dims();
     match resolve_backend(opts.backend, n, m, terminal.p()) {
         ResolvedBackend::NalgebraStack => {
-            discrete::run::<linalg::NalgebraStack, _>(model, terminal, grid, opts, keep_trace)
+            with_fixed!(n, m, |B| discrete::run::<B, _>(
+                model, terminal, grid, opts, keep_trace
+            ))
         }
         ResolvedBackend::NalgebraHeap => {
             discrete::run::<linalg::NalgebraHeap, _>(model, terminal, grid, opts, keep_trace)

@@ -65,7 +65,7 @@ pub(crate) fn check_matrix(
             got: a.shape(),
         });
     }
-    if a.iter().any(|v| !v.is_finite()) {
+    if a.as_slice().iter().any(|v| !v.is_finite()) {
         return Err(SweepError::NonFinite { t, what });
     }
     Ok(())
@@ -77,11 +77,13 @@ pub(crate) fn check_symmetric(
     t: f64,
 ) -> Result<(), SweepError> {
     let n = a.nrows();
-    let scale = a.amax().max(1.0);
+    let v = a.as_slice();
+    let scale = v.iter().fold(0.0_f64, |s, x| s.max(x.abs())).max(1.0);
     let mut asym: f64 = 0.0;
     for j in 0..n {
-        for i in 0..j {
-            asym = asym.max((a[(i, j)] - a[(j, i)]).abs());
+        let col = &v[j * n..j * n + j];
+        for (i, &aij) in col.iter().enumerate() {
+            asym = asym.max((aij - v[i * n + j]).abs());
         }
     }
     if asym > 1e-9 * scale {
@@ -249,7 +251,8 @@ impl StageModel for Tabulated {
         let a = &self.stages[k];
         let b = &self.stages[(k + 1).min(self.t.len() - 1)];
         let lerp = |dst: &mut DMatrix<f64>, x: &DMatrix<f64>, y: &DMatrix<f64>| {
-            for ((d, &xa), &yb) in dst.iter_mut().zip(x.iter()).zip(y.iter()) {
+            let it = x.as_slice().iter().zip(y.as_slice());
+            for (d, (&xa, &yb)) in dst.as_mut_slice().iter_mut().zip(it) {
                 *d = xa + w * (yb - xa);
             }
         };

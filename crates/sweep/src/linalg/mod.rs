@@ -4,10 +4,12 @@
 //! with `Par::Seq`). Everything is preallocated by the engine: no operation here allocates.
 
 mod faer_backend;
+mod fixed_backend;
 mod nalgebra_backend;
 mod ops;
 
 pub(crate) use faer_backend::Faer;
+pub(crate) use fixed_backend::Fixed;
 pub(crate) use nalgebra_backend::{NalgebraHeap, NalgebraStack, STACK_CAPACITY};
 pub(crate) use ops::*;
 
@@ -26,4 +28,20 @@ pub(crate) trait LinAlg {
     /// `c = alpha op(a) b` (`acc = false`) or `c += alpha op(a) b` (`acc = true`), with
     /// `op(a) = aᵀ` when `ta`.
     fn mul(c: &mut Self::Mat, acc: bool, alpha: f64, a: &Self::Mat, ta: bool, b: &Self::Mat);
+    /// `dst = x + alpha k` (same shapes).
+    fn add_scaled(dst: &mut Self::Mat, x: &Self::Mat, alpha: f64, k: &Self::Mat) {
+        ops::add_scaled_cols::<Self>(dst, x, alpha, k)
+    }
+    /// `y += alpha x` (same shapes).
+    fn axpy(y: &mut Self::Mat, alpha: f64, x: &Self::Mat) {
+        ops::axpy_cols::<Self>(y, alpha, x)
+    }
+    /// `a = (a + aᵀ)/2` (square `a`).
+    fn symmetrize(a: &mut Self::Mat) {
+        ops::symmetrize_elems::<Self>(a)
+    }
+    /// `a += alpha (b + bᵀ)` (square `a`, `b`).
+    fn add_sym_part(a: &mut Self::Mat, alpha: f64, b: &Self::Mat) {
+        ops::add_sym_part_elems::<Self>(a, alpha, b)
+    }
 }

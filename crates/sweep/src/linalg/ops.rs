@@ -4,11 +4,11 @@
 use super::LinAlg;
 use nalgebra::DMatrix;
 
-pub(crate) fn get<B: LinAlg>(a: &B::Mat, i: usize, j: usize) -> f64 {
+pub(crate) fn get<B: LinAlg + ?Sized>(a: &B::Mat, i: usize, j: usize) -> f64 {
     B::col(a, j)[i]
 }
 
-pub(crate) fn set<B: LinAlg>(a: &mut B::Mat, i: usize, j: usize, v: f64) {
+pub(crate) fn set<B: LinAlg + ?Sized>(a: &mut B::Mat, i: usize, j: usize, v: f64) {
     B::col_mut(a, j)[i] = v;
 }
 
@@ -22,6 +22,16 @@ pub(crate) fn copy<B: LinAlg>(dst: &mut B::Mat, src: &B::Mat) {
 
 /// `dst = x + alpha k`.
 pub(crate) fn add_scaled<B: LinAlg>(dst: &mut B::Mat, x: &B::Mat, alpha: f64, k: &B::Mat) {
+    B::add_scaled(dst, x, alpha, k)
+}
+
+/// [`add_scaled`] column by column (the default of [`LinAlg::add_scaled`]).
+pub(crate) fn add_scaled_cols<B: LinAlg + ?Sized>(
+    dst: &mut B::Mat,
+    x: &B::Mat,
+    alpha: f64,
+    k: &B::Mat,
+) {
     let (_, c) = B::shape(x);
     for j in 0..c {
         let d = B::col_mut(dst, j);
@@ -33,6 +43,11 @@ pub(crate) fn add_scaled<B: LinAlg>(dst: &mut B::Mat, x: &B::Mat, alpha: f64, k:
 
 /// `y += alpha x`.
 pub(crate) fn axpy<B: LinAlg>(y: &mut B::Mat, alpha: f64, x: &B::Mat) {
+    B::axpy(y, alpha, x)
+}
+
+/// [`axpy`] column by column (the default of [`LinAlg::axpy`]).
+pub(crate) fn axpy_cols<B: LinAlg + ?Sized>(y: &mut B::Mat, alpha: f64, x: &B::Mat) {
     let (_, c) = B::shape(x);
     for j in 0..c {
         for (yi, &xi) in B::col_mut(y, j).iter_mut().zip(B::col(x, j)) {
@@ -43,6 +58,11 @@ pub(crate) fn axpy<B: LinAlg>(y: &mut B::Mat, alpha: f64, x: &B::Mat) {
 
 /// `a = (a + aᵀ)/2` (square `a`): exact symmetry.
 pub(crate) fn symmetrize<B: LinAlg>(a: &mut B::Mat) {
+    B::symmetrize(a)
+}
+
+/// [`symmetrize`] element by element (the default of [`LinAlg::symmetrize`]).
+pub(crate) fn symmetrize_elems<B: LinAlg + ?Sized>(a: &mut B::Mat) {
     let (n, _) = B::shape(a);
     for j in 0..n {
         for i in 0..j {
@@ -55,6 +75,11 @@ pub(crate) fn symmetrize<B: LinAlg>(a: &mut B::Mat) {
 
 /// `a += bᵀ + b` where `a` and `b` are square (used for `-(MᵀS) - (MᵀS)ᵀ`).
 pub(crate) fn add_sym_part<B: LinAlg>(a: &mut B::Mat, alpha: f64, b: &B::Mat) {
+    B::add_sym_part(a, alpha, b)
+}
+
+/// [`add_sym_part`] element by element (the default of [`LinAlg::add_sym_part`]).
+pub(crate) fn add_sym_part_elems<B: LinAlg + ?Sized>(a: &mut B::Mat, alpha: f64, b: &B::Mat) {
     let (n, _) = B::shape(a);
     for j in 0..n {
         for i in 0..n {

@@ -1,0 +1,183 @@
+//! Compile-time-sized nalgebra backend for the small systems that matter most (a 6-joint arm:
+//! n = 12 states, m = 6 inputs, and its smaller siblings n = 2m). Every matrix lives in an
+//! `SMatrix<f64, N, N>` (column stride `N`, logical shape `r × c` with `r, c ≤ N`); a product whose
+//! dimensions are all in `{N, M}` runs on fixed-size views with a fixed-size column kernel (fully
+//! unrolled, vectorized, no allocation). Any other shape (e.g. `0 < p < n`,
+//! `p ≠ m`) falls back to per-column `gemv` on dynamic views, so every `p` stays correct.
+
+use super::LinAlg;
+use nalgebra::SMatrix;
+
+/// A matrix of logical shape `r × c` in an `N × N` buffer.
+#[derive(Clone, Debug)]
+pub(crate) struct Fx<const N: usize> {
+    r: usize,
+    c: usize,
+    m: SMatrix<f64, N, N>,
+}
+
+/// Fixed-size backend for `n = N`, `m = M` (requires `M ≤ N`).
+#[derive(Debug)]
+pub(crate) struct Fixed<const N: usize, const M: usize>;
+
+/// `c = alpha op(a) b + beta c` for `op(a): R×K`, `b: K×C` (`beta ∈ {0, 1}`; with `beta = 0`
+/// `c` is not read). Column-oriented: each column of `c` is accumulated in a register-resident
+/// `[f64; R]` (`Σ_k a_k (alpha b_kj)`), so with compile-time `R, K, C` the loops unroll and
+/// vectorize. `aᵀ` is formed explicitly first (n² moves against n³ multiply-adds).
+fn kern<const N: usize, const R: usize, const K: usize, const C: usize>(
+    c: &mut SMatrix<f64, N, N>,
+    beta: f64,
+    alpha: f64,
+    a: &SMatrix<f64, N, N>,
+    ta: bool,
+    b: &SMatrix<f64, N, N>,
+) {
+    let at;
+    let a = if ta {
+        at = a.transpose();
+        &at
+    } else {
+        a
+    };
+    let (acols, bcols) = (&a.data.0, &b.data.0);
+    for (cj, bj) in c.data.0.iter_mut().zip(bcols).take(C) {
+        let mut acc = [0.0_f64; R];
+        for (ak, &bkj) in acols.iter().zip(bj).take(K) {
+            let s = alpha * bkj;
+            for (x, &aik) in acc.iter_mut().zip(ak) {
+                *x += aik * s;
+            }
+        }
+        if beta == 0.0 {
+            cj[..R].copy_from_slice(&acc);
+        } else {
+            for (x, &v) in cj.iter_mut().zip(&acc) {
+                *x = beta * *x + v;
+            }
+        }
+    }
+}
+
+impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
+    type Mat = Fx<N>;
+
+    fn zeros(r: usize, c: usize) -> Self::Mat {
+        assert!(
+            r <= N && c <= N && M <= N,
+            "fixed backend too small (engine checks dims first)"
+        );
+        Fx {
+            r,
+            c,
+            m: SMatrix::zeros(),
+        }
+    }
+    fn shape(a: &Self::Mat) -> (usize, usize) {
+        (a.r, a.c)
+    }
+    fn col(a: &Self::Mat, j: usize) -> &[f64] {
+        &a.m.as_slice()[j * N..j * N + a.r]
+    }
+    fn col_mut(a: &mut Self::Mat, j: usize) -> &mut [f64] {
+        let r = a.r;
+        &mut a.m.as_mut_slice()[j * N..j * N + r]
+    }
+    // Element-wise operations on whole `N × N` buffers when the logical shape is `N × N`
+    // (the state-sized matrices that dominate); same operations, same order, same bits as the
+    // column-wise defaults.
+    fn add_scaled(dst: &mut Self::Mat, x: &Self::Mat, alpha: f64, k: &Self::Mat) {
+        if (x.r, x.c) == (N, N) {
+            dst.m
+                .zip_zip_apply(&x.m, &k.m, |d, xi, ki| *d = xi + alpha * ki);
+        } else {
+            super::ops::add_scaled_cols::<Self>(dst, x, alpha, k);
+        }
+    }
+    fn axpy(y: &mut Self::Mat, alpha: f64, x: &Self::Mat) {
+        if (x.r, x.c) == (N, N) {
+            y.m.zip_apply(&x.m, |yi, xi| *yi += alpha * xi);
+        } else {
+            super::ops::axpy_cols::<Self>(y, alpha, x);
+        }
+    }
+    fn symmetrize(a: &mut Self::Mat) {
+        if a.r == N {
+            let t = a.m.transpose();
+            a.m.zip_apply(&t, |v, w| *v = 0.5 * (*v + w));
+        } else {
+            super::ops::symmetrize_elems::<Self>(a);
+        }
+    }
+    fn add_sym_part(a: &mut Self::Mat, alpha: f64, b: &Self::Mat) {
+        if a.r == N {
+            let t = b.m.transpose();
+            a.m.zip_zip_apply(&b.m, &t, |v, bij, bji| *v += alpha * (bij + bji));
+        } else {
+            super::ops::add_sym_part_elems::<Self>(a, alpha, b);
+        }
+    }
+    fn mul(c: &mut Self::Mat, acc: bool, alpha: f64, a: &Self::Mat, ta: bool, b: &Self::Mat) {
+        let (ar, ac) = if ta { (a.c, a.r) } else { (a.r, a.c) };
+        debug_assert_eq!((c.r, c.c, ac), (ar, b.c, b.r));
+        let (cr, cc) = (c.r, c.c);
+        if cr == 0 || cc == 0 {
+            return;
+        }
+        if ac == 0 {
+            if !acc {
+                c.m.fill(0.0);
+            }
+            return;
+        }
+        let beta = if acc { 1.0 } else { 0.0 };
+        let (cm, am, bm) = (&mut c.m, &a.m, &b.m);
+        // Dimension classes: N (states) or M (inputs); anything else goes to the fallback.
+        let cls = |d: usize| {
+            if d == N {
+                Some(true)
+            } else if d == M {
+                Some(false)
+            } else {
+                None
+            }
+        };
+        match (cls(cr), cls(ac), cls(cc)) {
+            (Some(true), Some(true), Some(true)) => kern::<N, N, N, N>(cm, beta, alpha, am, ta, bm),
+            (Some(true), Some(true), Some(false)) => {
+                kern::<N, N, N, M>(cm, beta, alpha, am, ta, bm)
+            }
+            (Some(true), Some(false), Some(true)) => {
+                kern::<N, N, M, N>(cm, beta, alpha, am, ta, bm)
+            }
+            (Some(true), Some(false), Some(false)) => {
+                kern::<N, N, M, M>(cm, beta, alpha, am, ta, bm)
+            }
+            (Some(false), Some(true), Some(true)) => {
+                kern::<N, M, N, N>(cm, beta, alpha, am, ta, bm)
+            }
+            (Some(false), Some(true), Some(false)) => {
+                kern::<N, M, N, M>(cm, beta, alpha, am, ta, bm)
+            }
+            (Some(false), Some(false), Some(true)) => {
+                kern::<N, M, M, N>(cm, beta, alpha, am, ta, bm)
+            }
+            (Some(false), Some(false), Some(false)) => {
+                kern::<N, M, M, M>(cm, beta, alpha, am, ta, bm)
+            }
+            _ => {
+                let av = am.view((0, 0), (a.r, a.c));
+                let bv = bm.view((0, 0), (b.r, b.c));
+                let mut cv = cm.view_mut((0, 0), (cr, cc));
+                for j in 0..cc {
+                    let bj = bv.column(j);
+                    let mut cj = cv.column_mut(j);
+                    if ta {
+                        cj.gemv_tr(alpha, &av, &bj, beta);
+                    } else {
+                        cj.gemv(alpha, &av, &bj, beta);
+                    }
+                }
+            }
+        }
+    }
+}
