@@ -184,3 +184,6 @@ pub fn sweep_discrete_traced<Mdl: StageModel + ?Sized>(
         }
     }
 }
+
+#[cfg(test)]
+mod fixed_tests;

@@ -2,7 +2,7 @@
 //! m = 6 inputs, knots at 1 ms, manipulator structure `F = [[0, I], [A(t), B(t)]]`,
 //! `G = [[0], [Mi(t)]]`, `H_xx` SPD, `H_xτ` small, `H_ττ` SPD, smooth in t; fixed seed.
 
-use dualtrack_sweep::Stage;
+use super::Stage; // the including module provides `Stage`
 use nalgebra::DMatrix;
 
 /// Knot times `k · 1 ms`, `k = 0..=knots`, and the stage matrices at them.
