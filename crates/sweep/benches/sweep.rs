@@ -2,12 +2,23 @@
 //! constraint, m = n/2, 10 knots, 4 RK4 substeps per knot, terminal grading off; 10 samples so
 //! that n = 96 on nalgebra stays brief).
 //!
+//!
+//! Group `puma_sized_2000`: the PUMA-560-sized gain precompute of issue 6 target 4 (sweep part
+//! only): n = 12, m = 6, full-state constraint, 2000 knots at 1 ms from a [`Tabulated`] model
+//! (fixed seed, see `support/puma_problem.rs`), continuous with 1, 2 and 4 (default) RK4
+//! substeps and discrete, on the default backend (compile-time-sized nalgebra) and faer.
+//!
 //! `cargo bench -p dualtrack-sweep --bench sweep -- --warm-up-time 1 --measurement-time 2`
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use dualtrack_sweep::{Backend, FnModel, Stage, SweepOptions, Terminal, sweep_continuous};
+use dualtrack_sweep::{
+    Backend, FnModel, Stage, SweepOptions, Tabulated, Terminal, sweep_continuous, sweep_discrete,
+};
 use nalgebra::DMatrix;
 use std::hint::black_box;
+
+#[path = "support/puma_problem.rs"]
+mod puma_problem;
 
 fn problem(n: usize) -> (usize, Stage) {
     let m = n / 2;
@@ -57,5 +68,40 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+fn bench_puma(c: &mut Criterion) {
+    let mut group = c.benchmark_group("puma_sized_2000");
+    group.sample_size(10);
+    let (grid, stages) = puma_problem::stages(2000);
+    // The table is only read (`StageModel::stage` takes `&mut self` for generality).
+    let mut table = Tabulated::new(grid.clone(), stages).unwrap();
+    let term = Terminal::full_state(DMatrix::zeros(12, 12));
+    for (name, backend) in [("auto", Backend::Auto), ("faer", Backend::Faer)] {
+        for substeps in [1, 2, 4] {
+            let opts = SweepOptions {
+                backend,
+                substeps,
+                ..SweepOptions::default()
+            };
+            let id = BenchmarkId::new(format!("continuous_{name}"), substeps);
+            group.bench_function(id, |b| {
+                b.iter(|| {
+                    black_box(sweep_continuous(&mut table, &term, black_box(&grid), &opts).unwrap())
+                })
+            });
+        }
+        let opts = SweepOptions {
+            backend,
+            substeps: 1,
+            ..SweepOptions::default()
+        };
+        group.bench_function(BenchmarkId::new(format!("discrete_{name}"), 1), |b| {
+            b.iter(|| {
+                black_box(sweep_discrete(&mut table, &term, black_box(&grid), &opts).unwrap())
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench, bench_puma);
 criterion_main!(benches);

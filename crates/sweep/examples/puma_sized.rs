@@ -2,7 +2,8 @@
 //! 2000 knots at 1 ms, tabulated stage matrices from a fixed seed), for profiling:
 //!
 //! `valgrind --tool=callgrind target/release/examples/puma_sized [knots] [substeps] [backend]`
-//! with backend one of `auto` (default), `nalgebra`, `faer`.
+//! with backend one of `auto` (default), `nalgebra`, `faer`; a fourth argument `halve` also runs
+//! with twice the substeps and prints the max relative change of K1 (knots `t ≤ t_f - 50 ms`).
 
 use dualtrack_sweep::{Backend, Stage, SweepOptions, Tabulated, Terminal, sweep_continuous};
 use nalgebra::DMatrix;
@@ -30,6 +31,27 @@ fn main() {
     let t0 = std::time::Instant::now();
     let gs = sweep_continuous(&mut model, &term, &grid, &opts).expect("sweep");
     let el = t0.elapsed();
+    if args.get(4).map(String::as_str) == Some("halve") {
+        let fine = SweepOptions {
+            substeps: 2 * substeps,
+            ..opts.clone()
+        };
+        let gf = sweep_continuous(&mut model, &term, &grid, &fine).expect("sweep");
+        let tf = grid[grid.len() - 1];
+        let (mut away, mut near) = (0.0_f64, 0.0_f64);
+        for k in 0..grid.len() - 1 {
+            let d = (&gs.k1[k] - &gf.k1[k]).amax() / gf.k1[k].amax();
+            if grid[k] <= tf - 0.05 {
+                away = away.max(d);
+            } else {
+                near = near.max(d);
+            }
+        }
+        println!(
+            "substeps {substeps} -> {}: max rel change of K1 {away:.2e} (t <= t_f - 50 ms), {near:.2e} (last 50 ms)",
+            2 * substeps
+        );
+    }
     println!(
         "knots {knots} substeps {substeps} {backend:?}: {:.3} ms, K1[0][0,0] = {:.15e}",
         el.as_secs_f64() * 1e3,

@@ -65,10 +65,19 @@ pub(crate) fn check_matrix(
             got: a.shape(),
         });
     }
-    if a.as_slice().iter().any(|v| !v.is_finite()) {
+    if !all_finite(a.as_slice()) {
         return Err(SweepError::NonFinite { t, what });
     }
     Ok(())
+}
+
+/// Every entry finite. Branch-free over the exponent bits (an integer OR reduction, which the
+/// compiler vectorizes), since this runs on every stage evaluation.
+fn all_finite(v: &[f64]) -> bool {
+    const EXP: u64 = 0x7ff0_0000_0000_0000;
+    v.iter()
+        .fold(0_u64, |acc, x| acc | u64::from(x.to_bits() & EXP == EXP))
+        == 0
 }
 
 pub(crate) fn check_symmetric(

@@ -58,6 +58,69 @@ fn kern<const N: usize, const R: usize, const K: usize, const C: usize>(
     }
 }
 
+/// Cholesky factorization of compile-time order `D`: the same operations in the same order as
+/// [`super::ops::cholesky_cols`] (identical results), unrolled.
+fn cholesky_fixed<const N: usize, const D: usize>(a: &mut SMatrix<f64, N, N>) -> Option<f64> {
+    let cols = &mut a.data.0;
+    let (mut dmin, mut dmax) = (f64::INFINITY, 0.0_f64);
+    for k in 0..D {
+        let (left, right) = cols.split_at_mut(k);
+        let ck = &mut right[0];
+        // Left-looking on column k: a[k.., k] -= sum_{j<k} L[k.., j] L[k, j].
+        for cj in left.iter() {
+            let lkj = cj[k];
+            if lkj != 0.0 {
+                for i in k..D {
+                    ck[i] -= cj[i] * lkj;
+                }
+            }
+        }
+        let d = ck[k];
+        if !(d > 0.0 && d.is_finite()) {
+            return None;
+        }
+        let l = d.sqrt();
+        dmin = dmin.min(l);
+        dmax = dmax.max(l);
+        ck[k] = l;
+        for v in &mut ck[k + 1..D] {
+            *v /= l;
+        }
+        for v in &mut ck[..k] {
+            *v = 0.0;
+        }
+    }
+    Some(if D == 0 { 1.0 } else { (dmin / dmax).powi(2) })
+}
+
+/// Cholesky solve with a compile-time order `D` on the first `cols` columns of `b`: the same
+/// operations in the same order as [`super::ops::chol_solve_cols`] (identical results), unrolled.
+fn chol_solve_fixed<const N: usize, const D: usize>(
+    l: &SMatrix<f64, N, N>,
+    b: &mut SMatrix<f64, N, N>,
+    cols: usize,
+) {
+    let lc = &l.data.0;
+    for x in b.data.0.iter_mut().take(cols) {
+        // Forward: L y = b.
+        for k in 0..D {
+            let xk = x[k] / lc[k][k];
+            x[k] = xk;
+            for i in k + 1..D {
+                x[i] -= lc[k][i] * xk;
+            }
+        }
+        // Backward: Lᵀ x = y.
+        for i in (0..D).rev() {
+            let mut s = x[i];
+            for k in i + 1..D {
+                s -= lc[i][k] * x[k];
+            }
+            x[i] = s / lc[i][i];
+        }
+    }
+}
+
 impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
     type Mat = Fx<N>;
 
@@ -106,6 +169,24 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
             a.m.zip_apply(&t, |v, w| *v = 0.5 * (*v + w));
         } else {
             super::ops::symmetrize_elems::<Self>(a);
+        }
+    }
+    fn cholesky(a: &mut Self::Mat) -> Option<f64> {
+        if a.r == M {
+            cholesky_fixed::<N, M>(&mut a.m)
+        } else if a.r == N {
+            cholesky_fixed::<N, N>(&mut a.m)
+        } else {
+            super::ops::cholesky_cols::<Self>(a)
+        }
+    }
+    fn chol_solve(l: &Self::Mat, b: &mut Self::Mat) {
+        if l.r == M && b.r == M {
+            chol_solve_fixed::<N, M>(&l.m, &mut b.m, b.c);
+        } else if l.r == N && b.r == N {
+            chol_solve_fixed::<N, N>(&l.m, &mut b.m, b.c);
+        } else {
+            super::ops::chol_solve_cols::<Self>(l, b);
         }
     }
     fn add_sym_part(a: &mut Self::Mat, alpha: f64, b: &Self::Mat) {

@@ -40,6 +40,14 @@ pub(crate) trait LinAlg {
     fn symmetrize(a: &mut Self::Mat) {
         ops::symmetrize_elems::<Self>(a)
     }
+    /// In-place lower Cholesky, see [`ops::cholesky`].
+    fn cholesky(a: &mut Self::Mat) -> Option<f64> {
+        ops::cholesky_cols::<Self>(a)
+    }
+    /// Solves `L Lᵀ X = B` in place (`l` from [`ops::cholesky`]).
+    fn chol_solve(l: &Self::Mat, b: &mut Self::Mat) {
+        ops::chol_solve_cols::<Self>(l, b)
+    }
     /// `a += alpha (b + bᵀ)` (square `a`, `b`).
     fn add_sym_part(a: &mut Self::Mat, alpha: f64, b: &Self::Mat) {
         ops::add_sym_part_elems::<Self>(a, alpha, b)

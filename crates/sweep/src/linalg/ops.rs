@@ -154,6 +154,11 @@ pub(crate) fn scale<B: LinAlg>(a: &mut B::Mat, s: f64) {
 /// Returns the reciprocal-condition estimate `(min Lᵢᵢ / max Lᵢᵢ)²`, or `None` if a pivot is not
 /// positive and finite.
 pub(crate) fn cholesky<B: LinAlg>(a: &mut B::Mat) -> Option<f64> {
+    B::cholesky(a)
+}
+
+/// [`cholesky`] on columns (the default of [`LinAlg::cholesky`]).
+pub(crate) fn cholesky_cols<B: LinAlg + ?Sized>(a: &mut B::Mat) -> Option<f64> {
     let (n, _) = B::shape(a);
     let (mut dmin, mut dmax) = (f64::INFINITY, 0.0_f64);
     for k in 0..n {
@@ -188,6 +193,11 @@ pub(crate) fn cholesky<B: LinAlg>(a: &mut B::Mat) -> Option<f64> {
 
 /// Solves `L Lᵀ X = B` in place (`b` becomes `X`), `l` from [`cholesky`].
 pub(crate) fn chol_solve<B: LinAlg>(l: &B::Mat, b: &mut B::Mat) {
+    B::chol_solve(l, b)
+}
+
+/// [`chol_solve`] column by column on slices (the default of [`LinAlg::chol_solve`]).
+pub(crate) fn chol_solve_cols<B: LinAlg + ?Sized>(l: &B::Mat, b: &mut B::Mat) {
     let (n, _) = B::shape(l);
     let (_, c) = B::shape(b);
     for j in 0..c {
