@@ -12,7 +12,8 @@
 //!   ([`Formulation`]); gains are finite at every knot `t < t_f` and held at `t_f`.
 //! * [`sweep_discrete`]: exact ZOH discretization per control period + discrete sweep.
 //! * [`GainSchedule`]: `t, k1, k2, x0, tau0`, allocation-free evaluation, JSON and CSV.
-//! * Linear algebra ([`Backend`]): nalgebra (stack buffers when n, m, p ≤ 12) below
+//! * Linear algebra ([`Backend`]): nalgebra (stack buffers when n, m, p ≤ 12; compile-time-sized
+//!   matrices and kernels when `n = 2m`, `m ≤ 6`, e.g. the PUMA-560's n = 12, m = 6) below
 //!   [`FAER_CROSSOVER`], faer above; same results (tested), no allocation per step.
 //!
 //! Note on eq. (27): with `δτ` from eq. (26), `δẋ = M δx - D δλ` (the OCR'd text shows `+D`);
@@ -93,7 +94,8 @@ macro_rules! with_fixed {
 /// Which concrete backend a problem of dims (n, m, p) runs on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ResolvedBackend {
-    /// nalgebra on stack buffers (n, m, p ≤ 12).
+    /// nalgebra on stack buffers (n, m, p ≤ 12); compile-time-sized matrices and product
+    /// kernels when `(n, m) = (2k, k)`, `k = 1..=6`.
     NalgebraStack,
     /// nalgebra on heap buffers.
     NalgebraHeap,

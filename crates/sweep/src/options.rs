@@ -5,7 +5,8 @@ use crate::error::SweepError;
 /// Linear-algebra backend.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Backend {
-    /// nalgebra for `n < FAER_CROSSOVER` (stack buffers when n, m, p ≤ 12), faer above.
+    /// nalgebra for `n < FAER_CROSSOVER` (stack buffers when n, m, p ≤ 12, compile-time-sized
+    /// when `n = 2m ≤ 12`), faer above.
     #[default]
     Auto,
     /// nalgebra (stack buffers when n, m, p ≤ 12, heap otherwise).

@@ -1,6 +1,7 @@
-//! The tiny dense linear-algebra interface the sweep engine is written against, with two
+//! The tiny dense linear-algebra interface the sweep engine is written against, with three
 //! implementations: nalgebra (column-major buffers on the stack for n, m, p ≤ 12, or in a `Vec`,
-//! multiplied with nalgebra's allocation-free `gemv` kernels) and faer (`Mat<f64>`, faer's `matmul`
+//! multiplied with nalgebra's allocation-free `gemv` kernels), compile-time-sized nalgebra
+//! `SMatrix` storage with unrolled kernels for `(n, m) = (N, M)` ([`Fixed`]), and faer (`Mat<f64>`, faer's `matmul`
 //! with `Par::Seq`). Everything is preallocated by the engine: no operation here allocates.
 
 mod faer_backend;
