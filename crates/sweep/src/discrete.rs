@@ -1,5 +1,5 @@
 //! Discrete-time sweep for a controller sampling at period `h` with zero-order hold: the exact
-//! ZOH discretization of each period ([`crate::zoh`]), then the discrete analogue of eq. (32)-(40).
+//! ZOH discretization of each period (module `zoh`), then the discrete analogue of eq. (32)-(40).
 //!
 //! With `λ`-free value function `V_k(x, ν) = ½xᵀS_k x + xᵀR_k ν + ½νᵀQ_k ν`, `S_N = S_f`,
 //! `R_N = ψ_xᵀ`, `Q_N = 0`, and primes denoting step `k+1`:
