@@ -1,13 +1,16 @@
-//! The tiny dense linear-algebra interface the sweep engine is written against, with two
+//! The tiny dense linear-algebra interface the sweep engine is written against, with three
 //! implementations: nalgebra (column-major buffers on the stack for n, m, p ≤ 12, or in a `Vec`,
-//! multiplied with nalgebra's allocation-free `gemv` kernels) and faer (`Mat<f64>`, faer's `matmul`
+//! multiplied with nalgebra's allocation-free `gemv` kernels), compile-time-sized nalgebra
+//! `SMatrix` storage with unrolled kernels for `(n, m) = (N, M)` ([`Fixed`]), and faer (`Mat<f64>`, faer's `matmul`
 //! with `Par::Seq`). Everything is preallocated by the engine: no operation here allocates.
 
 mod faer_backend;
+mod fixed_backend;
 mod nalgebra_backend;
 mod ops;
 
 pub(crate) use faer_backend::Faer;
+pub(crate) use fixed_backend::Fixed;
 pub(crate) use nalgebra_backend::{NalgebraHeap, NalgebraStack, STACK_CAPACITY};
 pub(crate) use ops::*;
 
@@ -26,4 +29,28 @@ pub(crate) trait LinAlg {
     /// `c = alpha op(a) b` (`acc = false`) or `c += alpha op(a) b` (`acc = true`), with
     /// `op(a) = aᵀ` when `ta`.
     fn mul(c: &mut Self::Mat, acc: bool, alpha: f64, a: &Self::Mat, ta: bool, b: &Self::Mat);
+    /// `dst = x + alpha k` (same shapes).
+    fn add_scaled(dst: &mut Self::Mat, x: &Self::Mat, alpha: f64, k: &Self::Mat) {
+        ops::add_scaled_cols::<Self>(dst, x, alpha, k)
+    }
+    /// `y += alpha x` (same shapes).
+    fn axpy(y: &mut Self::Mat, alpha: f64, x: &Self::Mat) {
+        ops::axpy_cols::<Self>(y, alpha, x)
+    }
+    /// `a = (a + aᵀ)/2` (square `a`).
+    fn symmetrize(a: &mut Self::Mat) {
+        ops::symmetrize_elems::<Self>(a)
+    }
+    /// In-place lower Cholesky, see [`ops::cholesky`].
+    fn cholesky(a: &mut Self::Mat) -> Option<f64> {
+        ops::cholesky_cols::<Self>(a)
+    }
+    /// Solves `L Lᵀ X = B` in place (`l` from [`ops::cholesky`]).
+    fn chol_solve(l: &Self::Mat, b: &mut Self::Mat) {
+        ops::chol_solve_cols::<Self>(l, b)
+    }
+    /// `a += alpha (b + bᵀ)` (square `a`, `b`).
+    fn add_sym_part(a: &mut Self::Mat, alpha: f64, b: &Self::Mat) {
+        ops::add_sym_part_elems::<Self>(a, alpha, b)
+    }
 }
