@@ -25,8 +25,8 @@ proptest! {
         let mm = ws.mass_matrix(&m, &q).unwrap().clone();
         for i in 0..n {
             for j in 0..n {
-                let (a, b, d): (f64, f64, f64) = (mm[(i, j)], mm[(j, i)], mm[(i, i)]);
-                prop_assert!((a - b).abs() <= mul(d.abs().max(1.0), 1e-12));
+                let (a, b, d) = (mm[(i, j)], mm[(j, i)], mm[(i, i)]);
+                prop_assert!((a - b).abs() <= d.abs().max(1.0) * 1e-12);
             }
         }
         let eig = nalgebra::SymmetricEigen::new(mm.clone()).eigenvalues;
@@ -60,8 +60,8 @@ proptest! {
         for i in 0..n {
             let row: Vec<f64> = (0..n).map(|j| mm[(i, j)]).collect();
             let mq = dot(&row, &qdd);
-            prop_assert!((mq + h[i] - tau[i]).abs() < mul(1e-9, tau[i].abs().max(1.0)));
-            prop_assert!((hr[i] - c[i] - g[i]).abs() < mul(1e-9, hr[i].abs().max(1.0)));
+            prop_assert!((mq + h[i] - tau[i]).abs() < 1e-9 * tau[i].abs().max(1.0));
+            prop_assert!((hr[i] - c[i] - g[i]).abs() < 1e-9 * hr[i].abs().max(1.0));
         }
     }
 
@@ -80,15 +80,15 @@ proptest! {
         for i in 0..n {
             for j in 0..n {
                 for k in 0..n {
-                    let (a, b, c, v): (f64, f64, f64, f64) = (dm(i, j, k), dm(i, k, j), dm(j, k, i), qd[k]);
-                    mdot[(i, j)] += mul(a, v);
-                    cm[(i, j)] += mul(mul(a + b - c, v), 0.5);
+                    let (a, b, c, v) = (dm(i, j, k), dm(i, k, j), dm(j, k, i), qd[k]);
+                    mdot[(i, j)] += a * v;
+                    cm[(i, j)] += (a + b - c) * v * 0.5;
                 }
             }
         }
         let nmat = &mdot - 2.0 * &cm;
         let skew_err = (&nmat + nmat.transpose()).abs().max();
-        prop_assert!(skew_err < mul(1e-9, mdot.abs().max().max(1.0)), "skew error {}", skew_err);
+        prop_assert!(skew_err < 1e-9 * mdot.abs().max().max(1.0), "skew error {}", skew_err);
         let c = ws.coriolis(&m, &q, &qd).unwrap().to_vec();
         let cq: Vec<f64> = (0..n).map(|i| (0..n).map(|j| cm[(i, j)] * qd[j]).sum()).collect();
         prop_assert!(rel(&cq, &c) < 1e-9);
@@ -111,16 +111,16 @@ proptest! {
         let qdt: Vec<Dual<f64, 1>> = (0..n).map(|i| Dual::new(qd[i], [qdd[i]])).collect();
         let ke = kinetic_energy(&m, &mut d1, &qt, &qdt).unwrap();
         let ke64 = ws.kinetic_energy(&m, &q, &qd).unwrap();
-        prop_assert!((ke.re - ke64).abs() < mul(1e-12, ke64.max(1.0)));
-        prop_assert!((ke.eps[0] - power).abs() < mul(1e-9, power.abs().max(1.0)), "{} vs {}", ke.eps[0], power);
+        prop_assert!((ke.re - ke64).abs() < 1e-12 * ke64.max(1.0));
+        prop_assert!((ke.eps[0] - power).abs() < 1e-9 * power.abs().max(1.0), "{} vs {}", ke.eps[0], power);
         // KE = 1/2 qd^T M qd.
         let mm = ws.mass_matrix(&m, &q).unwrap();
         let quad: f64 = (0..n).map(|i| (0..n).map(|j| qd[i] * mm[(i, j)] * qd[j]).sum::<f64>()).sum();
-        prop_assert!((0.5 * quad - ke64).abs() < mul(1e-10, ke64.max(1.0)));
+        prop_assert!((0.5 * quad - ke64).abs() < 1e-10 * ke64.max(1.0));
         for k in 0..n {
             let qk: Vec<Dual<f64, 1>> = (0..n).map(|i| Dual::new(q[i], [if i == k { 1.0 } else { 0.0 }])).collect();
             let v = potential_energy(&m, &mut d1, &qk).unwrap();
-            prop_assert!((v.eps[0] - g[k]).abs() < mul(1e-9, g[k].abs().max(1.0)), "dV/dq{} = {} vs g = {}", k, v.eps[0], g[k]);
+            prop_assert!((v.eps[0] - g[k]).abs() < 1e-9 * g[k].abs().max(1.0), "dV/dq{} = {} vs g = {}", k, v.eps[0], g[k]);
         }
     }
 

@@ -151,8 +151,8 @@ fn arm() -> impl Strategy<Value = Arm> {
         .prop_map(|(l1, l2, f1, f2, m1, m2, i1, i2)| Arm {
             l1,
             l2,
-            lc1: f1.mul_add(l1, 0.0),
-            lc2: f2.mul_add(l2, 0.0),
+            lc1: f1 * l1,
+            lc2: f2 * l2,
             m1,
             m2,
             i1,
@@ -162,13 +162,9 @@ fn arm() -> impl Strategy<Value = Arm> {
 }
 
 fn max_rel(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).fold(0.0f64, |w, (x, y)| {
-        let (x, y): (f64, f64) = (*x, *y);
-        w.max(<f64 as core::ops::Div>::div(
-            (x - y).abs(),
-            y.abs().max(1.0),
-        ))
-    })
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |w, (x, y)| w.max((x - y).abs() / y.abs().max(1.0)))
 }
 
 proptest! {

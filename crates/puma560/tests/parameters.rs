@@ -59,7 +59,7 @@ fn model_limits_and_armature() {
     for (i, p) in puma560::LINKS.iter().enumerate() {
         assert_eq!(m.position_limits()[i], p.qlim);
         let b = &m.bodies()[i];
-        let expected = <f64 as core::ops::Mul>::mul(p.gear_ratio.powi(2), p.motor_inertia);
+        let expected = p.gear_ratio.powi(2) * p.motor_inertia;
         assert_eq!(b.actuator.armature, expected);
         assert!(b.actuator.coulomb.positive > 0.0 && b.actuator.coulomb.negative < 0.0);
     }

@@ -72,7 +72,7 @@ fn first_derivatives_match_reference() {
         for (i, l) in puma560::LINKS.iter().enumerate() {
             // Viscous friction is linear: its slope G^2 B holds at qd = 0 too; the exact
             // Coulomb step contributes slope 0.
-            b_ref[i][i] += mul(l.gear_ratio.powi(2), l.motor_viscous);
+            b_ref[i][i] += l.gear_ratio.powi(2) * l.motor_viscous;
         }
         worst.record(
             "full dtau_dqd",
@@ -166,14 +166,12 @@ fn costate_hessian_matches_differences_of_state_space() {
                 .map(|c| {
                     (0..12)
                         .map(|r| {
-                            mul(
-                                lambda[r],
-                                if c < 12 {
+                            lambda[r]
+                                * if c < 12 {
                                     ss.f[(r, c)]
                                 } else {
                                     ss.g[(r, c - 12)]
-                                },
-                            )
+                                }
                         })
                         .sum()
                 })
@@ -187,14 +185,14 @@ fn costate_hessian_matches_differences_of_state_space() {
             let (gp, gm) = (grad(&zp), grad(&zm));
             let scale = gp.iter().fold(1.0f64, |a, v| a.max(v.abs()));
             for r in 0..18 {
-                let fd = div(gp[r] - gm[r], h + h);
+                let fd = (gp[r] - gm[r]) / (h + h);
                 let got = match (r < 12, k < 12) {
                     (true, true) => ch.xx[(r, k)],
                     (true, false) => ch.xtau[(r, k - 12)],
                     (false, true) => ch.xtau[(k, r - 12)],
                     (false, false) => ch.tautau[(r - 12, k - 12)],
                 };
-                worst = worst.max(div((got - fd).abs(), scale));
+                worst = worst.max((got - fd).abs() / scale);
             }
         }
     }

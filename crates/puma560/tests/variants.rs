@@ -26,10 +26,10 @@ fn variants_change_only_what_they_say() {
             a.coulomb.negative
         };
         // full = no-friction + viscous + Coulomb; no-friction = rigid + armature.
-        let fric = a.viscous.mul_add(QD[i], coul);
+        let fric = a.viscous * QD[i] + coul;
         assert!((t_full[i] - t_nofric[i] - fric).abs() < 1e-12, "joint {i}");
         assert!(
-            (t_nofric[i] - t_rigid[i] - a.armature.mul_add(QDD[i], 0.0)).abs() < 1e-12,
+            (t_nofric[i] - t_rigid[i] - a.armature * QDD[i]).abs() < 1e-12,
             "joint {i}"
         );
     }
@@ -37,7 +37,7 @@ fn variants_change_only_what_they_say() {
     let heavy = rigid.with_mass_scale(1.5).unwrap();
     let t_heavy = ws.inverse_dynamics(&heavy, &Q, &QD, &QDD).unwrap().to_vec();
     for i in 0..6 {
-        assert!((t_heavy[i] - t_rigid[i].mul_add(1.5, 0.0)).abs() < 1e-12);
+        assert!((t_heavy[i] - 1.5 * t_rigid[i]).abs() < 1e-12);
     }
 }
 
@@ -53,7 +53,7 @@ fn payload_adds_its_potential_energy() {
     let tool = ws.tool_frame(&m, &Q).unwrap();
     let p = tool.act_point(&dynamics::spatial::Vec3(c));
     // V = -m g . p with g = (0, 0, -9.81).
-    let expected = mass.mul_add(9.81, 0.0).mul_add(p.0[2], 0.0);
+    let expected = mass * 9.81 * p.0[2];
     assert!(
         (v1 - v0 - expected).abs() < 1e-12,
         "{} vs {}",

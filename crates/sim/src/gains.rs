@@ -134,12 +134,25 @@ impl StageEval<'_> {
     }
 }
 
-/// The gain schedule of the scenario along `nominal` with the control model `model`.
+/// The gain schedule of the scenario along `nominal` with the control model `model`, with the
+/// sweep's default options.
 pub fn gain_schedule(
     model: &Model,
     scenario: &Scenario,
     nominal: &Nominal,
     method: SweepMethod,
+) -> Result<GainSchedule> {
+    gain_schedule_with(model, scenario, nominal, method, &SweepOptions::default())
+}
+
+/// [`gain_schedule`] with explicit sweep options (integration substeps, backend, formulation),
+/// e.g. to check the integration accuracy by halving the step.
+pub fn gain_schedule_with(
+    model: &Model,
+    scenario: &Scenario,
+    nominal: &Nominal,
+    method: SweepMethod,
+    opts: &SweepOptions,
 ) -> Result<GainSchedule> {
     let n = nominal.n;
     let nx = 2 * n;
@@ -178,13 +191,12 @@ pub fn gain_schedule(
     } else {
         Terminal::free(phi)
     };
-    let opts = SweepOptions::default();
     let mut sm = FnModel::new(nx, n, |t: f64, out: &mut Stage| {
         ev.stage(t, out).map_err(|e| Box::new(e) as sweep::BoxError)
     });
     let mut sched = match method {
-        SweepMethod::Continuous => sweep::sweep_continuous(&mut sm, &terminal, &grid, &opts),
-        SweepMethod::Discrete => sweep::sweep_discrete(&mut sm, &terminal, &grid, &opts),
+        SweepMethod::Continuous => sweep::sweep_continuous(&mut sm, &terminal, &grid, opts),
+        SweepMethod::Discrete => sweep::sweep_discrete(&mut sm, &terminal, &grid, opts),
     }
     .map_err(|e| SimError::Sweep(e.to_string()))?;
     let x0 = (0..=nominal.intervals)

@@ -45,7 +45,7 @@ fn link_gen() -> impl Strategy<Value = LinkGen> {
             )| {
                 let lo = (l1 - l2).abs();
                 let hi = l1 + l2;
-                let l3 = t.mul_add(hi - lo, lo);
+                let l3 = lo + t * (hi - lo);
                 LinkGen {
                     prismatic,
                     a,
@@ -134,9 +134,7 @@ pub fn state(n: usize, r: f64) -> impl Strategy<Value = Vec<f64>> {
 pub fn rel(a: &[f64], b: &[f64]) -> f64 {
     let mut worst = 0.0f64;
     for (x, y) in a.iter().zip(b) {
-        let e: f64 = (*x - *y).abs();
-        let s: f64 = y.abs().max(1.0);
-        worst = worst.max(<f64 as core::ops::Div>::div(e, s));
+        worst = worst.max((x - y).abs() / y.abs().max(1.0));
     }
     worst
 }
@@ -163,24 +161,13 @@ pub fn bump(x: &[f64], k: usize, h: f64) -> Vec<f64> {
 pub fn central(plus: &[f64], minus: &[f64], h: f64) -> Vec<f64> {
     plus.iter()
         .zip(minus)
-        .map(|(p, m)| <f64 as core::ops::Div>::div(*p - *m, h + h))
+        .map(|(p, m)| (p - m) / (h + h))
         .collect()
 }
 
-/// `a . b` (typed, to keep rustc's operator inference away from dual's recursive impls).
+/// `a . b`.
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut s = 0.0f64;
-    for (x, y) in a.iter().zip(b) {
-        let (x, y): (f64, f64) = (*x, *y);
-        s = x.mul_add(y, s);
-    }
-    s
-}
-
-/// `a * b` spelled out: with `dual` and `nalgebra` both loaded, rustc 1.95 can overflow (E0275)
-/// resolving a plain `f64 * f64` against dual's recursive `impl Mul<Dual<T, N>> for f64`.
-pub fn mul(a: f64, b: f64) -> f64 {
-    <f64 as core::ops::Mul<f64>>::mul(a, b)
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// A random robot `(modified DH?, links)` with three state vectors of its size.

@@ -65,7 +65,7 @@ pub fn rel_err(got: &[f64], reference: &[f64]) -> f64 {
     assert_eq!(got.len(), reference.len());
     got.iter()
         .zip(reference)
-        .map(|(g, r): (&f64, &f64)| div((*g - *r).abs(), r.abs().max(1.0)))
+        .map(|(g, r)| (g - r).abs() / r.abs().max(1.0))
         .fold(0.0, f64::max)
 }
 
@@ -76,9 +76,9 @@ pub fn rel_err_to_max(got: &[f64], reference: &[f64]) -> f64 {
     let worst = got
         .iter()
         .zip(reference)
-        .map(|(g, r): (&f64, &f64)| (*g - *r).abs())
+        .map(|(g, r)| (g - r).abs())
         .fold(0.0, f64::max);
-    div(worst, scale)
+    worst / scale
 }
 
 pub fn flat(m: &[Vec<f64>]) -> Vec<f64> {
@@ -126,15 +126,4 @@ impl Worst {
             assert!(*e <= TOL, "{w}: error {e:e} at {l} exceeds {TOL:e}");
         }
     }
-}
-
-/// `a / b` spelled out: with `dual` and `nalgebra` both loaded, rustc 1.95 can overflow
-/// (E0275) resolving `f64 / f64` against dual's recursive `impl Div<Dual<T, N>> for f64`.
-pub fn div(a: f64, b: f64) -> f64 {
-    <f64 as core::ops::Div<f64>>::div(a, b)
-}
-
-/// `a * b` spelled out (see [`div`]).
-pub fn mul(a: f64, b: f64) -> f64 {
-    <f64 as core::ops::Mul<f64>>::mul(a, b)
 }
