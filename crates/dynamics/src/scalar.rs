@@ -8,11 +8,16 @@ use dual::{Dual, Scalar};
 /// A [`Scalar`] that can be scaled by an `f64` constant cheaply. Implemented for `f64`, `f32`
 /// and every (nested) `Dual<T, N>` with `T: Real`.
 pub trait Real: Scalar {
+    /// Whether skipping a product by an exactly-zero constant pays: true for dual numbers
+    /// (a product costs `N + 1` multiplications), false for `f64`/`f32` (a branch costs more).
+    const SKIP_ZEROS: bool;
+
     /// `self * c` with `c` a constant.
     fn mul_f64(self, c: f64) -> Self;
 }
 
 impl Real for f64 {
+    const SKIP_ZEROS: bool = false;
     #[inline(always)]
     fn mul_f64(self, c: f64) -> Self {
         <f64 as core::ops::Mul>::mul(self, c)
@@ -20,6 +25,7 @@ impl Real for f64 {
 }
 
 impl Real for f32 {
+    const SKIP_ZEROS: bool = false;
     #[inline(always)]
     fn mul_f64(self, c: f64) -> Self {
         <f32 as core::ops::Mul>::mul(self, c as f32)
@@ -27,6 +33,7 @@ impl Real for f32 {
 }
 
 impl<T: Real, const N: usize> Real for Dual<T, N> {
+    const SKIP_ZEROS: bool = true;
     #[inline(always)]
     fn mul_f64(self, c: f64) -> Self {
         Dual::new(self.re.mul_f64(c), self.eps.map(|e| e.mul_f64(c)))

@@ -103,11 +103,10 @@ impl Workspace {
         self.check(model)?;
         let n = self.n;
         let m = algorithm::crba(model, &mut self.data, q)?;
-        for i in 0..n {
-            for j in 0..n {
-                self.mass[(i, j)] = m[i * n + j];
-            }
-        }
+        // M is symmetric (both triangles are written), so its row-major buffer is also the
+        // column-major storage of the DMatrix.
+        debug_assert_eq!(m.len(), n * n);
+        self.mass.as_mut_slice().copy_from_slice(m);
         Ok(&self.mass)
     }
 

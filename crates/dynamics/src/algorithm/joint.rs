@@ -5,7 +5,7 @@
 
 use crate::model::{Body, JointKind};
 use crate::scalar::Real;
-use crate::spatial::{Force, Mat3, Motion, Vec3};
+use crate::spatial::{Force, Inertia, Mat3, Motion, Transform, Vec3};
 
 /// `J(q)` of one joint.
 #[derive(Clone, Copy, Debug)]
@@ -19,13 +19,13 @@ pub(crate) enum JointXf<S> {
 }
 
 impl<S: Real> JointXf<S> {
-    #[inline]
+    #[inline(always)]
     pub(crate) fn new(b: &Body, q: S) -> Self {
         match b.kind {
-            JointKind::Revolute if b.axis.0 == [0.0, 0.0, 1.0] => JointXf::RevZ {
-                c: q.cos(),
-                s: q.sin(),
-            },
+            JointKind::Revolute if b.axis.0 == [0.0, 0.0, 1.0] => {
+                let (s, c) = q.sin_cos();
+                JointXf::RevZ { c, s }
+            }
             JointKind::Revolute => JointXf::Rev {
                 r: Mat3::rotation(&b.axis, q),
             },
@@ -36,7 +36,7 @@ impl<S: Real> JointXf<S> {
     }
 
     /// Motion from the joint's predecessor side into its frame: `J^-1 m`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn act_inv_motion(&self, m: &Motion<S>) -> Motion<S> {
         match self {
             JointXf::RevZ { c, s } => Motion {
@@ -55,7 +55,7 @@ impl<S: Real> JointXf<S> {
     }
 
     /// Force from the joint frame to its predecessor side: `J f`.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn act_force(&self, f: &Force<S>) -> Force<S> {
         match self {
             JointXf::RevZ { c, s } => Force {
@@ -74,14 +74,48 @@ impl<S: Real> JointXf<S> {
     }
 }
 
+impl<S: Real> JointXf<S> {
+    /// Inertia from the joint frame to its predecessor side: `J Y J^T`. About z, with
+    /// `C = cos 2q`, `S = sin 2q`: `I'_xx = (a + e)/2 + C (a - e)/2 - S b`,
+    /// `I'_yy = (a + e)/2 - C (a - e)/2 + S b`, `I'_xy = S (a - e)/2 + C b`,
+    /// `I'_xz = c d - s f`, `I'_yz = s d + c f` (`a, b, d, e, f` = `I_xx, I_xy, I_xz, I_yy, I_yz`).
+    #[inline(always)]
+    pub(crate) fn act_inertia(&self, y: &Inertia<S>) -> Inertia<S> {
+        match self {
+            JointXf::RevZ { c, s } => {
+                let (c, s) = (*c, *s);
+                let m = &y.rot_origin.0;
+                let (a, b, d, e, f, g) = (m[0][0], m[0][1], m[0][2], m[1][1], m[1][2], m[2][2]);
+                let c2 = c * c - s * s;
+                let cs = c * s;
+                let s2 = cs + cs;
+                let sum = a + e;
+                let dif = (a - e).mul_f64(0.5);
+                let xx = sum.mul_f64(0.5) + c2 * dif - s2 * b;
+                let yy = sum - xx;
+                let xy = s2 * dif + c2 * b;
+                let xz = c * d - s * f;
+                let yz = s * d + c * f;
+                Inertia {
+                    mass: y.mass,
+                    first_moment: rz(c, s, &y.first_moment),
+                    rot_origin: Mat3([[xx, xy, xz], [xy, yy, yz], [xz, yz, g]]),
+                }
+            }
+            JointXf::Rev { r } => Transform::from_rotation(*r).act_inertia(y),
+            JointXf::Prism { p } => Transform::from_translation(*p).act_inertia(y),
+        }
+    }
+}
+
 /// `Rz v`.
-#[inline]
+#[inline(always)]
 fn rz<S: Real>(c: S, s: S, v: &Vec3<S>) -> Vec3<S> {
     Vec3([c * v.0[0] - s * v.0[1], s * v.0[0] + c * v.0[1], v.0[2]])
 }
 
 /// `Rz^T v`.
-#[inline]
+#[inline(always)]
 fn rz_t<S: Real>(c: S, s: S, v: &Vec3<S>) -> Vec3<S> {
     Vec3([c * v.0[0] + s * v.0[1], c * v.0[1] - s * v.0[0], v.0[2]])
 }

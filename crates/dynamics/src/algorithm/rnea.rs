@@ -7,7 +7,7 @@
 //! `f_p += pXi* f_i`. Motor terms: `+ armature qdd + viscous qd + coulomb(qd)`.
 
 use super::joint::JointXf;
-use super::kinematics::{joint_motion, subspace_dot};
+use super::kinematics::{cross_joint_motion, joint_motion, subspace_dot};
 use crate::data::Data;
 use crate::error::{DynamicsError, check_input};
 use crate::model::{CoulombMode, Model};
@@ -54,7 +54,7 @@ pub(crate) fn rnea_with<S: Real>(
         Motion::zeros()
     };
     let zero = S::zero();
-    for (i, b) in model.bodies.iter().enumerate() {
+    for (i, (b, xf)) in model.bodies.iter().zip(&model.xf).enumerate() {
         let jx = JointXf::new(b, q[i]);
         data.joint[i] = jx;
         let (vp, ap) = match b.parent {
@@ -65,10 +65,10 @@ pub(crate) fn rnea_with<S: Real>(
         let qddi = qdd.map_or(zero, |v| v[i]);
         let vj = joint_motion(b, qdi);
         // iXp = J(q)^-1 placement^-1: the constant part by mixed products.
-        let v = jx.act_inv_motion(&b.placement.act_inv_motion_s(&vp)) + vj;
-        let a = jx.act_inv_motion(&b.placement.act_inv_motion_s(&ap))
+        let v = jx.act_inv_motion(&xf.act_inv_motion(&vp)) + vj;
+        let a = jx.act_inv_motion(&xf.act_inv_motion(&ap))
             + joint_motion(b, qddi)
-            + v.cross_motion(&vj);
+            + cross_joint_motion(b, &v, qdi);
         let hv = b.inertia.mul_motion_s(&v);
         data.f[i] = b.inertia.mul_motion_s(&a) + v.cross_force(&hv);
         data.v[i] = v;
@@ -98,7 +98,7 @@ pub(crate) fn rnea_with<S: Real>(
         }
         data.tau[i] = t;
         if let Some(p) = b.parent {
-            let fp = b.placement.act_force_s(&data.joint[i].act_force(&fi));
+            let fp = model.xf[i].act_force(&data.joint[i].act_force(&fi));
             data.f[p] += fp;
         }
     }

@@ -64,25 +64,23 @@ impl Workspace {
                 tqd[i] = seed1(qd[i], n + i, start);
             }
             rnea_with(model, &mut d.tangent, tq, Some(tqd), Some(tqdd), true, true);
-            for i in 0..n {
-                let t = &d.tangent.tau[i];
+            // Column-major stores: column z of C (z < n) or of B (z >= n) is d tau / d z.
+            let (c, b) = (d.lin.c.as_mut_slice(), d.lin.b.as_mut_slice());
+            for (i, t) in d.tangent.tau.iter().enumerate() {
                 d.lin.tau[i] = t.re;
                 for (k, &e) in t.eps.iter().enumerate() {
                     let z = start + k;
                     if z < n {
-                        d.lin.c[(i, z)] = e;
+                        c[z * n + i] = e;
                     } else if z < 2 * n {
-                        d.lin.b[(i, z - n)] = e;
+                        b[(z - n) * n + i] = e;
                     }
                 }
             }
         }
         crba_with(model, &mut self.data, q, true);
-        for i in 0..n {
-            for j in 0..n {
-                d.lin.a[(i, j)] = self.data.mass[i * n + j];
-            }
-        }
+        // M is symmetric: its row-major buffer is also the column-major storage.
+        d.lin.a.as_mut_slice().copy_from_slice(&self.data.mass);
         let l = &d.lin;
         if !(l.tau.iter().all(|x| x.is_finite())
             && l.b.iter().all(|x| x.is_finite())

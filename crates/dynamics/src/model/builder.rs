@@ -213,6 +213,7 @@ impl ModelBuilder {
             torque_limits: Vec::new(),
             velocity_limits: Vec::new(),
             position_limits: Vec::new(),
+            xf: Vec::new(),
         };
         Ok(model.finish())
     }

@@ -14,7 +14,7 @@ pub use dh::{DhConvention, DhLink, DhModelBuilder};
 pub use joint::{Actuator, Coulomb, CoulombMode, JointKind, JointLimits};
 pub use urdf::{from_urdf_file, from_urdf_str};
 
-use crate::spatial::{Inertia, Transform, Vec3};
+use crate::spatial::{ConstXf, Inertia, Transform, Vec3};
 
 /// One moving body with the joint that carries it.
 #[derive(Clone, Debug, PartialEq)]
@@ -55,6 +55,8 @@ pub struct Model {
     pub(crate) torque_limits: Vec<f64>,
     pub(crate) velocity_limits: Vec<f64>,
     pub(crate) position_limits: Vec<[f64; 2]>,
+    /// The placements prepared for the recursive passes (derived in `finish`).
+    pub(crate) xf: Vec<ConstXf>,
 }
 
 impl Model {
@@ -125,6 +127,11 @@ impl Model {
         self.velocity_limits = self.bodies.iter().map(|b| b.limits.velocity).collect();
         self.position_limits = self.bodies.iter().map(|b| b.limits.position).collect();
         self.warnings = consistency::check(&self.bodies);
+        self.xf = self
+            .bodies
+            .iter()
+            .map(|b| ConstXf::new(&b.placement))
+            .collect();
         self
     }
 }

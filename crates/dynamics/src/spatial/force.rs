@@ -16,7 +16,7 @@ pub struct Force<S> {
 
 impl<S: Scalar> Force<S> {
     /// The zero force.
-    #[inline]
+    #[inline(always)]
     pub fn zeros() -> Self {
         Force {
             angular: Vec3::zeros(),
@@ -25,7 +25,7 @@ impl<S: Scalar> Force<S> {
     }
 
     /// From moment and force.
-    #[inline]
+    #[inline(always)]
     pub fn new(angular: Vec3<S>, linear: Vec3<S>) -> Self {
         Force { angular, linear }
     }
@@ -33,7 +33,7 @@ impl<S: Scalar> Force<S> {
 
 impl<S: Scalar> Add for Force<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(self, b: Self) -> Self {
         Force {
             angular: self.angular + b.angular,
@@ -44,7 +44,7 @@ impl<S: Scalar> Add for Force<S> {
 
 impl<S: Scalar> Sub for Force<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn sub(self, b: Self) -> Self {
         Force {
             angular: self.angular - b.angular,
@@ -54,7 +54,7 @@ impl<S: Scalar> Sub for Force<S> {
 }
 
 impl<S: Scalar> AddAssign for Force<S> {
-    #[inline]
+    #[inline(always)]
     fn add_assign(&mut self, b: Self) {
         self.angular += b.angular;
         self.linear += b.linear;
@@ -62,7 +62,7 @@ impl<S: Scalar> AddAssign for Force<S> {
 }
 
 impl<S: Scalar> SubAssign for Force<S> {
-    #[inline]
+    #[inline(always)]
     fn sub_assign(&mut self, b: Self) {
         self.angular -= b.angular;
         self.linear -= b.linear;
@@ -71,7 +71,7 @@ impl<S: Scalar> SubAssign for Force<S> {
 
 impl<S: Scalar> Neg for Force<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn neg(self) -> Self {
         Force {
             angular: -self.angular,

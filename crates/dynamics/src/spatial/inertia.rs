@@ -20,7 +20,7 @@ pub struct Inertia<S> {
 
 impl<S: Scalar> Inertia<S> {
     /// The zero inertia.
-    #[inline]
+    #[inline(always)]
     pub fn zeros() -> Self {
         Inertia {
             mass: S::zero(),
@@ -66,7 +66,7 @@ impl<S: Scalar> Inertia<S> {
     }
 
     /// Momentum `I v = (I_o w + h x v, m v - h x w)` of the body moving with twist `v`.
-    #[inline]
+    #[inline(always)]
     pub fn mul_motion(&self, v: &Motion<S>) -> Force<S> {
         let h = &self.first_moment;
         Force {
@@ -76,7 +76,7 @@ impl<S: Scalar> Inertia<S> {
     }
 
     /// Kinetic energy `1/2 v . (I v)`.
-    #[inline]
+    #[inline(always)]
     pub fn kinetic_energy(&self, v: &Motion<S>) -> S {
         v.dot(&self.mul_motion(v)) * cst::<S>(0.5)
     }
@@ -93,7 +93,7 @@ impl<S: Scalar> Inertia<S> {
 
 impl<S: Scalar> Add for Inertia<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(self, b: Self) -> Self {
         Inertia {
             mass: self.mass + b.mass,
@@ -104,7 +104,7 @@ impl<S: Scalar> Add for Inertia<S> {
 }
 
 impl<S: Scalar> AddAssign for Inertia<S> {
-    #[inline]
+    #[inline(always)]
     fn add_assign(&mut self, b: Self) {
         self.mass += b.mass;
         self.first_moment += b.first_moment;

@@ -11,27 +11,27 @@ pub struct Mat3<S>(pub [[S; 3]; 3]);
 
 impl<S: Scalar> Mat3<S> {
     /// The zero matrix.
-    #[inline]
+    #[inline(always)]
     pub fn zeros() -> Self {
         Mat3([[S::zero(); 3]; 3])
     }
 
     /// The identity.
-    #[inline]
+    #[inline(always)]
     pub fn identity() -> Self {
         let (o, z) = (S::one(), S::zero());
         Mat3([[o, z, z], [z, o, z], [z, z, o]])
     }
 
     /// A diagonal matrix.
-    #[inline]
+    #[inline(always)]
     pub fn diagonal(d: [S; 3]) -> Self {
         let z = S::zero();
         Mat3([[d[0], z, z], [z, d[1], z], [z, z, d[2]]])
     }
 
     /// Converts an `f64` matrix (model parameter) into this scalar.
-    #[inline]
+    #[inline(always)]
     pub fn from_f64(m: &Mat3<f64>) -> Self {
         let mut r = Self::zeros();
         for i in 0..3 {
@@ -43,7 +43,7 @@ impl<S: Scalar> Mat3<S> {
     }
 
     /// The real parts as `f64`.
-    #[inline]
+    #[inline(always)]
     pub fn to_f64(&self) -> Mat3<f64> {
         let mut r = Mat3::<f64>::zeros();
         for i in 0..3 {
@@ -55,7 +55,7 @@ impl<S: Scalar> Mat3<S> {
     }
 
     /// The skew-symmetric cross-product matrix `[v]x`, with `[v]x w = v x w`.
-    #[inline]
+    #[inline(always)]
     pub fn skew(v: &Vec3<S>) -> Self {
         let z = S::zero();
         let [x, y, w] = v.0;
@@ -64,7 +64,7 @@ impl<S: Scalar> Mat3<S> {
 
     /// Rotation by `angle` about the unit `axis` (Rodrigues:
     /// `R = I + sin(t) [u]x + (1 - cos(t)) [u]x^2`).
-    #[inline]
+    #[inline(always)]
     pub fn rotation(axis: &Vec3<f64>, angle: S) -> Self {
         let (s, c) = (angle.sin(), angle.cos());
         let [x, y, z] = axis.0;
@@ -98,7 +98,7 @@ impl<S: Scalar> Mat3<S> {
     }
 
     /// Transpose.
-    #[inline]
+    #[inline(always)]
     pub fn transpose(&self) -> Self {
         let m = &self.0;
         Mat3([
@@ -109,7 +109,7 @@ impl<S: Scalar> Mat3<S> {
     }
 
     /// Matrix-vector product `M v`.
-    #[inline]
+    #[inline(always)]
     pub fn mul_vec(&self, v: &Vec3<S>) -> Vec3<S> {
         let m = &self.0;
         let v = &v.0;
@@ -121,7 +121,7 @@ impl<S: Scalar> Mat3<S> {
     }
 
     /// Transposed matrix-vector product `M^T v`.
-    #[inline]
+    #[inline(always)]
     pub fn tr_mul_vec(&self, v: &Vec3<S>) -> Vec3<S> {
         let m = &self.0;
         let v = &v.0;
@@ -133,7 +133,7 @@ impl<S: Scalar> Mat3<S> {
     }
 
     /// Multiplies every entry by `s`.
-    #[inline]
+    #[inline(always)]
     pub fn scale(&self, s: S) -> Self {
         let mut r = *self;
         for row in r.0.iter_mut() {
@@ -145,13 +145,13 @@ impl<S: Scalar> Mat3<S> {
     }
 
     /// The congruence `R M R^T` (rotating a tensor into another frame).
-    #[inline]
+    #[inline(always)]
     pub fn congruence(&self, r: &Mat3<S>) -> Self {
         *r * *self * r.transpose()
     }
 
     /// True if every entry's real part is finite.
-    #[inline]
+    #[inline(always)]
     pub fn is_finite(&self) -> bool {
         self.0.iter().flatten().all(|c| re(*c).is_finite())
     }
@@ -159,7 +159,7 @@ impl<S: Scalar> Mat3<S> {
 
 impl<S: Scalar> Mul for Mat3<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn mul(self, b: Self) -> Self {
         let mut r = Self::zeros();
         for i in 0..3 {
@@ -174,7 +174,7 @@ impl<S: Scalar> Mul for Mat3<S> {
 
 impl<S: Scalar> Add for Mat3<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(self, b: Self) -> Self {
         let mut r = self;
         r += b;
@@ -183,7 +183,7 @@ impl<S: Scalar> Add for Mat3<S> {
 }
 
 impl<S: Scalar> AddAssign for Mat3<S> {
-    #[inline]
+    #[inline(always)]
     fn add_assign(&mut self, b: Self) {
         for i in 0..3 {
             for j in 0..3 {
@@ -195,7 +195,7 @@ impl<S: Scalar> AddAssign for Mat3<S> {
 
 impl<S: Scalar> Sub for Mat3<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn sub(self, b: Self) -> Self {
         let mut r = self;
         for i in 0..3 {

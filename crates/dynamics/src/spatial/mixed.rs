@@ -6,13 +6,13 @@ use crate::scalar::Real;
 
 impl Vec3<f64> {
     /// `self . v`.
-    #[inline]
+    #[inline(always)]
     pub fn dot_s<S: Real>(&self, v: &Vec3<S>) -> S {
         v.0[0].mul_f64(self.0[0]) + v.0[1].mul_f64(self.0[1]) + v.0[2].mul_f64(self.0[2])
     }
 
     /// `self x v`.
-    #[inline]
+    #[inline(always)]
     pub fn cross_s<S: Real>(&self, b: &Vec3<S>) -> Vec3<S> {
         let a = &self.0;
         let b = &b.0;
@@ -24,7 +24,7 @@ impl Vec3<f64> {
     }
 
     /// `self * s`.
-    #[inline]
+    #[inline(always)]
     pub fn scale_s<S: Real>(&self, s: S) -> Vec3<S> {
         Vec3([
             s.mul_f64(self.0[0]),
@@ -36,7 +36,7 @@ impl Vec3<f64> {
 
 impl Mat3<f64> {
     /// `self v`.
-    #[inline]
+    #[inline(always)]
     pub fn mul_vec_s<S: Real>(&self, v: &Vec3<S>) -> Vec3<S> {
         let m = &self.0;
         let mut r = [S::zero(); 3];
@@ -47,7 +47,7 @@ impl Mat3<f64> {
     }
 
     /// `self b`.
-    #[inline]
+    #[inline(always)]
     pub fn mul_mat_s<S: Real>(&self, b: &Mat3<S>) -> Mat3<S> {
         let a = &self.0;
         let mut r = Mat3::<S>::zeros();
@@ -64,7 +64,7 @@ impl Mat3<f64> {
 
 impl Transform<f64> {
     /// Composition `self * t = (R1 R2, R1 p2 + p1)` with a generic `t`.
-    #[inline]
+    #[inline(always)]
     pub fn compose_s<S: Real>(&self, t: &Transform<S>) -> Transform<S> {
         let p = self.rotation.mul_vec_s(&t.translation);
         Transform {
@@ -80,7 +80,7 @@ impl Transform<f64> {
 
 impl Inertia<f64> {
     /// Momentum `I v = (I_o w + h x v, m v - h x w)` of a constant inertia.
-    #[inline]
+    #[inline(always)]
     pub fn mul_motion_s<S: Real>(&self, v: &Motion<S>) -> Force<S> {
         let h = &self.first_moment;
         Force {
@@ -108,7 +108,7 @@ impl<S: Real> FromConst for S {
 
 impl Mat3<f64> {
     /// `self^T v`.
-    #[inline]
+    #[inline(always)]
     pub fn tr_mul_vec_s<S: Real>(&self, v: &Vec3<S>) -> Vec3<S> {
         let m = &self.0;
         let mut r = [S::zero(); 3];
@@ -121,7 +121,7 @@ impl Mat3<f64> {
 
 impl Transform<f64> {
     /// Motion from a to b for a constant `aMb`: `w' = R^T w`, `v' = R^T (v - p x w)`.
-    #[inline]
+    #[inline(always)]
     pub fn act_inv_motion_s<S: Real>(&self, m: &Motion<S>) -> Motion<S> {
         let w = self.rotation.tr_mul_vec_s(&m.angular);
         let v = self
@@ -134,7 +134,7 @@ impl Transform<f64> {
     }
 
     /// Force from b to a for a constant `aMb`: `f' = R f`, `n' = R n + p x f'`.
-    #[inline]
+    #[inline(always)]
     pub fn act_force_s<S: Real>(&self, f: &Force<S>) -> Force<S> {
         let lin = self.rotation.mul_vec_s(&f.linear);
         let ang = self.rotation.mul_vec_s(&f.angular) + self.translation.cross_s(&lin);

@@ -8,6 +8,7 @@ mod inertia;
 mod mat3;
 mod mixed;
 mod motion;
+mod sparse;
 mod transform;
 mod vec3;
 
@@ -15,5 +16,6 @@ pub use force::Force;
 pub use inertia::Inertia;
 pub use mat3::Mat3;
 pub use motion::Motion;
+pub(crate) use sparse::{ConstXf, cross_c, mulc};
 pub use transform::Transform;
 pub use vec3::Vec3;

@@ -17,7 +17,7 @@ pub struct Motion<S> {
 
 impl<S: Scalar> Motion<S> {
     /// The zero motion.
-    #[inline]
+    #[inline(always)]
     pub fn zeros() -> Self {
         Motion {
             angular: Vec3::zeros(),
@@ -26,13 +26,13 @@ impl<S: Scalar> Motion<S> {
     }
 
     /// From angular and linear parts.
-    #[inline]
+    #[inline(always)]
     pub fn new(angular: Vec3<S>, linear: Vec3<S>) -> Self {
         Motion { angular, linear }
     }
 
     /// Multiplies both parts by `s`.
-    #[inline]
+    #[inline(always)]
     pub fn scale(&self, s: S) -> Self {
         Motion {
             angular: self.angular.scale(s),
@@ -41,7 +41,7 @@ impl<S: Scalar> Motion<S> {
     }
 
     /// Motion cross product `self x_m m = (w x w', w x v' + v x w')` (Featherstone's `crm`).
-    #[inline]
+    #[inline(always)]
     pub fn cross_motion(&self, m: &Motion<S>) -> Motion<S> {
         Motion {
             angular: self.angular.cross(&m.angular),
@@ -50,7 +50,7 @@ impl<S: Scalar> Motion<S> {
     }
 
     /// Force cross product `self x_f f = (w x n + v x f, w x f)` (Featherstone's `crf`).
-    #[inline]
+    #[inline(always)]
     pub fn cross_force(&self, f: &Force<S>) -> Force<S> {
         Force {
             angular: self.angular.cross(&f.angular) + self.linear.cross(&f.linear),
@@ -59,7 +59,7 @@ impl<S: Scalar> Motion<S> {
     }
 
     /// The power pairing `m . f = w . n + v . f`.
-    #[inline]
+    #[inline(always)]
     pub fn dot(&self, f: &Force<S>) -> S {
         self.angular.dot(&f.angular) + self.linear.dot(&f.linear)
     }
@@ -67,7 +67,7 @@ impl<S: Scalar> Motion<S> {
 
 impl<S: Scalar> Add for Motion<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(self, b: Self) -> Self {
         Motion {
             angular: self.angular + b.angular,
@@ -78,7 +78,7 @@ impl<S: Scalar> Add for Motion<S> {
 
 impl<S: Scalar> Sub for Motion<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn sub(self, b: Self) -> Self {
         Motion {
             angular: self.angular - b.angular,
@@ -88,7 +88,7 @@ impl<S: Scalar> Sub for Motion<S> {
 }
 
 impl<S: Scalar> AddAssign for Motion<S> {
-    #[inline]
+    #[inline(always)]
     fn add_assign(&mut self, b: Self) {
         self.angular += b.angular;
         self.linear += b.linear;
@@ -97,7 +97,7 @@ impl<S: Scalar> AddAssign for Motion<S> {
 
 impl<S: Scalar> Neg for Motion<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn neg(self) -> Self {
         Motion {
             angular: -self.angular,

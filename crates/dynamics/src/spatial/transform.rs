@@ -17,7 +17,7 @@ pub struct Transform<S> {
 
 impl<S: Scalar> Transform<S> {
     /// The identity.
-    #[inline]
+    #[inline(always)]
     pub fn identity() -> Self {
         Transform {
             rotation: Mat3::identity(),
@@ -26,7 +26,7 @@ impl<S: Scalar> Transform<S> {
     }
 
     /// From rotation and translation.
-    #[inline]
+    #[inline(always)]
     pub fn new(rotation: Mat3<S>, translation: Vec3<S>) -> Self {
         Transform {
             rotation,
@@ -35,7 +35,7 @@ impl<S: Scalar> Transform<S> {
     }
 
     /// A pure translation.
-    #[inline]
+    #[inline(always)]
     pub fn from_translation(p: Vec3<S>) -> Self {
         Transform {
             rotation: Mat3::identity(),
@@ -44,7 +44,7 @@ impl<S: Scalar> Transform<S> {
     }
 
     /// A pure rotation.
-    #[inline]
+    #[inline(always)]
     pub fn from_rotation(r: Mat3<S>) -> Self {
         Transform {
             rotation: r,
@@ -53,7 +53,7 @@ impl<S: Scalar> Transform<S> {
     }
 
     /// Converts an `f64` transform into this scalar.
-    #[inline]
+    #[inline(always)]
     pub fn from_f64(t: &Transform<f64>) -> Self {
         Transform {
             rotation: Mat3::from_f64(&t.rotation),
@@ -62,7 +62,7 @@ impl<S: Scalar> Transform<S> {
     }
 
     /// The real parts as `f64`.
-    #[inline]
+    #[inline(always)]
     pub fn to_f64(&self) -> Transform<f64> {
         Transform {
             rotation: self.rotation.to_f64(),
@@ -71,7 +71,7 @@ impl<S: Scalar> Transform<S> {
     }
 
     /// The inverse `bMa = (R^T, -R^T p)`.
-    #[inline]
+    #[inline(always)]
     pub fn inverse(&self) -> Self {
         let rt = self.rotation.transpose();
         Transform {
@@ -81,13 +81,13 @@ impl<S: Scalar> Transform<S> {
     }
 
     /// Maps a point from b to a: `R x + p`.
-    #[inline]
+    #[inline(always)]
     pub fn act_point(&self, x: &Vec3<S>) -> Vec3<S> {
         self.rotation.mul_vec(x) + self.translation
     }
 
     /// Motion from b to a: `w' = R w`, `v' = R v + p x (R w)`.
-    #[inline]
+    #[inline(always)]
     pub fn act_motion(&self, m: &Motion<S>) -> Motion<S> {
         let w = self.rotation.mul_vec(&m.angular);
         let v = self.rotation.mul_vec(&m.linear) + self.translation.cross(&w);
@@ -98,7 +98,7 @@ impl<S: Scalar> Transform<S> {
     }
 
     /// Motion from a to b: `w' = R^T w`, `v' = R^T (v - p x w)`.
-    #[inline]
+    #[inline(always)]
     pub fn act_inv_motion(&self, m: &Motion<S>) -> Motion<S> {
         let w = self.rotation.tr_mul_vec(&m.angular);
         let v = self
@@ -111,7 +111,7 @@ impl<S: Scalar> Transform<S> {
     }
 
     /// Force from b to a: `f' = R f`, `n' = R n + p x (R f)`.
-    #[inline]
+    #[inline(always)]
     pub fn act_force(&self, f: &Force<S>) -> Force<S> {
         let lin = self.rotation.mul_vec(&f.linear);
         let ang = self.rotation.mul_vec(&f.angular) + self.translation.cross(&lin);
@@ -122,7 +122,7 @@ impl<S: Scalar> Transform<S> {
     }
 
     /// Force from a to b: `f' = R^T f`, `n' = R^T (n - p x f)`.
-    #[inline]
+    #[inline(always)]
     pub fn act_inv_force(&self, f: &Force<S>) -> Force<S> {
         let lin = self.rotation.tr_mul_vec(&f.linear);
         let ang = self
@@ -202,7 +202,7 @@ impl Transform<f64> {
 impl<S: Scalar> Mul for Transform<S> {
     type Output = Self;
     /// Composition `aMc = aMb * bMc = (R1 R2, R1 p2 + p1)`.
-    #[inline]
+    #[inline(always)]
     fn mul(self, b: Self) -> Self {
         Transform {
             rotation: self.rotation * b.rotation,

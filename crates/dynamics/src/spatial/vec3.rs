@@ -10,37 +10,37 @@ pub struct Vec3<S>(pub [S; 3]);
 
 impl<S: Scalar> Vec3<S> {
     /// The zero vector.
-    #[inline]
+    #[inline(always)]
     pub fn zeros() -> Self {
         Vec3([S::zero(); 3])
     }
 
     /// From components.
-    #[inline]
+    #[inline(always)]
     pub fn new(x: S, y: S, z: S) -> Self {
         Vec3([x, y, z])
     }
 
     /// Converts an `f64` vector (model parameter) into this scalar.
-    #[inline]
+    #[inline(always)]
     pub fn from_f64(v: &Vec3<f64>) -> Self {
         Vec3([cst::<S>(v.0[0]), cst::<S>(v.0[1]), cst::<S>(v.0[2])])
     }
 
     /// The real parts as `f64`.
-    #[inline]
+    #[inline(always)]
     pub fn to_f64(&self) -> Vec3<f64> {
         Vec3([re(self.0[0]), re(self.0[1]), re(self.0[2])])
     }
 
     /// Dot product `a . b`.
-    #[inline]
+    #[inline(always)]
     pub fn dot(&self, b: &Self) -> S {
         self.0[0] * b.0[0] + self.0[1] * b.0[1] + self.0[2] * b.0[2]
     }
 
     /// Cross product `a x b`.
-    #[inline]
+    #[inline(always)]
     pub fn cross(&self, b: &Self) -> Self {
         let a = &self.0;
         let b = &b.0;
@@ -52,19 +52,19 @@ impl<S: Scalar> Vec3<S> {
     }
 
     /// Euclidean norm.
-    #[inline]
+    #[inline(always)]
     pub fn norm(&self) -> S {
         self.dot(self).sqrt()
     }
 
     /// Multiplies every component by `s`.
-    #[inline]
+    #[inline(always)]
     pub fn scale(&self, s: S) -> Self {
         Vec3([self.0[0] * s, self.0[1] * s, self.0[2] * s])
     }
 
     /// True if every component's real part is finite.
-    #[inline]
+    #[inline(always)]
     pub fn is_finite(&self) -> bool {
         self.0.iter().all(|c| re(*c).is_finite())
     }
@@ -72,7 +72,7 @@ impl<S: Scalar> Vec3<S> {
 
 impl<S: Scalar> Add for Vec3<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(self, b: Self) -> Self {
         Vec3([self.0[0] + b.0[0], self.0[1] + b.0[1], self.0[2] + b.0[2]])
     }
@@ -80,7 +80,7 @@ impl<S: Scalar> Add for Vec3<S> {
 
 impl<S: Scalar> Sub for Vec3<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn sub(self, b: Self) -> Self {
         Vec3([self.0[0] - b.0[0], self.0[1] - b.0[1], self.0[2] - b.0[2]])
     }
@@ -88,14 +88,14 @@ impl<S: Scalar> Sub for Vec3<S> {
 
 impl<S: Scalar> Neg for Vec3<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn neg(self) -> Self {
         Vec3([-self.0[0], -self.0[1], -self.0[2]])
     }
 }
 
 impl<S: Scalar> AddAssign for Vec3<S> {
-    #[inline]
+    #[inline(always)]
     fn add_assign(&mut self, b: Self) {
         for i in 0..3 {
             self.0[i] += b.0[i];
@@ -104,7 +104,7 @@ impl<S: Scalar> AddAssign for Vec3<S> {
 }
 
 impl<S: Scalar> SubAssign for Vec3<S> {
-    #[inline]
+    #[inline(always)]
     fn sub_assign(&mut self, b: Self) {
         for i in 0..3 {
             self.0[i] -= b.0[i];
@@ -114,7 +114,7 @@ impl<S: Scalar> SubAssign for Vec3<S> {
 
 impl<S: Scalar> Mul<S> for Vec3<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn mul(self, s: S) -> Self {
         self.scale(s)
     }
