@@ -10,10 +10,18 @@ use dual::{Dual, Scalar};
 pub trait Real: Scalar {
     /// Whether skipping a product by an exactly-zero constant pays: true for dual numbers
     /// (a product costs `N + 1` multiplications), false for `f64`/`f32` (a branch costs more).
-    const SKIP_ZEROS: bool;
+    /// Defaults to true for scalars implemented elsewhere.
+    const SKIP_ZEROS: bool = true;
 
     /// `self * c` with `c` a constant.
     fn mul_f64(self, c: f64) -> Self;
+
+    /// `self * b`, always inlined (for nested duals the operator of the `dual` crate is an
+    /// outlined call that copies both 392-byte operands through memory).
+    #[inline(always)]
+    fn mul_r(self, b: Self) -> Self {
+        self * b
+    }
 }
 
 impl Real for f64 {
@@ -33,10 +41,25 @@ impl Real for f32 {
 }
 
 impl<T: Real, const N: usize> Real for Dual<T, N> {
-    const SKIP_ZEROS: bool = true;
     #[inline(always)]
-    fn mul_f64(self, c: f64) -> Self {
-        Dual::new(self.re.mul_f64(c), self.eps.map(|e| e.mul_f64(c)))
+    fn mul_f64(mut self, c: f64) -> Self {
+        // In place, not `eps.map(..)`: `[T; N]::map` goes through an outlined `try_map` that
+        // copies nested duals through memory (7% of the second-order time).
+        self.re = self.re.mul_f64(c);
+        for e in self.eps.iter_mut() {
+            *e = e.mul_f64(c);
+        }
+        self
+    }
+
+    /// The product rule `(a + a' e)(b + b' e) = ab + (a' b + a b') e`, in place.
+    #[inline(always)]
+    fn mul_r(self, b: Self) -> Self {
+        let mut eps = self.eps;
+        for (e, r) in eps.iter_mut().zip(b.eps.iter()) {
+            *e = e.mul_r(b.re) + self.re.mul_r(*r);
+        }
+        Dual::new(self.re.mul_r(b.re), eps)
     }
 }
 

@@ -86,16 +86,16 @@ impl<S: Real> JointXf<S> {
                 let (c, s) = (*c, *s);
                 let m = &y.rot_origin.0;
                 let (a, b, d, e, f, g) = (m[0][0], m[0][1], m[0][2], m[1][1], m[1][2], m[2][2]);
-                let c2 = c * c - s * s;
-                let cs = c * s;
+                let c2 = c.mul_r(c) - s.mul_r(s);
+                let cs = c.mul_r(s);
                 let s2 = cs + cs;
                 let sum = a + e;
                 let dif = (a - e).mul_f64(0.5);
-                let xx = sum.mul_f64(0.5) + c2 * dif - s2 * b;
+                let xx = sum.mul_f64(0.5) + c2.mul_r(dif) - s2.mul_r(b);
                 let yy = sum - xx;
-                let xy = s2 * dif + c2 * b;
-                let xz = c * d - s * f;
-                let yz = s * d + c * f;
+                let xy = s2.mul_r(dif) + c2.mul_r(b);
+                let xz = c.mul_r(d) - s.mul_r(f);
+                let yz = s.mul_r(d) + c.mul_r(f);
                 Inertia {
                     mass: y.mass,
                     first_moment: rz(c, s, &y.first_moment),
@@ -111,11 +111,19 @@ impl<S: Real> JointXf<S> {
 /// `Rz v`.
 #[inline(always)]
 fn rz<S: Real>(c: S, s: S, v: &Vec3<S>) -> Vec3<S> {
-    Vec3([c * v.0[0] - s * v.0[1], s * v.0[0] + c * v.0[1], v.0[2]])
+    Vec3([
+        c.mul_r(v.0[0]) - s.mul_r(v.0[1]),
+        s.mul_r(v.0[0]) + c.mul_r(v.0[1]),
+        v.0[2],
+    ])
 }
 
 /// `Rz^T v`.
 #[inline(always)]
 fn rz_t<S: Real>(c: S, s: S, v: &Vec3<S>) -> Vec3<S> {
-    Vec3([c * v.0[0] + s * v.0[1], c * v.0[1] - s * v.0[0], v.0[2]])
+    Vec3([
+        c.mul_r(v.0[0]) + s.mul_r(v.0[1]),
+        c.mul_r(v.0[1]) - s.mul_r(v.0[0]),
+        v.0[2],
+    ])
 }

@@ -51,9 +51,9 @@ fn cross_axis_scaled<S: Real>(m: &Vec3<S>, u: &[f64; 3], qd: S) -> Vec3<S> {
     // (m x u)_k vanishes identically when the two other components of u are zero.
     let nz = |k: usize| !(S::SKIP_ZEROS && u[(k + 1) % 3] == 0.0 && u[(k + 2) % 3] == 0.0);
     Vec3([
-        if nz(0) { x.0[0] * qd } else { z },
-        if nz(1) { x.0[1] * qd } else { z },
-        if nz(2) { x.0[2] * qd } else { z },
+        if nz(0) { x.0[0].mul_r(qd) } else { z },
+        if nz(1) { x.0[1].mul_r(qd) } else { z },
+        if nz(2) { x.0[2].mul_r(qd) } else { z },
     ])
 }
 

@@ -70,7 +70,7 @@ pub(crate) fn rnea_with<S: Real>(
             + joint_motion(b, qddi)
             + cross_joint_motion(b, &v, qdi);
         let hv = b.inertia.mul_motion_s(&v);
-        data.f[i] = b.inertia.mul_motion_s(&a) + v.cross_force(&hv);
+        data.f[i] = b.inertia.mul_motion_s(&a) + v.cross_force_r(&hv);
         data.v[i] = v;
         data.a[i] = a;
     }

@@ -65,6 +65,17 @@ impl<S: Scalar> Motion<S> {
     }
 }
 
+impl<S: crate::Real> Motion<S> {
+    /// [`Motion::cross_force`] by always-inlined products.
+    #[inline(always)]
+    pub(crate) fn cross_force_r(&self, f: &Force<S>) -> Force<S> {
+        Force {
+            angular: self.angular.cross_r(&f.angular) + self.linear.cross_r(&f.linear),
+            linear: self.angular.cross_r(&f.linear),
+        }
+    }
+}
+
 impl<S: Scalar> Add for Motion<S> {
     type Output = Self;
     #[inline(always)]

@@ -30,7 +30,8 @@ pub(crate) struct ConstXf {
 
 #[inline(always)]
 fn sgn<S: Real>(neg: bool, x: S) -> S {
-    if neg { -x } else { x }
+    // `mul_f64(-1)` rather than `Neg`: the same cost, and it stays inlined for nested duals.
+    if neg { x.mul_f64(-1.0) } else { x }
 }
 
 /// `c * x`, skipping the product (and its `N + 1` dual multiplications) when `c == 0` for

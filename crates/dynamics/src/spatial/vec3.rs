@@ -70,6 +70,20 @@ impl<S: Scalar> Vec3<S> {
     }
 }
 
+impl<S: crate::Real> Vec3<S> {
+    /// Cross product `a x b` by always-inlined products ([`crate::Real::mul_r`]).
+    #[inline(always)]
+    pub(crate) fn cross_r(&self, b: &Self) -> Self {
+        let a = &self.0;
+        let b = &b.0;
+        Vec3([
+            a[1].mul_r(b[2]) - a[2].mul_r(b[1]),
+            a[2].mul_r(b[0]) - a[0].mul_r(b[2]),
+            a[0].mul_r(b[1]) - a[1].mul_r(b[0]),
+        ])
+    }
+}
+
 impl<S: Scalar> Add for Vec3<S> {
     type Output = Self;
     #[inline(always)]
