@@ -63,6 +63,9 @@ fn cross_axis_scaled<S: Real>(m: &Vec3<S>, u: &[f64; 3], qd: S) -> Vec3<S> {
 /// the 18 of a general motion cross product.
 #[inline(always)]
 pub(crate) fn cross_joint_motion<S: Real>(body: &Body, v: &Motion<S>, qd: S) -> Motion<S> {
+    if !S::SKIP_ZEROS {
+        return v.cross_motion(&joint_motion(body, qd));
+    }
     let u = &body.axis.0;
     match body.kind {
         JointKind::Revolute => Motion::new(
