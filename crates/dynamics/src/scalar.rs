@@ -8,11 +8,24 @@ use dual::{Dual, Scalar};
 /// A [`Scalar`] that can be scaled by an `f64` constant cheaply. Implemented for `f64`, `f32`
 /// and every (nested) `Dual<T, N>` with `T: Real`.
 pub trait Real: Scalar {
+    /// Whether skipping a product by an exactly-zero constant pays: true for dual numbers
+    /// (a product costs `N + 1` multiplications), false for `f64`/`f32` (a branch costs more).
+    /// Defaults to true for scalars implemented elsewhere.
+    const SKIP_ZEROS: bool = true;
+
     /// `self * c` with `c` a constant.
     fn mul_f64(self, c: f64) -> Self;
+
+    /// `self * b`, always inlined (for nested duals the operator of the `dual` crate is an
+    /// outlined call that copies both 392-byte operands through memory).
+    #[inline(always)]
+    fn mul_r(self, b: Self) -> Self {
+        self * b
+    }
 }
 
 impl Real for f64 {
+    const SKIP_ZEROS: bool = false;
     #[inline(always)]
     fn mul_f64(self, c: f64) -> Self {
         <f64 as core::ops::Mul>::mul(self, c)
@@ -20,6 +33,7 @@ impl Real for f64 {
 }
 
 impl Real for f32 {
+    const SKIP_ZEROS: bool = false;
     #[inline(always)]
     fn mul_f64(self, c: f64) -> Self {
         <f32 as core::ops::Mul>::mul(self, c as f32)
@@ -28,8 +42,24 @@ impl Real for f32 {
 
 impl<T: Real, const N: usize> Real for Dual<T, N> {
     #[inline(always)]
-    fn mul_f64(self, c: f64) -> Self {
-        Dual::new(self.re.mul_f64(c), self.eps.map(|e| e.mul_f64(c)))
+    fn mul_f64(mut self, c: f64) -> Self {
+        // In place, not `eps.map(..)`: `[T; N]::map` goes through an outlined `try_map` that
+        // copies nested duals through memory (7% of the second-order time).
+        self.re = self.re.mul_f64(c);
+        for e in self.eps.iter_mut() {
+            *e = e.mul_f64(c);
+        }
+        self
+    }
+
+    /// The product rule `(a + a' e)(b + b' e) = ab + (a' b + a b') e`, in place.
+    #[inline(always)]
+    fn mul_r(self, b: Self) -> Self {
+        let mut eps = self.eps;
+        for (e, r) in eps.iter_mut().zip(b.eps.iter()) {
+            *e = e.mul_r(b.re) + self.re.mul_r(*r);
+        }
+        Dual::new(self.re.mul_r(b.re), eps)
     }
 }
 
