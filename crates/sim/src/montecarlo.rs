@@ -10,7 +10,6 @@
 
 use std::fmt::Write as _;
 use std::path::Path;
-use std::sync::Arc;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -18,15 +17,13 @@ use serde::Serialize;
 
 use crate::atomic;
 use crate::closed_loop::{LoopOptions, simulate};
-use crate::controller::{ComputedTorque, Controller, Feedforward, Optimal, Pd};
 use crate::error::{Result, SimError};
 use crate::heatmap::{self, HeatPanel};
 use crate::metrics;
-use crate::nominal::Nominal;
-use crate::provider::{OptimalGains, RobotProvider};
+use crate::provider::RobotProvider;
 use crate::rng::Gaussian;
 use crate::scenario::{ControllerSpec, PlantSpec, Scenario};
-use crate::study::prepare;
+use crate::study::{make_controller, prepare};
 
 /// Options of the robustness study.
 #[derive(Debug, Clone)]
@@ -181,32 +178,6 @@ pub fn draw_cases(n: usize, opts: &StudyOptions) -> Vec<Case> {
     cases
 }
 
-fn controller(
-    spec: &ControllerSpec,
-    nominal: &Arc<Nominal>,
-    robot: &dyn RobotProvider,
-    gains: Option<&OptimalGains>,
-) -> Result<Box<dyn Controller>> {
-    Ok(match spec {
-        ControllerSpec::Feedforward { name } => Box::new(Feedforward::new(name, nominal.clone())),
-        ControllerSpec::Pd { name, kp, kd } => {
-            Box::new(Pd::new(name, nominal.clone(), kp.clone(), kd.clone())?)
-        }
-        ControllerSpec::ComputedTorque { name, omega, zeta } => Box::new(ComputedTorque::new(
-            name,
-            nominal.clone(),
-            robot.control_model()?,
-            omega,
-            zeta,
-        )?),
-        ControllerSpec::Optimal { name } => {
-            let g =
-                gains.ok_or_else(|| SimError::Sweep("optimal gains were not computed".into()))?;
-            Box::new(Optimal::new(name, nominal.clone(), g.gains.clone())?)
-        }
-    })
-}
-
 fn percentile(sorted: &[f64], p: f64) -> f64 {
     if sorted.is_empty() {
         return f64::NAN;
@@ -267,7 +238,7 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
                 seed: 0,
             };
             let mut plant = robot.plant(&spec)?;
-            let mut ctrl = controller(&s.controllers[ci], &nominal, robot, gains.as_ref())?;
+            let mut ctrl = make_controller(&s.controllers[ci], &nominal, robot, gains.as_ref())?;
             let mut x0 = vec![0.0; 2 * n];
             for i in 0..n {
                 x0[i] = s.trajectory.q0[i] + case.disturbance * case.direction[i];

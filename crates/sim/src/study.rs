@@ -67,7 +67,8 @@ pub fn prepare(s: &Scenario, robot: &dyn RobotProvider) -> Result<Arc<Nominal>> 
     )?))
 }
 
-fn make_controller(
+/// The controller of a scenario entry (the optimal one takes the precomputed gains).
+pub(crate) fn make_controller(
     spec: &ControllerSpec,
     nominal: &Arc<Nominal>,
     robot: &dyn RobotProvider,
