@@ -4,6 +4,17 @@
 //! derivatives of the Hamiltonian, computes time-varying gains `K1(t)`, `K2(t)` so that
 //! `δτ = -K1 δx - K2 δψ` (paper eq. 27-40), off-line.
 //!
+//! # Overview
+//! * Inputs: a [`StageModel`] (closure via [`FnModel`], or knots via [`Tabulated`]) giving
+//!   [`Stage`] `{f, g, hxx, hxu, huu}` at any `t`, and [`Terminal`] `{s_f, psi_x}`.
+//! * [`sweep_continuous`]: eq. (29)-(40), RK4 backward, gains at every knot of the grid.
+//!   Full-state constraints (`p = n`) use the inverse formulation by default
+//!   ([`Formulation`]); gains are finite at every knot `t < t_f` and held at `t_f`.
+//! * [`sweep_discrete`]: exact ZOH discretization per control period + discrete sweep.
+//! * [`GainSchedule`]: `t, k1, k2, x0, tau0`, allocation-free evaluation, JSON and CSV.
+//! * Linear algebra ([`Backend`]): nalgebra (stack buffers when n, m, p ≤ 12) below
+//!   [`FAER_CROSSOVER`], faer above; same results (tested), no allocation per step.
+//!
 //! Note on eq. (27): with `δτ` from eq. (26), `δẋ = M δx - D δλ` (the OCR'd text shows `+D`);
 //! eq. (34)-(36) are consistent with the minus sign, which is what is implemented.
 //!
@@ -26,11 +37,13 @@
 
 mod coeffs;
 pub mod continuous;
+pub mod discrete;
 mod error;
 mod linalg;
 mod model;
 mod options;
 mod schedule;
+mod zoh;
 
 pub use continuous::RiccatiTrace;
 pub use error::{BoxError, SweepError};
@@ -90,6 +103,41 @@ pub fn sweep_continuous_traced<Mdl: StageModel + ?Sized>(
         }
         ResolvedBackend::Faer => {
             continuous::run::<linalg::Faer, _>(model, terminal, grid, opts, keep_trace)
+        }
+    }
+}
+
+/// Discrete-time sweep for a controller with period `h` (the uniform spacing of `grid`) and
+/// zero-order hold: exact ZOH discretization of each period (RK4, `opts.substeps` per period)
+/// and the discrete Riccati recursion with the same terminal constraint. `K1[k]`, `K2[k]` apply
+/// on `[t_k, t_{k+1})`. See [`discrete`] for the last periods.
+pub fn sweep_discrete<Mdl: StageModel + ?Sized>(
+    model: &mut Mdl,
+    terminal: &Terminal,
+    grid: &[f64],
+    opts: &SweepOptions,
+) -> Result<GainSchedule, SweepError> {
+    Ok(sweep_discrete_traced(model, terminal, grid, opts, false)?.0)
+}
+
+/// Like [`sweep_discrete`], also returning the discrete `S_k`, `R_k`, `Q_k` when `keep_trace`.
+pub fn sweep_discrete_traced<Mdl: StageModel + ?Sized>(
+    model: &mut Mdl,
+    terminal: &Terminal,
+    grid: &[f64],
+    opts: &SweepOptions,
+    keep_trace: bool,
+) -> Result<(GainSchedule, Option<RiccatiTrace>), SweepError> {
+    let (n, m) = model.dims();
+    match resolve_backend(opts.backend, n, m, terminal.p()) {
+        ResolvedBackend::NalgebraStack => {
+            discrete::run::<linalg::NalgebraStack, _>(model, terminal, grid, opts, keep_trace)
+        }
+        ResolvedBackend::NalgebraHeap => {
+            discrete::run::<linalg::NalgebraHeap, _>(model, terminal, grid, opts, keep_trace)
+        }
+        ResolvedBackend::Faer => {
+            discrete::run::<linalg::Faer, _>(model, terminal, grid, opts, keep_trace)
         }
     }
 }
