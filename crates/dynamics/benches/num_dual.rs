@@ -27,7 +27,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use dual::{Dual, Scalar};
-use dynamics::{Data, DynamicsError, Model, Workspace, algorithm};
+use dynamics::{Data, DynamicsError, Model, Real, Workspace, algorithm};
 use serde_json::Value;
 use std::hint::black_box;
 
@@ -44,6 +44,7 @@ const STEPS: [f64; 13] = [
 
 /// The thin adapter that lets the generic dynamics code run on `num-dual`'s vector dual.
 ///
+/// The algorithms are generic over `dynamics::Real` (= `dual::Scalar` + `mul_f64`).
 /// `dual::Scalar` requires `num_traits::Float` (and through it `NumCast`, `ToPrimitive`, `Num`),
 /// plus `NumAssign`, `FromPrimitive`, `Signed`, `FloatConst`, `Sum`, `Product`, `Copy`, `Send`,
 /// `Sync`. `num_dual::DualVec<f64, Const<12>>` is `Copy` and has `Signed`, `FromPrimitive`,
@@ -360,6 +361,15 @@ mod adapter {
         }
     }
 
+    /// The dynamics crate's scalar bound: `Scalar` plus a cheap product with an `f64` constant
+    /// (num-dual's `DualVec * f64` scales the value and the stored derivative, if any).
+    impl<const W: usize> dynamics::Real for Nd<W> {
+        #[inline]
+        fn mul_f64(self, c: f64) -> Self {
+            Nd(self.0 * c)
+        }
+    }
+
     impl<const W: usize> dual::Scalar for Nd<W> {
         #[inline]
         fn from_f64(value: f64) -> Self {
@@ -375,7 +385,7 @@ mod adapter {
 use adapter::Nd;
 
 /// A first-order dual type the generic linearisation can seed and read.
-trait Seed: Scalar {
+trait Seed: Real {
     fn var(x: f64, i: usize) -> Self;
     fn part(&self, k: usize) -> f64;
 }
@@ -525,7 +535,7 @@ fn lin_of(l: &dynamics::Linearization, out: &mut Lin) {
 }
 
 /// Buffers of the generic linearisation on scalar `S`.
-struct Generic<S: Scalar> {
+struct Generic<S: Real> {
     data: Data<S>,
     dataf: Data<f64>,
     q: [S; N],

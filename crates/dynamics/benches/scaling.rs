@@ -11,11 +11,15 @@
 //! - `state_space`: `Workspace::state_space` (`F`, `G`: forward dynamics, the linearisation at
 //!   the resulting `qdd`, Cholesky solves).
 //!
-//! Group `scaling_sweep`: the continuous sweep (eq. 29-40) with a full-state terminal
-//! constraint, `2n` states, `n` inputs, on stage matrices tabulated from the chain's own
-//! `state_space` along a smooth path (11 knots over 0.1 s, one RK4 step per interval, so the
-//! time is 40 stage evaluations + Riccati right-hand sides), on `Backend::Nalgebra` (stack
-//! buffers at n = 6, heap above) and `Backend::Faer`.
+//! Group `scaling_sweep`: the continuous sweep (eq. 29-40), `2n` states, `n` inputs, on stage
+//! matrices tabulated from the chain's own `state_space` along a smooth path (11 knots over
+//! 10 ms, i.e. the 1 kHz controller period of the PUMA scenario, one RK4 step per interval,
+//! terminal grading off: 10 RK4 steps), on
+//! `Backend::Nalgebra` (stack buffers at n = 6, heap above) and `Backend::Faer`. The terminal
+//! is free (`S_f = I`, p = 0, the `S` Riccati equation): with a full-state constraint `P` is
+//! numerically singular at the first knot before `t_f` for the random 48-joint chain
+//! (`QSingular`, rcond 0), and the sweep crate's own bench already times the constrained
+//! (inverse) formulation against n.
 //!
 //! Growth exponents: fit `log t = a + k log n` to the medians (see BENCHMARKS.md).
 
@@ -79,7 +83,7 @@ fn chain(n: usize, state: &mut u64) -> Model {
         b = b.link(
             DhLink::revolute(a, d, alpha)
                 .inertial(mass, com, inertia)
-                .armature(range(state, 0.01, 0.1)),
+                .armature(range(state, 0.1, 0.5)),
         );
     }
     b.build().expect("random chain is valid")
@@ -259,9 +263,9 @@ fn benches(c: &mut Criterion) {
     g.sample_size(10);
     for (model, x) in &models {
         let n = model.dof();
-        let (t, st) = stages(model, &x[0], 11, 0.1);
+        let (t, st) = stages(model, &x[0], 11, 0.01);
         let mut tab = Tabulated::new(t.clone(), st).expect("tabulated");
-        let term = Terminal::full_state(DMatrix::zeros(2 * n, 2 * n));
+        let term = Terminal::free(DMatrix::identity(2 * n, 2 * n));
         for (name, backend) in [("nalgebra", Backend::Nalgebra), ("faer", Backend::Faer)] {
             let opts = SweepOptions {
                 backend,
