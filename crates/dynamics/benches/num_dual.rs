@@ -491,6 +491,12 @@ fn div(a: f64, b: f64) -> f64 {
     <f64 as core::ops::Div<f64>>::div(a, b)
 }
 
+/// `a * b` spelled out (see [`div`]).
+#[inline]
+fn mul(a: f64, b: f64) -> f64 {
+    <f64 as core::ops::Mul<f64>>::mul(a, b)
+}
+
 /// `a - b` spelled out (see [`div`]).
 #[inline]
 fn sub(a: f64, b: f64) -> f64 {
@@ -725,7 +731,8 @@ fn costate_gradient(
             } else {
                 ss.g[(r, c - W)]
             };
-            s = l.mul_add(v, s);
+            // Not `mul_add`: a libm call on the baseline x86-64 target.
+            s += mul(*l, v);
         }
         *o = s;
     }

@@ -40,9 +40,10 @@ fn schedule_tick(gs: &GainSchedule, t: f64, x: &[f64; 2 * N], tau: &mut [f64; N]
         dx[j] = x[j] - x0[j];
     }
     for i in 0..N {
+        // Plain multiply-add: `f64::mul_add` is a libm call on the baseline x86-64 target.
         let mut fb = 0.0f64;
         for j in 0..2 * N {
-            fb = k1[(i, j)].mul_add(dx[j], fb);
+            fb += k1[(i, j)] * dx[j];
         }
         tau[i] = tau0[i] - fb;
     }
