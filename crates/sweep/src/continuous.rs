@@ -44,6 +44,19 @@ pub struct RiccatiTrace {
     pub q: Vec<DMatrix<f64>>,
 }
 
+impl RiccatiTrace {
+    /// A zero trace on `grid` for `n` states and `p` constraints (filled in by the sweeps).
+    pub(crate) fn zeros(grid: &[f64], n: usize, p: usize) -> Self {
+        let nk = grid.len();
+        Self {
+            t: grid.to_vec(),
+            s: vec![DMatrix::zeros(n, n); nk],
+            r: vec![DMatrix::zeros(n, p); nk],
+            q: vec![DMatrix::zeros(p, p); nk],
+        }
+    }
+}
+
 /// Riccati state `(S, R, Q)`.
 #[derive(Debug, Clone)]
 struct Srq<B: LinAlg> {
@@ -296,19 +309,8 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
         (rhs::<B>, gains::<B>)
     };
 
-    let mut sched = GainSchedule {
-        t: grid.to_vec(),
-        k1: vec![DMatrix::zeros(m, n); nk],
-        k2: vec![DMatrix::zeros(m, p); nk],
-        x0: Vec::new(),
-        tau0: Vec::new(),
-    };
-    let mut trace = keep_trace.then(|| RiccatiTrace {
-        t: grid.to_vec(),
-        s: vec![DMatrix::zeros(n, n); nk],
-        r: vec![DMatrix::zeros(n, p); nk],
-        q: vec![DMatrix::zeros(p, p); nk],
-    });
+    let mut sched = GainSchedule::zeros(grid, m, n, p);
+    let mut trace = keep_trace.then(|| RiccatiTrace::zeros(grid, n, p));
     let record = |idx: usize, y: &Srq<B>, trace: &mut Option<RiccatiTrace>| {
         if let Some(tr) = trace.as_mut() {
             la::store::<B>(&y.s, &mut tr.s[idx]);

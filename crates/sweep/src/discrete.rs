@@ -101,19 +101,8 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
     };
     la::load::<B>(&mut w.s, &terminal.s_f);
     la::load_transposed::<B>(&mut w.r, &terminal.psi_x);
-    let mut sched = GainSchedule {
-        t: grid.to_vec(),
-        k1: vec![DMatrix::zeros(m, n); nk],
-        k2: vec![DMatrix::zeros(m, p); nk],
-        x0: Vec::new(),
-        tau0: Vec::new(),
-    };
-    let mut trace = keep_trace.then(|| RiccatiTrace {
-        t: grid.to_vec(),
-        s: vec![DMatrix::zeros(n, n); nk],
-        r: vec![DMatrix::zeros(n, p); nk],
-        q: vec![DMatrix::zeros(p, p); nk],
-    });
+    let mut sched = GainSchedule::zeros(grid, m, n, p);
+    let mut trace = keep_trace.then(|| RiccatiTrace::zeros(grid, n, p));
     let record = |idx: usize, w: &Work<B>, trace: &mut Option<RiccatiTrace>| {
         if let Some(tr) = trace.as_mut() {
             la::store::<B>(&w.s, &mut tr.s[idx]);

@@ -88,6 +88,18 @@ impl TryFrom<ScheduleJson> for GainSchedule {
 }
 
 impl GainSchedule {
+    /// Zero gains on `grid` (`m` inputs, `n` states, `p` constraints), no nominal yet.
+    pub(crate) fn zeros(grid: &[f64], m: usize, n: usize, p: usize) -> Self {
+        let nk = grid.len();
+        Self {
+            t: grid.to_vec(),
+            k1: vec![DMatrix::zeros(m, n); nk],
+            k2: vec![DMatrix::zeros(m, p); nk],
+            x0: Vec::new(),
+            tau0: Vec::new(),
+        }
+    }
+
     /// Checks lengths, shapes and finiteness.
     pub fn validate(&self) -> Result<(), SweepError> {
         let bad = |s: String| Err(SweepError::Schedule(s));
