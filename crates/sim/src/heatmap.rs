@@ -5,9 +5,8 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::atomic;
-use crate::error::{Result, SimError};
-use crate::plots::register_font;
+use crate::error::Result;
+use crate::plots::save_png_and_svg;
 
 /// One heat-map panel: `values[ix][iy]` in [0, 1] on the cells of `x_edges` x `y_edges`.
 #[derive(Debug, Clone)]
@@ -100,35 +99,22 @@ where
 
 /// Writes `<base>.png` and `<base>.svg` atomically.
 pub fn save(base: &Path, title: &str, panels: &[HeatPanel]) -> Result<()> {
-    register_font();
     let cols = panels.len().clamp(1, 2) as u32;
     let rows = panels.len().div_ceil(2).max(1) as u32;
     let size = (560 * cols, 460 * rows + 40);
-    for ext in ["png", "svg"] {
-        let path = base.with_extension(ext);
-        atomic::ensure_parent(&path)?;
-        let tmp = atomic::temp_path(&path);
-        let res = if ext == "png" {
+    save_png_and_svg(base, |tmp, png| {
+        if png {
             draw(
-                BitMapBackend::new(&tmp, size).into_drawing_area(),
+                BitMapBackend::new(tmp, size).into_drawing_area(),
                 title,
                 panels,
             )
         } else {
             draw(
-                SVGBackend::new(&tmp, size).into_drawing_area(),
+                SVGBackend::new(tmp, size).into_drawing_area(),
                 title,
                 panels,
             )
-        };
-        if let Err(message) = res {
-            let _ = std::fs::remove_file(&tmp);
-            return Err(SimError::Plot {
-                path: path.display().to_string(),
-                message,
-            });
         }
-        atomic::commit(&tmp, &path)?;
-    }
-    Ok(())
+    })
 }

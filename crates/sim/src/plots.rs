@@ -190,30 +190,37 @@ where
 impl Figure {
     /// Writes `<base>.png` and `<base>.svg` (each to a temporary file renamed into place).
     pub fn save(&self, base: &Path) -> Result<()> {
-        register_font();
-        for ext in ["png", "svg"] {
-            let path = base.with_extension(ext);
-            atomic::ensure_parent(&path)?;
-            let tmp = atomic::temp_path(&path);
-            let res = if ext == "png" {
-                draw_figure(
-                    BitMapBackend::new(&tmp, self.size).into_drawing_area(),
-                    self,
-                )
+        save_png_and_svg(base, |tmp, png| {
+            if png {
+                draw_figure(BitMapBackend::new(tmp, self.size).into_drawing_area(), self)
             } else {
-                draw_figure(SVGBackend::new(&tmp, self.size).into_drawing_area(), self)
-            };
-            if let Err(message) = res {
-                let _ = std::fs::remove_file(&tmp);
-                return Err(SimError::Plot {
-                    path: path.display().to_string(),
-                    message,
-                });
+                draw_figure(SVGBackend::new(tmp, self.size).into_drawing_area(), self)
             }
-            atomic::commit(&tmp, &path)?;
-        }
-        Ok(())
+        })
     }
+}
+
+/// Writes `<base>.png` and `<base>.svg`: `render(tmp, png)` draws into a temporary file, which
+/// is renamed into place on success and removed on failure (no half-written figure).
+pub(crate) fn save_png_and_svg(
+    base: &Path,
+    render: impl Fn(&Path, bool) -> std::result::Result<(), String>,
+) -> Result<()> {
+    register_font();
+    for ext in ["png", "svg"] {
+        let path = base.with_extension(ext);
+        atomic::ensure_parent(&path)?;
+        let tmp = atomic::temp_path(&path);
+        if let Err(message) = render(&tmp, ext == "png") {
+            let _ = std::fs::remove_file(&tmp);
+            return Err(SimError::Plot {
+                path: path.display().to_string(),
+                message,
+            });
+        }
+        atomic::commit(&tmp, &path)?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
