@@ -12,6 +12,12 @@ pub struct Data<S> {
     pub(crate) n: usize,
     pub(crate) li_m_i: Vec<Transform<S>>,
     pub(crate) joint: Vec<crate::algorithm::JointXf<S>>,
+    /// `liMi(q)` folded for the f64 kernels (unused by other scalars).
+    pub(crate) local: Vec<crate::algorithm::LocalXf>,
+    /// ABA (f64): articulated inertias `I^A`, `U = I^A S` and `D = S^T U + armature`.
+    pub(crate) art: Vec<crate::algorithm::ArtInertia>,
+    pub(crate) aba_u: Vec<Force<f64>>,
+    pub(crate) aba_d: Vec<f64>,
     pub(crate) o_m_i: Vec<Transform<S>>,
     pub(crate) link_frames: Vec<Transform<S>>,
     pub(crate) tool: Transform<S>,
@@ -39,6 +45,10 @@ impl<S: crate::Real> Data<S> {
             n,
             li_m_i: vec![Transform::identity(); n],
             joint: vec![crate::algorithm::JointXf::RevZ { c: S::one(), s: z }; n],
+            local: vec![crate::algorithm::LocalXf::identity(); n],
+            art: vec![crate::algorithm::ArtInertia::zeros(); n],
+            aba_u: vec![Force::zeros(); n],
+            aba_d: vec![0.0; n],
             o_m_i: vec![Transform::identity(); n],
             link_frames: vec![Transform::identity(); n],
             tool: Transform::identity(),
@@ -84,6 +94,13 @@ impl<S: crate::Real> Data<S> {
     /// The mass matrix from the last crba, row-major `n x n`.
     pub fn mass_matrix(&self) -> &[S] {
         &self.mass
+    }
+
+    /// This buffer as `Data<f64>` when `S` is `f64` (the type test folds at compile time), so
+    /// the generic entry points can hand f64 calls to the f64 kernels.
+    #[inline(always)]
+    pub(crate) fn as_f64(&mut self) -> Option<&mut Data<f64>> {
+        (self as &mut dyn core::any::Any).downcast_mut::<Data<f64>>()
     }
 
     pub(crate) fn check(&self, model: &Model) -> Result<(), crate::DynamicsError> {

@@ -144,6 +144,32 @@ impl Workspace {
         algorithm::forward_dynamics(model, &mut self.data, q, qd, tau)
     }
 
+    /// Forward dynamics by the articulated-body algorithm (ABA, O(n)); same result as
+    /// [`forward_dynamics`](Self::forward_dynamics) to rounding.
+    pub fn forward_dynamics_aba(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+    ) -> Result<&[f64], DynamicsError> {
+        self.check(model)?;
+        algorithm::aba(model, &mut self.data, q, qd, tau)
+    }
+
+    /// Forward dynamics by CRBA + bias RNEA + Cholesky; same result as
+    /// [`forward_dynamics`](Self::forward_dynamics) to rounding.
+    pub fn forward_dynamics_crba(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+    ) -> Result<&[f64], DynamicsError> {
+        self.check(model)?;
+        algorithm::forward_dynamics_crba(model, &mut self.data, q, qd, tau)
+    }
+
     /// Kinetic energy `1/2 qd^T M qd`.
     pub fn kinetic_energy(
         &mut self,

@@ -60,6 +60,12 @@ fn bench(c: &mut Criterion) {
     g.bench_function("forward_dynamics", |b| {
         b.iter(|| black_box(ws.forward_dynamics(&model, &Q, &QD, &tau).unwrap()[0]))
     });
+    g.bench_function("forward_dynamics_aba", |b| {
+        b.iter(|| black_box(ws.forward_dynamics_aba(&model, &Q, &QD, &tau).unwrap()[0]))
+    });
+    g.bench_function("forward_dynamics_crba", |b| {
+        b.iter(|| black_box(ws.forward_dynamics_crba(&model, &Q, &QD, &tau).unwrap()[0]))
+    });
     g.bench_function("linearize_dual", |b| {
         b.iter(|| black_box(ws.linearize(&model, &Q, &QD, &QDD).unwrap().c[(0, 0)]))
     });

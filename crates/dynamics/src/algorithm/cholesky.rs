@@ -5,7 +5,7 @@ use crate::scalar::Real;
 use crate::scalar::re;
 
 /// Relative pivot threshold: a pivot `<= PIVOT_TOL * max_i M_ii` means not positive definite.
-const PIVOT_TOL: f64 = 1e-13;
+pub(crate) const PIVOT_TOL: f64 = 1e-13;
 
 /// Factors the row-major symmetric `a` (`n x n`) in place into its lower Cholesky factor `L`
 /// (upper part left unspecified). Errors if a pivot (real part) is not clearly positive.

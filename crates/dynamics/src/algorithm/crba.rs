@@ -9,8 +9,10 @@
 //! permutation and mixed `f64` products ([`ConstXf`](crate::spatial::ConstXf)); the composite
 //! inertia is transformed with the symmetric parallel-axis formula.
 
+use super::crba_f64::crba_local;
 use super::joint::JointXf;
 use super::kinematics::subspace_dot;
+use super::rnea_f64::update_local;
 use crate::data::Data;
 use crate::error::{DynamicsError, check_input};
 use crate::model::{Body, JointKind, Model};
@@ -40,8 +42,21 @@ fn inertia_times_subspace<S: Real>(b: &Body, y: &Inertia<S>) -> Force<S> {
 }
 
 /// Fills `data.mass` (row-major) for configuration `q`; `armature` adds the reflected rotor
-/// inertias. Inputs are assumed checked.
+/// inertias. Inputs are assumed checked. For `f64` it runs the f64 kernel
+/// [`crba_local`] on freshly folded placements, otherwise [`crba_generic`].
+#[inline]
 pub(crate) fn crba_with<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], armature: bool) {
+    match data.as_f64() {
+        Some(d) => {
+            update_local(model, d, q);
+            crba_local(model, d, armature);
+        }
+        None => crba_generic(model, data, q, armature),
+    }
+}
+
+/// The CRBA for any scalar (dual numbers for the derivatives), on the sparse factors.
+pub(crate) fn crba_generic<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], armature: bool) {
     let n = model.dof();
     for (i, b) in model.bodies.iter().enumerate() {
         data.joint[i] = JointXf::new(b, q[i]);

@@ -2,22 +2,30 @@
 //! (CRBA), forward dynamics (CRBA + Cholesky), energies. f64 derivatives by dual numbers live
 //! in [`crate::derivatives`].
 
+mod aba;
+mod articulated;
 mod cholesky;
 mod crba;
+mod crba_f64;
 mod energy;
 mod forward;
 mod joint;
 mod kinematics;
+mod local;
 mod rnea;
+mod rnea_f64;
+mod subspace_f64;
 
 pub use cholesky::{cholesky_in_place, cholesky_solve_in_place};
 pub use crba::crba;
 pub use energy::{kinetic_energy, potential_energy};
-pub use forward::forward_dynamics;
+pub use forward::{aba, forward_dynamics, forward_dynamics_crba};
 pub use kinematics::{forward_kinematics, joint_transform, motion_subspace};
 pub use rnea::{coriolis, gravity_torques, nonlinear_effects, rnea};
 
+pub(crate) use articulated::ArtInertia;
 pub(crate) use crba::crba_with;
 pub(crate) use forward::forward_unchecked;
 pub(crate) use joint::JointXf;
+pub(crate) use local::LocalXf;
 pub(crate) use rnea::rnea_with;

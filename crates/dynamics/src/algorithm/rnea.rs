@@ -8,6 +8,7 @@
 
 use super::joint::JointXf;
 use super::kinematics::{cross_joint_motion, joint_motion, subspace_dot};
+use super::rnea_f64::rnea_f64;
 use crate::data::Data;
 use crate::error::{DynamicsError, check_input};
 use crate::model::{CoulombMode, Model};
@@ -39,7 +40,26 @@ pub(crate) fn coulomb_torque<S: Real>(mode: CoulombMode, positive: f64, negative
 
 /// The RNEA core writing `data.tau`. `qd`/`qdd` `None` mean zero; `gravity` includes the base
 /// acceleration `-g`; `motor` adds armature and friction. Inputs are assumed checked.
+/// For `f64` it runs the f64 kernel [`rnea_f64`], otherwise [`rnea_generic`].
+#[inline]
 pub(crate) fn rnea_with<S: Real>(
+    model: &Model,
+    data: &mut Data<S>,
+    q: &[S],
+    qd: Option<&[S]>,
+    qdd: Option<&[S]>,
+    gravity: bool,
+    motor: bool,
+) {
+    match data.as_f64() {
+        Some(d) => rnea_f64(model, d, q, qd, qdd, gravity, motor),
+        None => rnea_generic(model, data, q, qd, qdd, gravity, motor),
+    }
+}
+
+/// The RNEA core for any scalar (dual numbers for the derivatives): constant placements by
+/// sparse mixed products, joint rotations by their cosine and sine.
+pub(crate) fn rnea_generic<S: Real>(
     model: &Model,
     data: &mut Data<S>,
     q: &[S],

@@ -1,0 +1,47 @@
+//! The f64 CRBA kernel: the recursion of [`crba_with`](super::crba_with) on the folded
+//! placements in `data.local` (see [`LocalXf`](super::local::LocalXf)), so that the
+//! forward dynamics computes each joint's `sin_cos` and `liMi` once for both the bias RNEA
+//! and the mass matrix.
+//!
+//! Backward pass: `Ic_p += pXi* Ic_i iXp`; column i: `F = Ic_i S_i`, `M_ii = S_i . F`, then
+//! up the chain `F = pXj* F`, `M_ji = M_ij = S_j . F`.
+
+use super::subspace_f64::{Subspace, dot, inertia_times};
+use crate::data::Data;
+use crate::model::Model;
+
+/// Fills `data.mass` (row-major, both triangles) from the placements in `data.local`;
+/// `armature` adds the reflected rotor inertias.
+pub(crate) fn crba_local(model: &Model, data: &mut Data<f64>, armature: bool) {
+    let n = model.dof();
+    let bodies = &model.bodies[..n];
+    let local = &data.local[..n];
+    let ycrb = &mut data.ycrb[..n];
+    let mass = &mut data.mass[..n * n];
+    for (y, b) in ycrb.iter_mut().zip(bodies) {
+        *y = b.inertia;
+    }
+    mass.fill(0.0);
+    for i in (0..n).rev() {
+        let bi = &bodies[i];
+        let mut f = inertia_times(Subspace::of(bi), &bi.axis, &ycrb[i]);
+        let mut mii = dot(Subspace::of(bi), &bi.axis, &f);
+        if armature {
+            mii += bi.actuator.armature;
+        }
+        mass[i * n + i] = mii;
+        // Entries of joints not on i's path to the root stay zero (trees).
+        let mut j = i;
+        while let Some(p) = bodies[j].parent {
+            f = local[j].act_force(&f);
+            j = p;
+            let m = dot(Subspace::of(&bodies[j]), &bodies[j].axis, &f);
+            mass[i * n + j] = m;
+            mass[j * n + i] = m;
+        }
+        if let Some(p) = bi.parent {
+            let yi = local[i].act_inertia(&ycrb[i]);
+            ycrb[p] += yi;
+        }
+    }
+}

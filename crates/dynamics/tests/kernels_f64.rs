@@ -1,0 +1,208 @@
+//! The f64 kernels (RNEA, CRBA, forward dynamics by CRBA + Cholesky and by the ABA) against
+//! the generic scalar code they replace for `f64`, run on `Dual<f64, 1>` (whose real part is
+//! the generic f64 computation), on random trees: revolute and prismatic joints about z and
+//! about arbitrary axes, arbitrary placements, armature, viscous and Coulomb friction (exact
+//! and smooth).
+
+mod common;
+use common::rel;
+use dual::Dual;
+use dynamics::spatial::{Mat3, Transform, Vec3};
+use dynamics::{
+    Actuator, BodySpec, Coulomb, CoulombMode, Data, JointKind, Model, ModelBuilder, Workspace,
+    algorithm,
+};
+use proptest::prelude::*;
+
+type D1 = Dual<f64, 1>;
+
+#[derive(Clone, Debug)]
+struct Gen {
+    parent: f64,
+    prismatic: bool,
+    /// 0: +z, 1: -x, otherwise the random direction `dir`.
+    axis_kind: u8,
+    dir: [f64; 3],
+    rpy: [f64; 3],
+    xyz: [f64; 3],
+    mass: f64,
+    com: [f64; 3],
+    moments: [f64; 3],
+    axes: [f64; 3],
+    act: [f64; 4],
+}
+
+fn body_gen() -> impl Strategy<Value = Gen> {
+    (
+        (0.0..1.0f64, prop::bool::weighted(0.3), 0u8..4),
+        prop::array::uniform3(-1.0..1.0f64),
+        (
+            prop::array::uniform3(-3.2..3.2f64),
+            prop::array::uniform3(-0.5..0.5f64),
+        ),
+        (0.1..4.0f64, prop::array::uniform3(-0.3..0.3f64)),
+        (
+            prop::array::uniform3(0.01..0.3f64),
+            prop::array::uniform3(-3.2..3.2f64),
+        ),
+        prop::array::uniform4(0.0..0.3f64),
+    )
+        .prop_map(
+            |(
+                (parent, prismatic, axis_kind),
+                dir,
+                (rpy, xyz),
+                (mass, com),
+                (moments, axes),
+                act,
+            )| {
+                Gen {
+                    parent,
+                    prismatic,
+                    axis_kind,
+                    dir,
+                    rpy,
+                    xyz,
+                    mass,
+                    com,
+                    moments,
+                    axes,
+                    act,
+                }
+            },
+        )
+}
+
+fn model(gens: &[Gen], smooth: bool) -> Model {
+    let mut b = ModelBuilder::new().gravity([0.3, -1.0, -9.81]);
+    if smooth {
+        b = b.coulomb_mode(CoulombMode::Smooth { eps: 0.5 });
+    }
+    for (i, g) in gens.iter().enumerate() {
+        let mut s = BodySpec::new(format!("b{i}"));
+        // A random earlier body (a tree, not only a chain), or the base.
+        let p = (g.parent * (i as f64 + 1.0)) as usize;
+        s.parent = (p < i).then(|| format!("b{p}"));
+        s.kind = if g.prismatic {
+            JointKind::Prismatic
+        } else {
+            JointKind::Revolute
+        };
+        s.axis = match g.axis_kind {
+            0 => [0.0, 0.0, 1.0],
+            1 => [-1.0, 0.0, 0.0],
+            _ if g.dir.iter().map(|x| x * x).sum::<f64>() > 0.01 => g.dir,
+            _ => [0.0, 1.0, 0.0],
+        };
+        s.placement = Transform::from_rpy_xyz(g.rpy, g.xyz);
+        s.mass = g.mass;
+        s.com = g.com;
+        let r = Mat3::rotation(&Vec3([0.0, 0.0, 1.0]), g.axes[0])
+            * Mat3::rotation(&Vec3([0.0, 1.0, 0.0]), g.axes[1])
+            * Mat3::rotation(&Vec3([1.0, 0.0, 0.0]), g.axes[2]);
+        let [l1, l2, t] = g.moments;
+        let l3 = (l1 - l2).abs() + t * 2.0 * l1.min(l2);
+        s.inertia = Mat3::diagonal([l1, l2, l3.max(1e-3)]).congruence(&r).0;
+        s.actuator = Actuator {
+            armature: g.act[0],
+            viscous: g.act[1],
+            coulomb: Coulomb {
+                positive: g.act[2],
+                negative: -g.act[3],
+            },
+        };
+        b = b.body(s);
+    }
+    b.build().expect("random tree is valid")
+}
+
+type TreeCase = (Vec<Gen>, bool, Vec<f64>, Vec<f64>, Vec<f64>);
+
+fn cases() -> impl Strategy<Value = TreeCase> {
+    (prop::collection::vec(body_gen(), 1..=7), prop::bool::ANY).prop_flat_map(|(g, smooth)| {
+        let n = g.len();
+        let v = |r: f64| prop::collection::vec(-r..r, n);
+        (Just(g), Just(smooth), v(1.5), v(2.0), v(3.0))
+    })
+}
+
+fn lift(x: &[f64]) -> Vec<D1> {
+    x.iter().map(|&v| D1::constant(v)).collect()
+}
+
+fn real(x: &[D1]) -> Vec<f64> {
+    x.iter().map(|v| v.re).collect()
+}
+
+/// Largest `|a - b|` over `max(1, max |b|)`: a norm-wise relative error.
+fn normwise(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn f64_kernels_match_the_generic_code((gens, smooth, q, qd, x) in cases()) {
+        let m = model(&gens, smooth);
+        let n = m.dof();
+        let mut ws = Workspace::new(&m);
+        let mut d1 = Data::<D1>::new(&m);
+        let (q1, qd1, x1) = (lift(&q), lift(&qd), lift(&x));
+
+        // Inverse dynamics (x = qdd) and its special cases.
+        let tau = ws.inverse_dynamics(&m, &q, &qd, &x).unwrap().to_vec();
+        let tau1 = real(algorithm::rnea(&m, &mut d1, &q1, &qd1, &x1).unwrap());
+        prop_assert!(rel(&tau, &tau1) < 1e-12, "rnea {:?} vs {:?}", tau, tau1);
+        let h = ws.nonlinear_effects(&m, &q, &qd).unwrap().to_vec();
+        let h1 = real(algorithm::nonlinear_effects(&m, &mut d1, &q1, &qd1).unwrap());
+        prop_assert!(rel(&h, &h1) < 1e-12);
+        let g = ws.gravity_torques(&m, &q).unwrap().to_vec();
+        let g1 = real(algorithm::gravity_torques(&m, &mut d1, &q1).unwrap());
+        prop_assert!(rel(&g, &g1) < 1e-12);
+        let c = ws.coriolis(&m, &q, &qd).unwrap().to_vec();
+        let c1 = real(algorithm::coriolis(&m, &mut d1, &q1, &qd1).unwrap());
+        prop_assert!(rel(&c, &c1) < 1e-12);
+
+        // Mass matrix.
+        let mm = ws.mass_matrix(&m, &q).unwrap().as_slice().to_vec();
+        let mm1 = real(algorithm::crba(&m, &mut d1, &q1).unwrap());
+        prop_assert!(rel(&mm, &mm1) < 1e-12, "crba {:?} vs {:?}", mm, mm1);
+
+        // Forward dynamics (x = tau): both f64 routes against the generic CRBA + Cholesky.
+        let generic = real(algorithm::forward_dynamics(&m, &mut d1, &q1, &qd1, &x1).unwrap());
+        let aba = ws.forward_dynamics_aba(&m, &q, &qd, &x).unwrap().to_vec();
+        let crba = ws.forward_dynamics_crba(&m, &q, &qd, &x).unwrap().to_vec();
+        let fd = ws.forward_dynamics(&m, &q, &qd, &x).unwrap().to_vec();
+        prop_assert!(normwise(&aba, &generic) < 1e-12, "aba {:?} vs {:?}", aba, generic);
+        prop_assert!(normwise(&crba, &generic) < 1e-12, "crba {:?} vs {:?}", crba, generic);
+        prop_assert!(normwise(&fd, &generic) < 1e-12);
+        prop_assert_eq!(fd.len(), n);
+
+        // And the ABA inverts the f64 inverse dynamics.
+        let back = ws.forward_dynamics_aba(&m, &q, &qd, &tau).unwrap().to_vec();
+        prop_assert!(normwise(&back, &x) < 1e-9, "{:?} vs {:?}", back, x);
+    }
+}
+
+#[test]
+fn aba_reports_a_singular_mass_matrix() {
+    // A massless, inertia-free body: M = 0.
+    let m = ModelBuilder::new()
+        .body(BodySpec::new("ghost"))
+        .build()
+        .unwrap();
+    let mut ws = Workspace::new(&m);
+    assert!(matches!(
+        ws.forward_dynamics_aba(&m, &[0.0], &[0.0], &[1.0]),
+        Err(dynamics::DynamicsError::SingularMassMatrix { pivot: 0, .. })
+    ));
+    assert!(matches!(
+        ws.forward_dynamics_aba(&m, &[f64::NAN], &[0.0], &[1.0]),
+        Err(dynamics::DynamicsError::NonFiniteInput { what: "q", .. })
+    ));
+}
