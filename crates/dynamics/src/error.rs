@@ -159,8 +159,12 @@ pub(crate) fn check_input<S: dual::Scalar>(
             got: x.len(),
         });
     }
-    if let Some(index) = x.iter().position(|v| !re(*v).is_finite()) {
-        return Err(DynamicsError::NonFiniteInput { what, index });
+    // Branch-free screen first: `v * 0` is `+-0` for finite `v` and NaN otherwise, so the sum
+    // is zero exactly when every real part is finite; the index is searched only on failure.
+    let screen: f64 = x.iter().map(|v| re(*v) * 0.0).sum();
+    if screen == 0.0 {
+        return Ok(());
     }
-    Ok(())
+    let index = x.iter().position(|v| !re(*v).is_finite()).unwrap_or(0);
+    Err(DynamicsError::NonFiniteInput { what, index })
 }

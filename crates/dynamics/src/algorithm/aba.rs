@@ -13,7 +13,7 @@
 //! `tau - friction - J qdd = S^T (I^A a + p^A)`, matching the RNEA's `tau = S^T f + J qdd + ...`.
 
 use super::rnea_f64::{motor_torque, update_local};
-use super::subspace_f64::{Subspace, art_times, dot, motion, velocity_product};
+use super::subspace_f64::{art_times, dot, motion, velocity_product};
 use crate::data::Data;
 use crate::error::DynamicsError;
 use crate::model::Model;
@@ -37,6 +37,7 @@ pub(crate) fn aba_f64<S: Real>(
     update_local(model, data, q);
     let bodies = &model.bodies[..n];
     let local = &data.local[..n];
+    let kinds = &model.subspace[..n];
     let (qd, tau) = (&qd[..n], &tau[..n]);
     let art = &mut data.art[..n];
     let bias = &mut data.f[..n];
@@ -44,7 +45,7 @@ pub(crate) fn aba_f64<S: Real>(
     let cor = &mut data.a[..n];
     for i in 0..n {
         let b = &bodies[i];
-        let kind = Subspace::of(b);
+        let kind = kinds[i];
         let qdi = re(qd[i]);
         let mut v = match b.parent {
             None => Motion::zeros(),
@@ -61,7 +62,7 @@ pub(crate) fn aba_f64<S: Real>(
     let mut scale = 0.0f64;
     for i in (0..n).rev() {
         let b = &bodies[i];
-        let kind = Subspace::of(b);
+        let kind = kinds[i];
         let u_i = art_times(kind, &b.axis, &art[i]);
         let d = dot(kind, &b.axis, &u_i) + b.actuator.armature;
         scale = scale.max(d);
@@ -91,7 +92,7 @@ pub(crate) fn aba_f64<S: Real>(
     let a0 = Motion::new(Vec3::zeros(), -model.gravity);
     for i in 0..n {
         let b = &bodies[i];
-        let kind = Subspace::of(b);
+        let kind = kinds[i];
         let ap = match b.parent {
             None => a0,
             Some(p) => cor[p],

@@ -60,23 +60,96 @@ impl ArtInertia {
     /// `iXp^T I iXp`: the operator seen from the parent frame, for `iXp` = motion from the
     /// parent into this joint frame (`w' = E^T w`, `v' = E^T (v - t x w)`). First the
     /// rotation `E X E^T` of every block, then with `T = [t]x` (`[[1, 0], [-T, 1]]`):
-    /// `A' = A - B T - (B T)^T - T C T`, `B' = B + T C`, `C' = C`.
+    /// `A' = A - B T - (B T)^T - T C T`, `B' = B + T C = B - (C T)^T`, `C' = C`. The rows of
+    /// `M T` are `m_i x t` and the columns of `T M` are `t x m_j`, 18 products each instead
+    /// of the 27 of a dense product; symmetric blocks are formed on one triangle.
     #[inline(always)]
     pub(crate) fn seen_from_parent(&self, x: &LocalXf) -> Self {
-        let e = x.e;
-        let et = e.transpose();
-        let a = e * self.a * et;
-        let b = e * self.b * et;
-        let c = e * self.c * et;
-        let tx = Mat3::skew(&x.t);
-        let bt = b * tx;
-        let ct = c * tx;
+        let e = &x.e.0;
+        let a = sym_congruence(e, &self.a.0);
+        let b = congruence(e, &self.b.0);
+        let c = sym_congruence(e, &self.c.0);
+        let t = &x.t.0;
+        let bt = rows_cross(&b, t);
+        let ct = rows_cross(&c, t);
+        let mut a2 = [[0.0; 3]; 3];
+        let mut b2 = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                b2[i][j] = b[i][j] - ct[j][i];
+            }
+        }
+        // (T CT)_ij = row i of T . column j of CT, two products each.
+        let tr = [[0.0, -t[2], t[1]], [t[2], 0.0, -t[0]], [-t[1], t[0], 0.0]];
+        for i in 0..3 {
+            for j in i..3 {
+                let (k1, k2) = ((i + 1) % 3, (i + 2) % 3);
+                let tct = tr[i][k1] * ct[k1][j] + tr[i][k2] * ct[k2][j];
+                let v = a[i][j] - bt[i][j] - bt[j][i] - tct;
+                a2[i][j] = v;
+                a2[j][i] = v;
+            }
+        }
         ArtInertia {
-            a: a - bt - bt.transpose() - tx * ct,
-            b: b + tx * c,
-            c,
+            a: Mat3(a2),
+            b: Mat3(b2),
+            c: Mat3(c),
         }
     }
+}
+
+/// `E S E^T` of a symmetric `S` (27 + 18 products, exactly symmetric).
+#[inline(always)]
+fn sym_congruence(e: &[[f64; 3]; 3], s: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let es = mat_mul(e, s);
+    let mut r = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in i..3 {
+            let v = es[i][0] * e[j][0] + es[i][1] * e[j][1] + es[i][2] * e[j][2];
+            r[i][j] = v;
+            r[j][i] = v;
+        }
+    }
+    r
+}
+
+/// `E M E^T` of a general `M`.
+#[inline(always)]
+fn congruence(e: &[[f64; 3]; 3], m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let em = mat_mul(e, m);
+    let mut r = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            r[i][j] = em[i][0] * e[j][0] + em[i][1] * e[j][1] + em[i][2] * e[j][2];
+        }
+    }
+    r
+}
+
+#[inline(always)]
+fn mat_mul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let mut r = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            r[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
+        }
+    }
+    r
+}
+
+/// `M [t]x`: row i is `m_i x t`.
+#[inline(always)]
+fn rows_cross(m: &[[f64; 3]; 3], t: &[f64; 3]) -> [[f64; 3]; 3] {
+    let mut r = [[0.0; 3]; 3];
+    for i in 0..3 {
+        let w = &m[i];
+        r[i] = [
+            w[1] * t[2] - w[2] * t[1],
+            w[2] * t[0] - w[0] * t[2],
+            w[0] * t[1] - w[1] * t[0],
+        ];
+    }
+    r
 }
 
 impl AddAssign for ArtInertia {

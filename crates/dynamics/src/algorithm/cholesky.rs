@@ -63,3 +63,86 @@ pub fn cholesky_solve_in_place<S: Real>(l: &[S], n: usize, b: &mut [S]) {
         b[i] = s / l[i * n + i];
     }
 }
+
+/// [`cholesky_in_place`] for `f64` on row slices (the same operations in the same order, so
+/// the same factor; no per-entry bounds checks). `a.len()` must be `n * n` (checked by the
+/// callers, which own the buffers).
+pub(crate) fn cholesky_f64_in_place(a: &mut [f64], n: usize) -> Result<(), DynamicsError> {
+    // Fixed sizes of common arms: with constant trip counts the short inner loops unroll
+    // (for n = 6 the loop overhead was most of the ~900 instructions).
+    match n {
+        6 => factor_rows::<6>(a),
+        7 => factor_rows::<7>(a),
+        _ => factor_rows_dyn(a, n),
+    }
+}
+
+/// [`cholesky_f64_solve_in_place`] for a fixed size, see [`cholesky_f64_in_place`].
+pub(crate) fn cholesky_f64_solve_in_place(l: &[f64], n: usize, b: &mut [f64]) {
+    match n {
+        6 => solve_rows::<6>(l, b),
+        7 => solve_rows::<7>(l, b),
+        _ => solve_rows_dyn(l, n, b),
+    }
+}
+
+#[inline(always)]
+fn factor_rows<const N: usize>(a: &mut [f64]) -> Result<(), DynamicsError> {
+    factor_rows_dyn(a, N)
+}
+
+#[inline(always)]
+fn solve_rows<const N: usize>(l: &[f64], b: &mut [f64]) {
+    solve_rows_dyn(l, N, b)
+}
+
+#[inline(always)]
+fn factor_rows_dyn(a: &mut [f64], n: usize) -> Result<(), DynamicsError> {
+    let a = &mut a[..n * n];
+    let scale = (0..n).map(|i| a[i * n + i].abs()).fold(0.0f64, f64::max);
+    for j in 0..n {
+        let (top, rest) = a.split_at_mut((j + 1) * n);
+        let rj = &mut top[j * n..];
+        let mut d = rj[j];
+        for &x in &rj[..j] {
+            d -= x * x;
+        }
+        if !(d.is_finite() && d > PIVOT_TOL * scale && d > 0.0) {
+            return Err(DynamicsError::SingularMassMatrix { pivot: j, value: d });
+        }
+        let l = d.sqrt();
+        rj[j] = l;
+        let inv = 1.0 / l;
+        let rj = &rj[..j];
+        for ri in rest.chunks_exact_mut(n) {
+            let mut s = ri[j];
+            for (x, y) in ri[..j].iter().zip(rj) {
+                s -= x * y;
+            }
+            ri[j] = s * inv;
+        }
+    }
+    Ok(())
+}
+
+/// [`cholesky_solve_in_place`] for `f64` on row slices (same operations, same order).
+#[inline(always)]
+fn solve_rows_dyn(l: &[f64], n: usize, b: &mut [f64]) {
+    let l = &l[..n * n];
+    let b = &mut b[..n];
+    for i in 0..n {
+        let row = &l[i * n..i * n + i + 1];
+        let mut s = b[i];
+        for (x, y) in row[..i].iter().zip(&b[..i]) {
+            s -= x * y;
+        }
+        b[i] = s / row[i];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in (i + 1)..n {
+            s -= l[k * n + i] * b[k];
+        }
+        b[i] = s / l[i * n + i];
+    }
+}

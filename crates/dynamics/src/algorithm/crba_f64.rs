@@ -6,7 +6,7 @@
 //! Backward pass: `Ic_p += pXi* Ic_i iXp`; column i: `F = Ic_i S_i`, `M_ii = S_i . F`, then
 //! up the chain `F = pXj* F`, `M_ji = M_ij = S_j . F`.
 
-use super::subspace_f64::{Subspace, dot, inertia_times};
+use super::subspace_f64::{dot, inertia_times};
 use crate::data::Data;
 use crate::model::Model;
 
@@ -16,6 +16,7 @@ pub(crate) fn crba_local(model: &Model, data: &mut Data<f64>, armature: bool) {
     let n = model.dof();
     let bodies = &model.bodies[..n];
     let local = &data.local[..n];
+    let kinds = &model.subspace[..n];
     let ycrb = &mut data.ycrb[..n];
     let mass = &mut data.mass[..n * n];
     for (y, b) in ycrb.iter_mut().zip(bodies) {
@@ -24,8 +25,8 @@ pub(crate) fn crba_local(model: &Model, data: &mut Data<f64>, armature: bool) {
     mass.fill(0.0);
     for i in (0..n).rev() {
         let bi = &bodies[i];
-        let mut f = inertia_times(Subspace::of(bi), &bi.axis, &ycrb[i]);
-        let mut mii = dot(Subspace::of(bi), &bi.axis, &f);
+        let mut f = inertia_times(kinds[i], &bi.axis, &ycrb[i]);
+        let mut mii = dot(kinds[i], &bi.axis, &f);
         if armature {
             mii += bi.actuator.armature;
         }
@@ -35,7 +36,7 @@ pub(crate) fn crba_local(model: &Model, data: &mut Data<f64>, armature: bool) {
         while let Some(p) = bodies[j].parent {
             f = local[j].act_force(&f);
             j = p;
-            let m = dot(Subspace::of(&bodies[j]), &bodies[j].axis, &f);
+            let m = dot(kinds[j], &bodies[j].axis, &f);
             mass[i * n + j] = m;
             mass[j * n + i] = m;
         }

@@ -2,7 +2,9 @@
 //! (Coriolis, gravity and friction) and `M` from CRBA (with armature), by Cholesky.
 
 use super::aba::aba_f64;
-use super::cholesky::{cholesky_in_place, cholesky_solve_in_place};
+use super::cholesky::{
+    cholesky_f64_in_place, cholesky_f64_solve_in_place, cholesky_in_place, cholesky_solve_in_place,
+};
 use super::crba::crba_with;
 use super::crba_f64::crba_local;
 use super::rnea::rnea_with;
@@ -97,11 +99,11 @@ pub(crate) fn forward_crba_f64<S: Real>(
     data.h.copy_from_slice(&data.tau);
     crba_local(model, data, true);
     data.chol.copy_from_slice(&data.mass);
-    cholesky_in_place(&mut data.chol, n)?;
+    cholesky_f64_in_place(&mut data.chol, n)?;
     for i in 0..n {
         data.qdd[i] = re(tau[i]) - data.h[i];
     }
-    cholesky_solve_in_place(&data.chol, n, &mut data.qdd);
+    cholesky_f64_solve_in_place(&data.chol, n, &mut data.qdd);
     if data.qdd.iter().any(|x| !x.is_finite()) {
         return Err(DynamicsError::NonFiniteOutput { what: "qdd" });
     }

@@ -7,7 +7,8 @@
 //! factors does: one dense `E^T v` (9 products) replaces `R^T v` plus `Rz^T v` (13), and the
 //! fold itself costs 12 products for a rotation about z.
 
-use crate::model::{Body, JointKind};
+use super::subspace_f64::Subspace;
+use crate::model::Body;
 use crate::spatial::{Force, Inertia, Mat3, Motion, Vec3};
 
 /// `liMi = (E, t)`: joint frame i in the parent joint frame, at the current `q_i`.
@@ -31,11 +32,11 @@ impl LocalXf {
     /// `placement * J(q)`. About +z: `E = R Rz(q)`, i.e. columns `c r0 + s r1`, `c r1 - s r0`,
     /// `r2` of `R = [r0 r1 r2]`; other axes by Rodrigues; prismatic: `t = p + R u q`.
     #[inline(always)]
-    pub(crate) fn new(b: &Body, q: f64) -> Self {
+    pub(crate) fn new(b: &Body, kind: Subspace, q: f64) -> Self {
         let r = &b.placement.rotation.0;
         let p = b.placement.translation;
-        match b.kind {
-            JointKind::Revolute if b.axis.0 == [0.0, 0.0, 1.0] => {
+        match kind {
+            Subspace::RevZ => {
                 let (s, c) = q.sin_cos();
                 let mut e = [[0.0; 3]; 3];
                 for k in 0..3 {
@@ -45,11 +46,11 @@ impl LocalXf {
                 }
                 LocalXf { e: Mat3(e), t: p }
             }
-            JointKind::Revolute => LocalXf {
+            Subspace::Rev => LocalXf {
                 e: b.placement.rotation * Mat3::rotation(&b.axis, q),
                 t: p,
             },
-            JointKind::Prismatic => LocalXf {
+            Subspace::Prism => LocalXf {
                 e: b.placement.rotation,
                 t: p + b.placement.rotation.mul_vec(&b.axis.scale(q)),
             },

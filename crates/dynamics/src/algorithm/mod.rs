@@ -29,3 +29,4 @@ pub(crate) use forward::forward_unchecked;
 pub(crate) use joint::JointXf;
 pub(crate) use local::LocalXf;
 pub(crate) use rnea::rnea_with;
+pub(crate) use subspace_f64::Subspace;

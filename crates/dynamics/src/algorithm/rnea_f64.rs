@@ -6,7 +6,7 @@
 
 use super::local::LocalXf;
 use super::rnea::coulomb_torque;
-use super::subspace_f64::{Subspace, add_joint_motion, dot};
+use super::subspace_f64::{add_joint_motion, dot};
 use crate::data::Data;
 use crate::model::{Body, Model};
 use crate::scalar::{Real, re};
@@ -17,8 +17,15 @@ use crate::spatial::{Motion, Vec3};
 /// generic element type only lets the generic entry points call the kernels without a copy).
 #[inline(always)]
 pub(crate) fn update_local<S: Real>(model: &Model, data: &mut Data<f64>, q: &[S]) {
-    for ((b, x), &qi) in model.bodies.iter().zip(data.local.iter_mut()).zip(q) {
-        *x = LocalXf::new(b, re(qi));
+    let kinds = model.subspace.iter();
+    for (((b, &k), x), &qi) in model
+        .bodies
+        .iter()
+        .zip(kinds)
+        .zip(data.local.iter_mut())
+        .zip(q)
+    {
+        *x = LocalXf::new(b, k, re(qi));
     }
 }
 
@@ -52,6 +59,7 @@ pub(crate) fn rnea_local<S: Real>(
     let n = model.dof();
     let bodies = &model.bodies[..n];
     let local = &data.local[..n];
+    let kinds = &model.subspace[..n];
     let a0 = if gravity {
         Motion::new(Vec3::zeros(), -model.gravity)
     } else {
@@ -65,7 +73,7 @@ pub(crate) fn rnea_local<S: Real>(
         };
         let qdi = qd.map_or(0.0, |v| re(v[i]));
         let qddi = qdd.map_or(0.0, |v| re(v[i]));
-        add_joint_motion(Subspace::of(b), &b.axis, &mut v, &mut a, qdi, qddi);
+        add_joint_motion(kinds[i], &b.axis, &mut v, &mut a, qdi, qddi);
         let hv = b.inertia.mul_motion(&v);
         data.f[i] = b.inertia.mul_motion(&a) + v.cross_force(&hv);
         data.v[i] = v;
@@ -73,7 +81,7 @@ pub(crate) fn rnea_local<S: Real>(
     }
     for (i, b) in bodies.iter().enumerate().rev() {
         let fi = data.f[i];
-        let mut t = dot(Subspace::of(b), &b.axis, &fi);
+        let mut t = dot(kinds[i], &b.axis, &fi);
         if motor {
             let qdi = qd.map_or(0.0, |v| re(v[i]));
             let qddi = qdd.map_or(0.0, |v| re(v[i]));

@@ -214,6 +214,7 @@ impl ModelBuilder {
             velocity_limits: Vec::new(),
             position_limits: Vec::new(),
             xf: Vec::new(),
+            subspace: Vec::new(),
         };
         Ok(model.finish())
     }

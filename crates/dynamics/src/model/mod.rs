@@ -57,6 +57,8 @@ pub struct Model {
     pub(crate) position_limits: Vec<[f64; 2]>,
     /// The placements prepared for the recursive passes (derived in `finish`).
     pub(crate) xf: Vec<ConstXf>,
+    /// The joint subspace form of each body for the f64 kernels (derived in `finish`).
+    pub(crate) subspace: Vec<crate::algorithm::Subspace>,
 }
 
 impl Model {
@@ -131,6 +133,11 @@ impl Model {
             .bodies
             .iter()
             .map(|b| ConstXf::new(&b.placement))
+            .collect();
+        self.subspace = self
+            .bodies
+            .iter()
+            .map(crate::algorithm::Subspace::of)
             .collect();
         self
     }
