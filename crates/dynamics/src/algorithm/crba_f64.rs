@@ -6,7 +6,8 @@
 //! Backward pass: `Ic_p += pXi* Ic_i iXp`; column i: `F = Ic_i S_i`, `M_ii = S_i . F`, then
 //! up the chain `F = pXj* F`, `M_ji = M_ij = S_j . F`.
 
-use super::subspace_f64::{dot, inertia_times};
+use super::joint::JointXf;
+use super::subspace_f64::{Subspace, dot, inertia_times};
 use crate::data::Data;
 use crate::model::Model;
 
@@ -41,7 +42,14 @@ pub(crate) fn crba_local(model: &Model, data: &mut Data<f64>, armature: bool) {
             mass[j * n + i] = m;
         }
         if let Some(p) = bi.parent {
-            let yi = local[i].act_inertia(&ycrb[i]);
+            let yi = if kinds[i] == Subspace::RevZ && model.xf[i].is_permutation() {
+                // Rz I Rz^T by the double-angle formula (11 products), then the constant
+                // signed permutation (none): cheaper than the dense E I E^T (45).
+                let [c, s] = local[i].cs;
+                model.xf[i].act_inertia(&JointXf::RevZ { c, s }.act_inertia(&ycrb[i]))
+            } else {
+                local[i].act_inertia(&ycrb[i])
+            };
             ycrb[p] += yi;
         }
     }

@@ -18,6 +18,9 @@ pub(crate) struct LocalXf {
     pub(crate) e: Mat3<f64>,
     /// Joint-i origin in the parent frame.
     pub(crate) t: Vec3<f64>,
+    /// `cos q`, `sin q` of a revolute joint about z (1, 0 otherwise), for the factored
+    /// inertia transform.
+    pub(crate) cs: [f64; 2],
 }
 
 impl LocalXf {
@@ -26,6 +29,7 @@ impl LocalXf {
         LocalXf {
             e: Mat3::identity(),
             t: Vec3::zeros(),
+            cs: [1.0, 0.0],
         }
     }
 
@@ -44,15 +48,21 @@ impl LocalXf {
                     e[k][1] = c * r[k][1] - s * r[k][0];
                     e[k][2] = r[k][2];
                 }
-                LocalXf { e: Mat3(e), t: p }
+                LocalXf {
+                    e: Mat3(e),
+                    t: p,
+                    cs: [c, s],
+                }
             }
             Subspace::Rev => LocalXf {
                 e: b.placement.rotation * Mat3::rotation(&b.axis, q),
                 t: p,
+                cs: [1.0, 0.0],
             },
             Subspace::Prism => LocalXf {
                 e: b.placement.rotation,
                 t: p + b.placement.rotation.mul_vec(&b.axis.scale(q)),
+                cs: [1.0, 0.0],
             },
         }
     }

@@ -144,6 +144,12 @@ impl ConstRot {
 }
 
 impl ConstXf {
+    /// True if the rotation is a signed permutation (its products cost no multiplication).
+    #[inline(always)]
+    pub(crate) fn is_permutation(&self) -> bool {
+        matches!(self.rot, ConstRot::Perm { .. })
+    }
+
     /// Prepares `t` (rotation detected as a signed permutation when it is one up to round-off).
     pub(crate) fn new(t: &super::Transform<f64>) -> Self {
         let mut p = t.translation.0;
