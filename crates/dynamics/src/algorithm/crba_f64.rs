@@ -35,9 +35,14 @@ pub(crate) fn crba_local(model: &Model, data: &mut Data<f64>, armature: bool) {
         // Entries of joints not on i's path to the root stay zero (trees).
         let mut j = i;
         while let Some(p) = bodies[j].parent {
-            f = local[j].act_force(&f);
+            let m = if bodies[p].parent.is_none() && kinds[p] == Subspace::RevZ {
+                // Last step to a root joint about z: only `z . n'` of `pXj* F` is needed.
+                local[j].force_moment_z(&f)
+            } else {
+                f = local[j].act_force(&f);
+                dot(kinds[p], &bodies[p].axis, &f)
+            };
             j = p;
-            let m = dot(kinds[j], &bodies[j].axis, &f);
             mass[i * n + j] = m;
             mass[j * n + i] = m;
         }

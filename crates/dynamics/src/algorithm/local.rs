@@ -86,6 +86,17 @@ impl LocalXf {
         }
     }
 
+    /// The z component of the moment of [`act_force`](Self::act_force):
+    /// `(E n)_z + t_x (E f)_y - t_y (E f)_x` (11 products instead of 24).
+    #[inline(always)]
+    pub(crate) fn force_moment_z(&self, f: &Force<f64>) -> f64 {
+        let e = &self.e.0;
+        let (n, l, t) = (&f.angular.0, &f.linear.0, &self.t.0);
+        let lx = e[0][0] * l[0] + e[0][1] * l[1] + e[0][2] * l[2];
+        let ly = e[1][0] * l[0] + e[1][1] * l[1] + e[1][2] * l[2];
+        e[2][0] * n[0] + e[2][1] * n[1] + e[2][2] * n[2] + (t[0] * ly - t[1] * lx)
+    }
+
     /// Inertia from joint frame i into the parent frame (symmetric `I_o`): with `c = E h`,
     /// `h' = c + m t`, `I' = E I E^T + (2 c.t + m |t|^2) 1 - (t c^T + c t^T) - m t t^T`
     /// (the parallel-axis terms `-[c]x[t]x - [t]x[c]x - m [t]x^2`).
