@@ -1,6 +1,13 @@
 //! The algorithms, generic over the scalar: kinematics, inverse dynamics (RNEA), mass matrix
 //! (CRBA), forward dynamics (CRBA + Cholesky), energies. f64 derivatives by dual numbers live
 //! in [`crate::derivatives`].
+//!
+//! Called with `f64`, the generic entry points run f64 kernels (`*_f64.rs`, `local.rs`): the
+//! placement and joint rotation folded into one rotation per body, computed once per call,
+//! and the joint subspace spelled out for joints about z. The articulated-body algorithm
+//! ([`aba`], f64) is the O(n) alternative for forward dynamics; for the 6-joint PUMA it
+//! measured 9.3k instructions against 8.7k for CRBA + Cholesky, so [`forward_dynamics`] keeps
+//! the CRBA route.
 
 mod aba;
 mod articulated;
