@@ -41,7 +41,7 @@ impl LocalXf {
         let p = b.placement.translation;
         match kind {
             Subspace::RevZ => {
-                let (s, c) = q.sin_cos();
+                let (s, c) = super::sincos::sin_cos(q);
                 let mut e = [[0.0; 3]; 3];
                 for k in 0..3 {
                     e[k][0] = c * r[k][0] + s * r[k][1];

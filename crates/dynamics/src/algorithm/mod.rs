@@ -21,6 +21,7 @@ mod kinematics;
 mod local;
 mod rnea;
 mod rnea_f64;
+mod sincos;
 mod subspace_f64;
 
 pub use cholesky::{cholesky_in_place, cholesky_solve_in_place};

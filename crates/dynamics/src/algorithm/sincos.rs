@@ -1,0 +1,89 @@
+//! `sin` and `cos` of one joint angle together, inlined, for the f64 kernels.
+//!
+//! The libm `sincos` call costs about 114 instructions (six of them were 15% of an f64
+//! RNEA); joint angles are small, so a Cody-Waite reduction by `pi/2` and the minimax
+//! polynomials of FreeBSD's `__kernel_sin` / `__kernel_cos` (|error| < 1 ulp on
+//! `[-pi/4, pi/4]`) give the same values to about an ulp in about 45 instructions.
+//! Angles beyond `REDUCE_MAX` (and NaN) go to the standard library.
+
+// The constants are written as published (21 significant digits); the parse rounds them to
+// the intended doubles.
+#![allow(clippy::excessive_precision)]
+
+/// Largest `|x|` reduced here: `k = round(x 2/pi) < 2^17`, so `k * PIO2_1` (33-bit constant)
+/// and `k * PIO2_2` are exact and the reduction loses nothing but the last rounding.
+const REDUCE_MAX: f64 = 1.0e5;
+/// `pi/2` in three parts: the first 33 bits, the next 33 bits, the rest.
+const PIO2_1: f64 = 1.570_796_326_734_125_614_17e+00;
+const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
+const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
+
+const S1: f64 = -1.666_666_666_666_663_243_48e-01;
+const S2: f64 = 8.333_333_333_322_489_461_24e-03;
+const S3: f64 = -1.984_126_982_985_794_931_34e-04;
+const S4: f64 = 2.755_731_370_707_006_767_89e-06;
+const S5: f64 = -2.505_076_025_340_686_341_95e-08;
+const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+
+const C1: f64 = 4.166_666_666_666_660_190_37e-02;
+const C2: f64 = -1.388_888_888_887_410_957_49e-03;
+const C3: f64 = 2.480_158_728_947_672_941_78e-05;
+const C4: f64 = -2.755_731_435_139_066_330_35e-07;
+const C5: f64 = 2.087_572_321_298_174_827_90e-09;
+const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+
+/// `(sin x, cos x)`.
+#[inline(always)]
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    // NaN and large angles: the standard library.
+    if x.is_nan() || x.abs() > REDUCE_MAX {
+        return x.sin_cos();
+    }
+    // Round to nearest by adding and removing 1.5 * 2^52 (`f64::round` is a libm call on
+    // the baseline x86-64 target, which lacks `roundsd`).
+    const SHIFT: f64 = 6_755_399_441_055_744.0;
+    let k = (x * core::f64::consts::FRAC_2_PI + SHIFT) - SHIFT;
+    let r = (x - k * PIO2_1) - k * PIO2_2 - k * PIO2_2T;
+    let z = r * r;
+    let s = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
+    let c = 1.0 - 0.5 * z + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    // x = k pi/2 + r: rotate (sin r, cos r) by k quarter turns.
+    match (k as i64) & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sin_cos;
+
+    /// Within two ulps of 1 of the standard library on a grid and near multiples of pi/2.
+    #[test]
+    fn matches_the_standard_library() {
+        let mut worst = 0.0f64;
+        let mut check = |x: f64| {
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            worst = worst.max((s - s0).abs()).max((c - c0).abs());
+        };
+        for i in -200_000..=200_000 {
+            check(i as f64 * 2.5e-4);
+        }
+        for k in -2000..=2000 {
+            let x = k as f64 * core::f64::consts::FRAC_PI_2;
+            for d in [-1e-9, -1e-15, 0.0, 1e-15, 1e-9] {
+                check(x + d);
+            }
+        }
+        for i in 0..10_000 {
+            check(-1.0e5 + i as f64 * 20.000_13);
+        }
+        println!("worst |difference| {worst:e}");
+        assert!(worst <= 2.0 * f64::EPSILON, "worst {worst:e}");
+        assert!(sin_cos(f64::NAN).0.is_nan());
+        assert_eq!(sin_cos(1e300), 1e300f64.sin_cos());
+    }
+}
