@@ -68,19 +68,22 @@ impl<T: num_traits::Float, const N: usize> Dual<T, N> {
     /// This is the single place where the derivative of an elementary function is applied; all
     /// of [`num_traits::Float`]'s unary functions call it with their exact derivative. Where the
     /// value `f` is NaN (outside the function's domain) the derivatives are NaN too.
-    #[inline]
+    #[inline(always)]
     pub fn chain(self, f: T, df: T) -> Self {
         let df = if f.is_nan() { f } else { df };
-        Dual {
-            re: f,
-            eps: self.eps.map(|e| e * df),
+        // In place, not `eps.map(..)`: `[T; N]::map` goes through an outlined `try_map` that
+        // copies nested duals through memory.
+        let mut eps = self.eps;
+        for e in eps.iter_mut() {
+            *e = *e * df;
         }
+        Dual { re: f, eps }
     }
 
     /// The chain rule for a binary function `g(a, b)`: given `f = g(a.re, b.re)` and the
     /// partial derivatives `dfa = ∂g/∂a`, `dfb = ∂g/∂b`, returns `f + dfa · a.eps + dfb · b.eps`
     /// (NaN derivatives where `f` is NaN).
-    #[inline]
+    #[inline(always)]
     pub fn chain2(self, other: Self, f: T, dfa: T, dfb: T) -> Self {
         let (dfa, dfb) = if f.is_nan() { (f, f) } else { (dfa, dfb) };
         let mut eps = self.eps;

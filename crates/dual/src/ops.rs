@@ -12,6 +12,10 @@
 //! `(a + a'ε)/(b + b'ε) = a/b + (a' - (a/b) b')/b ε`. The remainder `a % b = a - q b` with the
 //! integer `q = trunc(a/b)` (piecewise constant) has derivative `a' - q b'`.
 
+// `*e = *e * x` in the in-place loops keeps the exact operator (and operand order) of the
+// level below, also for macro-generated impls where `*=` would name another impl.
+#![allow(clippy::assign_op_pattern)]
+
 use crate::Dual;
 use core::iter::{Product, Sum};
 use core::ops::{
@@ -23,7 +27,7 @@ use num_traits::{Float, Num, NumCast, One};
 
 impl<T: Copy + Num, const N: usize> Add for Dual<T, N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(self, rhs: Self) -> Self {
         let mut eps = self.eps;
         for (e, r) in eps.iter_mut().zip(rhs.eps) {
@@ -35,7 +39,7 @@ impl<T: Copy + Num, const N: usize> Add for Dual<T, N> {
 
 impl<T: Copy + Num, const N: usize> Sub for Dual<T, N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn sub(self, rhs: Self) -> Self {
         let mut eps = self.eps;
         for (e, r) in eps.iter_mut().zip(rhs.eps) {
@@ -47,7 +51,7 @@ impl<T: Copy + Num, const N: usize> Sub for Dual<T, N> {
 
 impl<T: Copy + Num, const N: usize> Mul for Dual<T, N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn mul(self, rhs: Self) -> Self {
         let mut eps = self.eps;
         for (e, r) in eps.iter_mut().zip(rhs.eps) {
@@ -60,7 +64,7 @@ impl<T: Copy + Num, const N: usize> Mul for Dual<T, N> {
 impl<T: Copy + Num, const N: usize> Div for Dual<T, N> {
     type Output = Self;
     /// Division by a dual with zero value gives non-finite parts, as `T`'s division does.
-    #[inline]
+    #[inline(always)]
     fn div(self, rhs: Self) -> Self {
         let inv = T::one() / rhs.re;
         let q = self.re * inv;
@@ -76,7 +80,7 @@ impl<T: Float, const N: usize> Rem for Dual<T, N> {
     type Output = Self;
     /// `a % b = a - q b` with `q = trunc(a/b)`; derivative `a' - q b'` (one-sided at the jumps
     /// where `a/b` is an integer).
-    #[inline]
+    #[inline(always)]
     fn rem(self, rhs: Self) -> Self {
         let r = self.re % rhs.re;
         let q = ((self.re - r) / rhs.re).round();
@@ -92,7 +96,7 @@ impl<T: Float, const N: usize> Rem for Dual<T, N> {
 
 impl<T: Copy + Num, const N: usize> Add<T> for Dual<T, N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(self, rhs: T) -> Self {
         Dual::new(self.re + rhs, self.eps)
     }
@@ -100,7 +104,7 @@ impl<T: Copy + Num, const N: usize> Add<T> for Dual<T, N> {
 
 impl<T: Copy + Num, const N: usize> Sub<T> for Dual<T, N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn sub(self, rhs: T) -> Self {
         Dual::new(self.re - rhs, self.eps)
     }
@@ -108,25 +112,33 @@ impl<T: Copy + Num, const N: usize> Sub<T> for Dual<T, N> {
 
 impl<T: Copy + Num, const N: usize> Mul<T> for Dual<T, N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn mul(self, rhs: T) -> Self {
-        Dual::new(self.re * rhs, self.eps.map(|e| e * rhs))
+        let mut eps = self.eps;
+        for e in eps.iter_mut() {
+            *e = *e * rhs;
+        }
+        Dual::new(self.re * rhs, eps)
     }
 }
 
 impl<T: Copy + Num, const N: usize> Div<T> for Dual<T, N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn div(self, rhs: T) -> Self {
         let inv = T::one() / rhs;
-        Dual::new(self.re * inv, self.eps.map(|e| e * inv))
+        let mut eps = self.eps;
+        for e in eps.iter_mut() {
+            *e = *e * inv;
+        }
+        Dual::new(self.re * inv, eps)
     }
 }
 
 impl<T: Copy + Num, const N: usize> Rem<T> for Dual<T, N> {
     type Output = Self;
     /// `a % c` for a constant `c`: derivative `a'` (one-sided at the jumps).
-    #[inline]
+    #[inline(always)]
     fn rem(self, rhs: T) -> Self {
         Dual::new(self.re % rhs, self.eps)
     }
@@ -134,9 +146,13 @@ impl<T: Copy + Num, const N: usize> Rem<T> for Dual<T, N> {
 
 impl<T: Copy + Num + Neg<Output = T>, const N: usize> Neg for Dual<T, N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn neg(self) -> Self {
-        Dual::new(-self.re, self.eps.map(|e| -e))
+        let mut eps = self.eps;
+        for e in eps.iter_mut() {
+            *e = -*e;
+        }
+        Dual::new(-self.re, eps)
     }
 }
 
@@ -145,13 +161,13 @@ impl<T: Copy + Num + Neg<Output = T>, const N: usize> Neg for Dual<T, N> {
 macro_rules! impl_assign {
     ($($Assign:ident $assign:ident $op:tt [$($bound:tt)+];)+) => {$(
         impl<T: $($bound)+, const N: usize> $Assign for Dual<T, N> {
-            #[inline]
+            #[inline(always)]
             fn $assign(&mut self, rhs: Self) {
                 *self = *self $op rhs;
             }
         }
         impl<T: Copy + Num, const N: usize> $Assign<T> for Dual<T, N> {
-            #[inline]
+            #[inline(always)]
             fn $assign(&mut self, rhs: T) {
                 *self = *self $op rhs;
             }
@@ -191,7 +207,7 @@ macro_rules! impl_scalar_lhs {
     ($S:ty: $([$($c:ident),+] $T:ty, $N:ident;)+) => {$(
         impl<$(const $c: usize),+> Add<Dual<$T, $N>> for $S {
             type Output = Dual<$T, $N>;
-            #[inline]
+            #[inline(always)]
             fn add(self, rhs: Dual<$T, $N>) -> Dual<$T, $N> {
                 Dual::new(self + rhs.re, rhs.eps)
             }
@@ -199,36 +215,48 @@ macro_rules! impl_scalar_lhs {
 
         impl<$(const $c: usize),+> Sub<Dual<$T, $N>> for $S {
             type Output = Dual<$T, $N>;
-            #[inline]
+            #[inline(always)]
             fn sub(self, rhs: Dual<$T, $N>) -> Dual<$T, $N> {
-                Dual::new(self - rhs.re, rhs.eps.map(|e| -e))
+                let mut eps = rhs.eps;
+                for e in eps.iter_mut() {
+                    *e = -*e;
+                }
+                Dual::new(self - rhs.re, eps)
             }
         }
 
         impl<$(const $c: usize),+> Mul<Dual<$T, $N>> for $S {
             type Output = Dual<$T, $N>;
-            #[inline]
+            #[inline(always)]
             fn mul(self, rhs: Dual<$T, $N>) -> Dual<$T, $N> {
-                Dual::new(self * rhs.re, rhs.eps.map(|e| self * e))
+                let mut eps = rhs.eps;
+                for e in eps.iter_mut() {
+                    *e = self * *e;
+                }
+                Dual::new(self * rhs.re, eps)
             }
         }
 
         impl<$(const $c: usize),+> Div<Dual<$T, $N>> for $S {
             type Output = Dual<$T, $N>;
             /// `s / b = s b⁻¹`, derivative `-s b' / b²`.
-            #[inline]
+            #[inline(always)]
             fn div(self, rhs: Dual<$T, $N>) -> Dual<$T, $N> {
                 let inv = <$T as One>::one() / rhs.re;
                 let q = self * inv;
                 let dq = -(q * inv);
-                Dual::new(q, rhs.eps.map(|e| e * dq))
+                let mut eps = rhs.eps;
+                for e in eps.iter_mut() {
+                    *e = *e * dq;
+                }
+                Dual::new(q, eps)
             }
         }
 
         impl<$(const $c: usize),+> Rem<Dual<$T, $N>> for $S {
             type Output = Dual<$T, $N>;
             /// `s % b` as the promoted constant's remainder (derivative `-q b'`).
-            #[inline]
+            #[inline(always)]
             fn rem(self, rhs: Dual<$T, $N>) -> Dual<$T, $N> {
                 let lhs = <$T as NumCast>::from(self).unwrap_or_else(<$T as Float>::nan);
                 Dual::constant(lhs) % rhs
@@ -259,53 +287,61 @@ macro_rules! impl_nested_scalar_rhs {
     ($S:ty: $([$($c:ident),+] $T:ty, $N:ident;)+) => {$(
         impl<$(const $c: usize),+> Add<$S> for Dual<$T, $N> {
             type Output = Self;
-            #[inline]
+            #[inline(always)]
             fn add(self, rhs: $S) -> Self {
                 Dual::new(self.re + rhs, self.eps)
             }
         }
         impl<$(const $c: usize),+> Sub<$S> for Dual<$T, $N> {
             type Output = Self;
-            #[inline]
+            #[inline(always)]
             fn sub(self, rhs: $S) -> Self {
                 Dual::new(self.re - rhs, self.eps)
             }
         }
         impl<$(const $c: usize),+> Mul<$S> for Dual<$T, $N> {
             type Output = Self;
-            #[inline]
+            #[inline(always)]
             fn mul(self, rhs: $S) -> Self {
-                Dual::new(self.re * rhs, self.eps.map(|e| e * rhs))
+                let mut eps = self.eps;
+                for e in eps.iter_mut() {
+                    *e = *e * rhs;
+                }
+                Dual::new(self.re * rhs, eps)
             }
         }
         impl<$(const $c: usize),+> Div<$S> for Dual<$T, $N> {
             type Output = Self;
-            #[inline]
+            #[inline(always)]
             fn div(self, rhs: $S) -> Self {
                 let inv = 1.0 / rhs;
-                Dual::new(self.re * inv, self.eps.map(|e| e * inv))
+                let mut eps = self.eps;
+                for e in eps.iter_mut() {
+                    *e = *e * inv;
+                }
+                Dual::new(self.re * inv, eps)
             }
         }
         impl<$(const $c: usize),+> AddAssign<$S> for Dual<$T, $N> {
-            #[inline]
+            #[inline(always)]
             fn add_assign(&mut self, rhs: $S) {
                 *self = *self + rhs;
             }
         }
         impl<$(const $c: usize),+> SubAssign<$S> for Dual<$T, $N> {
-            #[inline]
+            #[inline(always)]
             fn sub_assign(&mut self, rhs: $S) {
                 *self = *self - rhs;
             }
         }
         impl<$(const $c: usize),+> MulAssign<$S> for Dual<$T, $N> {
-            #[inline]
+            #[inline(always)]
             fn mul_assign(&mut self, rhs: $S) {
                 *self = *self * rhs;
             }
         }
         impl<$(const $c: usize),+> DivAssign<$S> for Dual<$T, $N> {
-            #[inline]
+            #[inline(always)]
             fn div_assign(&mut self, rhs: $S) {
                 *self = *self / rhs;
             }
@@ -329,7 +365,7 @@ impl_nested_scalar_rhs! {
 
 impl<T: Copy + Num, const M: usize, const N: usize> Add<Dual<Dual<T, M>, N>> for Dual<T, M> {
     type Output = Dual<Dual<T, M>, N>;
-    #[inline]
+    #[inline(always)]
     fn add(self, rhs: Dual<Dual<T, M>, N>) -> Self::Output {
         Dual::new(self + rhs.re, rhs.eps)
     }
@@ -339,23 +375,31 @@ impl<T: Copy + Num + Neg<Output = T>, const M: usize, const N: usize> Sub<Dual<D
     for Dual<T, M>
 {
     type Output = Dual<Dual<T, M>, N>;
-    #[inline]
+    #[inline(always)]
     fn sub(self, rhs: Dual<Dual<T, M>, N>) -> Self::Output {
-        Dual::new(self - rhs.re, rhs.eps.map(|e| -e))
+        let mut eps = rhs.eps;
+        for e in eps.iter_mut() {
+            *e = -*e;
+        }
+        Dual::new(self - rhs.re, eps)
     }
 }
 
 impl<T: Copy + Num, const M: usize, const N: usize> Mul<Dual<Dual<T, M>, N>> for Dual<T, M> {
     type Output = Dual<Dual<T, M>, N>;
-    #[inline]
+    #[inline(always)]
     fn mul(self, rhs: Dual<Dual<T, M>, N>) -> Self::Output {
-        Dual::new(self * rhs.re, rhs.eps.map(|e| self * e))
+        let mut eps = rhs.eps;
+        for e in eps.iter_mut() {
+            *e = self * *e;
+        }
+        Dual::new(self * rhs.re, eps)
     }
 }
 
 impl<T: Float, const M: usize, const N: usize> Div<Dual<Dual<T, M>, N>> for Dual<T, M> {
     type Output = Dual<Dual<T, M>, N>;
-    #[inline]
+    #[inline(always)]
     fn div(self, rhs: Dual<Dual<T, M>, N>) -> Self::Output {
         Dual::constant(self) / rhs
     }
@@ -364,28 +408,28 @@ impl<T: Float, const M: usize, const N: usize> Div<Dual<Dual<T, M>, N>> for Dual
 // ---------------------------------------------------------------- Sum, Product
 
 impl<T: Copy + Num, const N: usize> Sum for Dual<T, N> {
-    #[inline]
+    #[inline(always)]
     fn sum<I: Iterator<Item = Self>>(iter: I) -> Self {
         iter.fold(Dual::constant(T::zero()), |a, b| a + b)
     }
 }
 
 impl<'a, T: Copy + Num, const N: usize> Sum<&'a Dual<T, N>> for Dual<T, N> {
-    #[inline]
+    #[inline(always)]
     fn sum<I: Iterator<Item = &'a Self>>(iter: I) -> Self {
         iter.fold(Dual::constant(T::zero()), |a, b| a + *b)
     }
 }
 
 impl<T: Copy + Num, const N: usize> Product for Dual<T, N> {
-    #[inline]
+    #[inline(always)]
     fn product<I: Iterator<Item = Self>>(iter: I) -> Self {
         iter.fold(Dual::constant(T::one()), |a, b| a * b)
     }
 }
 
 impl<'a, T: Copy + Num, const N: usize> Product<&'a Dual<T, N>> for Dual<T, N> {
-    #[inline]
+    #[inline(always)]
     fn product<I: Iterator<Item = &'a Self>>(iter: I) -> Self {
         iter.fold(Dual::constant(T::one()), |a, b| a * *b)
     }

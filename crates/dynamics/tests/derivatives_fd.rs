@@ -140,3 +140,56 @@ proptest! {
         prop_assert!(ch.tautau.iter().all(|v| v.abs() < 1e-9));
     }
 }
+
+/// `B`, `C` and `tau` by the generic RNEA on one wide dual `Dual<f64, 24>` (`n <= 12`), the
+/// reference for the specialised chain pass of `Workspace::linearize`.
+fn generic_dual_bc(
+    m: &dynamics::Model,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    type D = dual::Dual<f64, 24>;
+    let n = m.dof();
+    let dq: Vec<D> = (0..n).map(|i| D::variable(q[i], i)).collect();
+    let dqd: Vec<D> = (0..n).map(|i| D::variable(qd[i], n + i)).collect();
+    let dqdd: Vec<D> = qdd.iter().map(|&x| D::constant(x)).collect();
+    let mut data = dynamics::Data::<D>::new(m);
+    let tau = dynamics::algorithm::rnea(m, &mut data, &dq, &dqd, &dqdd).unwrap();
+    let mut b = vec![0.0; n * n];
+    let mut c = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..n {
+            c[j * n + i] = tau[i].eps[j];
+            b[j * n + i] = tau[i].eps[n + j];
+        }
+    }
+    (tau.iter().map(|t| t.re).collect(), b, c)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Revolute chains (1 to 11 joints, so one or two chunks of the growing-width chain pass),
+    /// smooth and exact Coulomb friction, tilted gravity: `Workspace::linearize` agrees with the
+    /// generic dual RNEA to rounding.
+    #[test]
+    fn chain_pass_matches_generic_dual_rnea(
+        (modified, links) in robot_gen(11),
+        smooth in prop::bool::ANY,
+        seed in prop::array::uniform3(-1.0..1.0f64),
+    ) {
+        let links: Vec<_> = links.into_iter().map(|mut l| { l.prismatic = false; l }).collect();
+        let n = links.len();
+        let m = build(modified, &links, smooth, dynamics::spatial::Transform::identity(), [1.0, -2.0, -9.0]);
+        let q: Vec<f64> = (0..n).map(|i| seed[0] + 0.37 * i as f64).collect();
+        let qd: Vec<f64> = (0..n).map(|i| seed[1] - 0.21 * i as f64).collect();
+        let qdd: Vec<f64> = (0..n).map(|i| seed[2] + 0.13 * i as f64).collect();
+        let mut ws = Workspace::new(&m);
+        let lin = ws.linearize(&m, &q, &qd, &qdd).unwrap().clone();
+        let (tau, b, c) = generic_dual_bc(&m, &q, &qd, &qdd);
+        prop_assert!(rel(&lin.tau, &tau) < 1e-13);
+        prop_assert!(rel(lin.b.as_slice(), &b) < 1e-13, "B {:?} vs {:?}", lin.b.as_slice(), b);
+        prop_assert!(rel(lin.c.as_slice(), &c) < 1e-13, "C {:?} vs {:?}", lin.c.as_slice(), c);
+    }
+}

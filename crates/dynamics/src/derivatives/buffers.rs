@@ -1,5 +1,6 @@
 //! Preallocated dual-number workspaces and result buffers.
 
+use super::chain_pass::ChainBuffers;
 use super::seed::{Hyper, Tangent};
 use super::types::{CostateHessian, Linearization, SecondOrder, StateSpace};
 use crate::data::Data;
@@ -8,6 +9,7 @@ use crate::data::Data;
 #[derive(Clone, Debug)]
 pub(crate) struct DerivativeBuffers {
     pub(crate) tangent: Data<Tangent>,
+    pub(crate) chain: ChainBuffers,
     pub(crate) hyper: Data<Hyper>,
     pub(crate) t_in: [Vec<Tangent>; 3],
     pub(crate) h_in: [Vec<Hyper>; 3],
@@ -24,6 +26,7 @@ impl DerivativeBuffers {
         let h = vec![Hyper::constant(dual::Dual::constant(0.0)); n];
         DerivativeBuffers {
             tangent: Data::with_dof(n),
+            chain: ChainBuffers::new(n),
             hyper: Data::with_dof(n),
             t_in: [t.clone(), t.clone(), t],
             h_in: [h.clone(), h.clone(), h],

@@ -2,6 +2,7 @@
 //! eq. (12)-(13), by one `Dual<f64, 12>` RNEA pass over `(q, qd)` (chunked for larger `n`)
 //! plus the f64 CRBA for `A = M`.
 
+use super::chain_pass::{self, CHUNK_JOINTS, chain_rnea, q_direction};
 use super::seed::{FIRST_WIDTH, Tangent, chunks, seed1};
 use super::types::{Linearization, StateSpace};
 use crate::algorithm::{
@@ -54,6 +55,22 @@ impl Workspace {
     ) -> Result<(), DynamicsError> {
         let n = self.n;
         let d = &mut self.deriv;
+        if chain_pass::applies(model) {
+            for j0 in chunks(n, CHUNK_JOINTS) {
+                chain_rnea(model, &mut d.chain, q, qd, qdd, j0);
+                // Column-major stores: direction 2 (j - j0) is column j of C, the next one of B.
+                let (c, b) = (d.lin.c.as_mut_slice(), d.lin.b.as_mut_slice());
+                for (i, t) in d.chain.tau.iter().enumerate() {
+                    d.lin.tau[i] = t.re;
+                    for j in j0..n.min(j0 + CHUNK_JOINTS) {
+                        let k = q_direction(j, j0);
+                        c[j * n + i] = t.eps[k];
+                        b[j * n + i] = t.eps[k + 1];
+                    }
+                }
+            }
+            return self.finish_linearize(model, q);
+        }
         let [tq, tqd, tqdd] = &mut d.t_in;
         for i in 0..n {
             tqdd[i] = Tangent::constant(qdd[i]);
@@ -78,6 +95,12 @@ impl Workspace {
                 }
             }
         }
+        self.finish_linearize(model, q)
+    }
+
+    /// `A = M(q)` by the f64 CRBA, and the finiteness check of `A, B, C`.
+    fn finish_linearize(&mut self, model: &Model, q: &[f64]) -> Result<(), DynamicsError> {
+        let d = &mut self.deriv;
         crba_with(model, &mut self.data, q, true);
         // M is symmetric: its row-major buffer is also the column-major storage.
         d.lin.a.as_mut_slice().copy_from_slice(&self.data.mass);

@@ -7,8 +7,11 @@
 //! second-order passes use `Dual<Dual<f64, 6>, 6>` blocks with the Hessian's symmetry.
 
 mod buffers;
+mod chain_pass;
 mod costate;
 mod first;
+mod motor;
+mod onehot;
 mod second;
 mod seed;
 mod tensor;

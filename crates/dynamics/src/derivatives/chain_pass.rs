@@ -1,0 +1,245 @@
+//! The first-order dual RNEA specialised for trees of revolute joints about their z axis (every
+//! DH model, the PUMA-560), with the dual width growing along the chain.
+//!
+//! Directions are interleaved per joint, `q_j -> 2 (j - j0)`, `qd_j -> 2 (j - j0) + 1`, for the
+//! chunk of joints `j0 .. j0 + 6`. Body `i`'s velocity, acceleration and force of the forward pass
+//! depend on its ancestors' joints only, all `<= i` (parents come first), so their derivative
+//! parts beyond `w_i = 2 (i + 1 - j0)` are exactly zero: the forward pass of body `i` runs on
+//! `Dual<f64, w_i>` (widths 2, 4, ..., 12, and 0 = plain values for bodies before the chunk),
+//! about 7/12 of the dense work for six joints. The backward pass accumulates the subtree forces
+//! and needs every direction (`Dual<f64, 12>`).
+//!
+//! Joint rotations and joint rates are [`OneHot`] duals (`cos q_i`, `sin q_i`, `qd_i` have one
+//! nonzero derivative), so `Rz(q_i)` and `v x S qd_i` cost a constant product each; constant
+//! inertias and placements multiply by `f64` with their zero entries skipped. All derivatives
+//! are those of dual arithmetic on the same recursion as [`crate::algorithm::rnea`].
+
+use super::motor::motor_torque;
+use super::onehot::OneHot;
+use super::seed::{FIRST_WIDTH, Tangent};
+use crate::model::{Body, JointKind, Model};
+use crate::scalar::Real;
+use crate::spatial::{ConstXf, Force, Motion, Vec3};
+use dual::Dual;
+
+/// Joints per chunk: two directions (`q_j`, `qd_j`) each.
+pub(crate) const CHUNK_JOINTS: usize = FIRST_WIDTH / 2;
+
+/// Whether [`chain_rnea`] applies: every joint revolute about its frame's +z axis.
+pub(crate) fn applies(model: &Model) -> bool {
+    model
+        .bodies
+        .iter()
+        .all(|b| b.kind == JointKind::Revolute && b.axis.0 == [0.0, 0.0, 1.0])
+}
+
+/// Per-pass state: forward-pass quantities zero-padded to the full width.
+#[derive(Clone, Debug)]
+pub(crate) struct ChainBuffers {
+    v: Vec<Motion<Tangent>>,
+    a: Vec<Motion<Tangent>>,
+    f: Vec<Force<Tangent>>,
+    /// `(sin q_i, cos q_i)` as one-hot duals.
+    rot: Vec<(OneHot, OneHot)>,
+    /// `tau` of the last pass.
+    pub(crate) tau: Vec<Tangent>,
+}
+
+impl ChainBuffers {
+    pub(crate) fn new(n: usize) -> Self {
+        ChainBuffers {
+            v: vec![Motion::zeros(); n],
+            a: vec![Motion::zeros(); n],
+            f: vec![Force::zeros(); n],
+            rot: vec![(OneHot::variable(0.0, 0), OneHot::variable(1.0, 0)); n],
+            tau: vec![Tangent::constant(0.0); n],
+        }
+    }
+}
+
+/// Direction of `q_i` (`qd_i` is the next one) in the chunk starting at joint `j0`, or
+/// [`OneHot::NONE`] outside it.
+#[inline(always)]
+pub(crate) fn q_direction(i: usize, j0: usize) -> usize {
+    if i >= j0 && i < j0 + CHUNK_JOINTS {
+        2 * (i - j0)
+    } else {
+        OneHot::NONE
+    }
+}
+
+/// `tau(q, qd, qdd)` on `Dual<f64, 12>` with the derivatives along the joints `j0 .. j0 + 6`
+/// (interleaved, see the module doc) into `buf.tau`. `motor` adds armature and friction.
+/// Requires [`applies`].
+pub(crate) fn chain_rnea(
+    model: &Model,
+    buf: &mut ChainBuffers,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    j0: usize,
+) {
+    let a0 = Motion::new(Vec3::zeros(), -Vec3::from_f64(&model.gravity));
+    for (i, (b, xf)) in model.bodies.iter().zip(&model.xf).enumerate() {
+        let kq = q_direction(i, j0);
+        let rot = OneHot::variable(q[i], kq).sin_cos();
+        buf.rot[i] = rot;
+        let parent = b.parent.map(|p| (buf.v[p], buf.a[p]));
+        let (vp, ap) = parent.unwrap_or((Motion::zeros(), a0));
+        let qdi = OneHot::variable(qd[i], kq.saturating_add(1));
+        // Width of body i: the directions of joints j0..=i.
+        let w = 2 * (i + 1).saturating_sub(j0).min(CHUNK_JOINTS);
+        let out = match w {
+            0 => widen(forward_body::<0>(b, xf, rot, &vp, &ap, qdi, qdd[i])),
+            2 => widen(forward_body::<2>(b, xf, rot, &vp, &ap, qdi, qdd[i])),
+            4 => widen(forward_body::<4>(b, xf, rot, &vp, &ap, qdi, qdd[i])),
+            6 => widen(forward_body::<6>(b, xf, rot, &vp, &ap, qdi, qdd[i])),
+            8 => widen(forward_body::<8>(b, xf, rot, &vp, &ap, qdi, qdd[i])),
+            10 => widen(forward_body::<10>(b, xf, rot, &vp, &ap, qdi, qdd[i])),
+            _ => forward_body::<FIRST_WIDTH>(b, xf, rot, &vp, &ap, qdi, qdd[i]),
+        };
+        (buf.v[i], buf.a[i], buf.f[i]) = out;
+    }
+    for (i, (b, xf)) in model.bodies.iter().zip(&model.xf).enumerate().rev() {
+        let fi = buf.f[i];
+        let kq = q_direction(i, j0);
+        let qdi = OneHot::variable(qd[i], kq.saturating_add(1)).to_dual::<FIRST_WIDTH>();
+        // S . f with S = (z, 0).
+        buf.tau[i] = fi.angular.0[2] + motor_torque(model, &b.actuator, qdi, qdd[i]);
+        if let Some(p) = b.parent {
+            let (s, c) = buf.rot[i];
+            let fp = xf.act_force(&Force {
+                angular: rz(c, s, &fi.angular),
+                linear: rz(c, s, &fi.linear),
+            });
+            buf.f[p] += fp;
+        }
+    }
+}
+
+type D<const W: usize> = Dual<f64, W>;
+
+/// Forward pass of one body on width `W` (parent quantities narrowed from the full width):
+/// `v = Rz^T X^-1 v_p + z qd`, `a = Rz^T X^-1 a_p + z qdd + v x z qd`, `f = I a + v x* I v`.
+#[inline(always)]
+fn forward_body<const W: usize>(
+    b: &Body,
+    xf: &ConstXf,
+    (s, c): (OneHot, OneHot),
+    vp: &Motion<Tangent>,
+    ap: &Motion<Tangent>,
+    qd: OneHot,
+    qdd: f64,
+) -> (Motion<D<W>>, Motion<D<W>>, Force<D<W>>) {
+    let vp = xf.act_inv_motion(&narrow_motion::<W>(vp));
+    let ap = xf.act_inv_motion(&narrow_motion::<W>(ap));
+    let mut v = Motion::new(rz_t(c, s, &vp.angular), rz_t(c, s, &vp.linear));
+    v.angular.0[2] = qd.add_to(v.angular.0[2]);
+    let mut a = Motion::new(rz_t(c, s, &ap.angular), rz_t(c, s, &ap.linear));
+    a.angular.0[2].re += qdd;
+    // v x (z qd) = (w x z, u x z) qd, with w x z = (w_y, -w_x, 0).
+    a.angular.0[0] += qd.mul(v.angular.0[1]);
+    a.angular.0[1] -= qd.mul(v.angular.0[0]);
+    a.linear.0[0] += qd.mul(v.linear.0[1]);
+    a.linear.0[1] -= qd.mul(v.linear.0[0]);
+    let hv = inertia_mul(b, &v);
+    let f = inertia_mul(b, &a) + v.cross_force_r(&hv);
+    (v, a, f)
+}
+
+/// `I v = (I_o w + h x u, m u - h x w)` for the body's constant inertia, zero entries skipped.
+#[inline(always)]
+fn inertia_mul<const W: usize>(b: &Body, v: &Motion<D<W>>) -> Force<D<W>> {
+    let y = &b.inertia;
+    let io = &y.rot_origin.0;
+    let h = &y.first_moment.0;
+    let (w, u) = (&v.angular.0, &v.linear.0);
+    // [h]x rows.
+    let hx = [[0.0, -h[2], h[1]], [h[2], 0.0, -h[0]], [-h[1], h[0], 0.0]];
+    let mut angular = [D::<W>::constant(0.0); 3];
+    let mut linear = [D::<W>::constant(0.0); 3];
+    for r in 0..3 {
+        angular[r] = dot_c(
+            [io[r][0], io[r][1], io[r][2], hx[r][0], hx[r][1], hx[r][2]],
+            [&w[0], &w[1], &w[2], &u[0], &u[1], &u[2]],
+        );
+        linear[r] = dot_c(
+            [y.mass, -hx[r][0], -hx[r][1], -hx[r][2]],
+            [&u[r], &w[0], &w[1], &w[2]],
+        );
+    }
+    Force::new(Vec3(angular), Vec3(linear))
+}
+
+/// `sum_k c_k x_k` over the nonzero constants only (no product, no addition of a zero).
+#[inline(always)]
+fn dot_c<const W: usize, const K: usize>(c: [f64; K], x: [&D<W>; K]) -> D<W> {
+    let mut acc: Option<D<W>> = None;
+    for k in 0..K {
+        if c[k] != 0.0 {
+            let t = x[k].mul_f64(c[k]);
+            acc = Some(match acc {
+                None => t,
+                Some(s) => s + t,
+            });
+        }
+    }
+    acc.unwrap_or(D::<W>::constant(0.0))
+}
+
+/// `Rz v` with one-hot `cos`, `sin`.
+#[inline(always)]
+fn rz<const W: usize>(c: OneHot, s: OneHot, v: &Vec3<D<W>>) -> Vec3<D<W>> {
+    let [x, y, z] = v.0;
+    Vec3([c.mul(x) - s.mul(y), s.mul(x) + c.mul(y), z])
+}
+
+/// `Rz^T v` with one-hot `cos`, `sin`.
+#[inline(always)]
+fn rz_t<const W: usize>(c: OneHot, s: OneHot, v: &Vec3<D<W>>) -> Vec3<D<W>> {
+    let [x, y, z] = v.0;
+    Vec3([c.mul(x) + s.mul(y), c.mul(y) - s.mul(x), z])
+}
+
+/// The first `W` directions (the rest are zero by the chain structure).
+#[inline(always)]
+fn narrow<const W: usize>(x: &Tangent) -> D<W> {
+    let mut eps = [0.0; W];
+    eps.copy_from_slice(&x.eps[..W]);
+    Dual::new(x.re, eps)
+}
+
+#[inline(always)]
+fn narrow_motion<const W: usize>(m: &Motion<Tangent>) -> Motion<D<W>> {
+    let [a0, a1, a2] = &m.angular.0;
+    let [l0, l1, l2] = &m.linear.0;
+    Motion::new(
+        Vec3([narrow(a0), narrow(a1), narrow(a2)]),
+        Vec3([narrow(l0), narrow(l1), narrow(l2)]),
+    )
+}
+
+/// Zero-padded to the full width.
+#[inline(always)]
+fn pad<const W: usize>(x: D<W>) -> Tangent {
+    let mut eps = [0.0; FIRST_WIDTH];
+    eps[..W].copy_from_slice(&x.eps);
+    Dual::new(x.re, eps)
+}
+
+#[inline(always)]
+fn pad3<const W: usize>(v: Vec3<D<W>>) -> Vec3<Tangent> {
+    let [x, y, z] = v.0;
+    Vec3([pad(x), pad(y), pad(z)])
+}
+
+#[inline(always)]
+fn widen<const W: usize>(
+    (v, a, f): (Motion<D<W>>, Motion<D<W>>, Force<D<W>>),
+) -> (Motion<Tangent>, Motion<Tangent>, Force<Tangent>) {
+    (
+        Motion::new(pad3(v.angular), pad3(v.linear)),
+        Motion::new(pad3(a.angular), pad3(a.linear)),
+        Force::new(pad3(f.angular), pad3(f.linear)),
+    )
+}
