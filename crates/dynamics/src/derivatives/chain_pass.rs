@@ -79,42 +79,73 @@ pub(crate) fn chain_rnea(
     qdd: &[f64],
     j0: usize,
 ) {
-    let a0 = Motion::new(Vec3::zeros(), -Vec3::from_f64(&model.gravity));
+    let g = Vec3::<Tangent>::from_f64(&model.gravity);
+    let a0 = Motion::new(Vec3::zeros(), -g);
+    let v0 = Motion::zeros();
     for (i, (b, xf)) in model.bodies.iter().zip(&model.xf).enumerate() {
         let kq = q_direction(i, j0);
         let rot = OneHot::variable(q[i], kq).sin_cos();
         buf.rot[i] = rot;
-        let parent = b.parent.map(|p| (buf.v[p], buf.a[p]));
-        let (vp, ap) = parent.unwrap_or((Motion::zeros(), a0));
         let qdi = OneHot::variable(qd[i], kq.saturating_add(1));
-        // Width of body i: the directions of joints j0..=i.
-        let w = 2 * (i + 1).saturating_sub(j0).min(CHUNK_JOINTS);
-        let out = match w {
-            0 => widen(forward_body::<0>(b, xf, rot, &vp, &ap, qdi, qdd[i])),
-            2 => widen(forward_body::<2>(b, xf, rot, &vp, &ap, qdi, qdd[i])),
-            4 => widen(forward_body::<4>(b, xf, rot, &vp, &ap, qdi, qdd[i])),
-            6 => widen(forward_body::<6>(b, xf, rot, &vp, &ap, qdi, qdd[i])),
-            8 => widen(forward_body::<8>(b, xf, rot, &vp, &ap, qdi, qdd[i])),
-            10 => widen(forward_body::<10>(b, xf, rot, &vp, &ap, qdi, qdd[i])),
-            _ => forward_body::<FIRST_WIDTH>(b, xf, rot, &vp, &ap, qdi, qdd[i]),
+        // Parents come first: split so the parent is read while body i is written in place.
+        let (v_done, v_rest) = buf.v.split_at_mut(i);
+        let (a_done, a_rest) = buf.a.split_at_mut(i);
+        let (vp, ap) = match b.parent {
+            Some(p) => (&v_done[p], &a_done[p]),
+            None => (&v0, &a0),
         };
-        (buf.v[i], buf.a[i], buf.f[i]) = out;
+        let out = Out {
+            v: &mut v_rest[0],
+            a: &mut a_rest[0],
+            f: &mut buf.f[i],
+        };
+        let args = (b, xf, rot, vp, ap, qdi, qdd[i], out);
+        // Width of body i: the directions of joints j0..=i.
+        match 2 * (i + 1).saturating_sub(j0).min(CHUNK_JOINTS) {
+            0 => forward_body::<0>(args),
+            2 => forward_body::<2>(args),
+            4 => forward_body::<4>(args),
+            6 => forward_body::<6>(args),
+            8 => forward_body::<8>(args),
+            10 => forward_body::<10>(args),
+            _ => forward_body::<FIRST_WIDTH>(args),
+        }
     }
     for (i, (b, xf)) in model.bodies.iter().zip(&model.xf).enumerate().rev() {
-        let fi = buf.f[i];
+        let (f_done, f_rest) = buf.f.split_at_mut(i);
+        let fi = &f_rest[0];
         let kq = q_direction(i, j0);
         let qdi = OneHot::variable(qd[i], kq.saturating_add(1)).to_dual::<FIRST_WIDTH>();
         // S . f with S = (z, 0).
         buf.tau[i] = fi.angular.0[2] + motor_torque(model, &b.actuator, qdi, qdd[i]);
         if let Some(p) = b.parent {
             let (s, c) = buf.rot[i];
-            let fp = xf.act_force(&Force {
+            f_done[p] += xf.act_force(&Force {
                 angular: rz(c, s, &fi.angular),
                 linear: rz(c, s, &fi.linear),
             });
-            buf.f[p] += fp;
         }
     }
+}
+
+/// The inputs of [`forward_body`]: body, placement, `(sin q, cos q)`, parent velocity and
+/// acceleration, `qd` (one-hot), `qdd`, outputs.
+type BodyArgs<'a> = (
+    &'a Body,
+    &'a ConstXf,
+    (OneHot, OneHot),
+    &'a Motion<Tangent>,
+    &'a Motion<Tangent>,
+    OneHot,
+    f64,
+    Out<'a>,
+);
+
+/// Where body `i`'s forward-pass results go (full width, zero-padded).
+struct Out<'a> {
+    v: &'a mut Motion<Tangent>,
+    a: &'a mut Motion<Tangent>,
+    f: &'a mut Force<Tangent>,
 }
 
 type D<const W: usize> = Dual<f64, W>;
@@ -122,15 +153,7 @@ type D<const W: usize> = Dual<f64, W>;
 /// Forward pass of one body on width `W` (parent quantities narrowed from the full width):
 /// `v = Rz^T X^-1 v_p + z qd`, `a = Rz^T X^-1 a_p + z qdd + v x z qd`, `f = I a + v x* I v`.
 #[inline(always)]
-fn forward_body<const W: usize>(
-    b: &Body,
-    xf: &ConstXf,
-    (s, c): (OneHot, OneHot),
-    vp: &Motion<Tangent>,
-    ap: &Motion<Tangent>,
-    qd: OneHot,
-    qdd: f64,
-) -> (Motion<D<W>>, Motion<D<W>>, Force<D<W>>) {
+fn forward_body<const W: usize>((b, xf, (s, c), vp, ap, qd, qdd, out): BodyArgs<'_>) {
     let vp = xf.act_inv_motion(&narrow_motion::<W>(vp));
     let ap = xf.act_inv_motion(&narrow_motion::<W>(ap));
     let mut v = Motion::new(rz_t(c, s, &vp.angular), rz_t(c, s, &vp.linear));
@@ -144,7 +167,9 @@ fn forward_body<const W: usize>(
     a.linear.0[1] -= qd.mul(v.linear.0[0]);
     let hv = inertia_mul(b, &v);
     let f = inertia_mul(b, &a) + v.cross_force_r(&hv);
-    (v, a, f)
+    pad6(&v.angular, &v.linear, &mut out.v.angular, &mut out.v.linear);
+    pad6(&a.angular, &a.linear, &mut out.a.angular, &mut out.a.linear);
+    pad6(&f.angular, &f.linear, &mut out.f.angular, &mut out.f.linear);
 }
 
 /// `I v = (I_o w + h x u, m u - h x w)` for the body's constant inertia, zero entries skipped.
@@ -174,17 +199,11 @@ fn inertia_mul<const W: usize>(b: &Body, v: &Motion<D<W>>) -> Force<D<W>> {
 /// `sum_k c_k x_k` over the nonzero constants only (no product, no addition of a zero).
 #[inline(always)]
 fn dot_c<const W: usize, const K: usize>(c: [f64; K], x: [&D<W>; K]) -> D<W> {
-    let mut acc: Option<D<W>> = None;
-    for k in 0..K {
-        if c[k] != 0.0 {
-            let t = x[k].mul_f64(c[k]);
-            acc = Some(match acc {
-                None => t,
-                Some(s) => s + t,
-            });
-        }
+    let mut acc = x[0].mul_f64(c[0]);
+    for k in 1..K {
+        acc += x[k].mul_f64(c[k]);
     }
-    acc.unwrap_or(D::<W>::constant(0.0))
+    acc
 }
 
 /// `Rz v` with one-hot `cos`, `sin`.
@@ -219,27 +238,23 @@ fn narrow_motion<const W: usize>(m: &Motion<Tangent>) -> Motion<D<W>> {
     )
 }
 
-/// Zero-padded to the full width.
+/// Stores `x` zero-padded to the full width.
 #[inline(always)]
-fn pad<const W: usize>(x: D<W>) -> Tangent {
-    let mut eps = [0.0; FIRST_WIDTH];
-    eps[..W].copy_from_slice(&x.eps);
-    Dual::new(x.re, eps)
+fn pad<const W: usize>(x: &D<W>, out: &mut Tangent) {
+    out.re = x.re;
+    out.eps[..W].copy_from_slice(&x.eps);
+    out.eps[W..].fill(0.0);
 }
 
 #[inline(always)]
-fn pad3<const W: usize>(v: Vec3<D<W>>) -> Vec3<Tangent> {
-    let [x, y, z] = v.0;
-    Vec3([pad(x), pad(y), pad(z)])
-}
-
-#[inline(always)]
-fn widen<const W: usize>(
-    (v, a, f): (Motion<D<W>>, Motion<D<W>>, Force<D<W>>),
-) -> (Motion<Tangent>, Motion<Tangent>, Force<Tangent>) {
-    (
-        Motion::new(pad3(v.angular), pad3(v.linear)),
-        Motion::new(pad3(a.angular), pad3(a.linear)),
-        Force::new(pad3(f.angular), pad3(f.linear)),
-    )
+fn pad6<const W: usize>(
+    x: &Vec3<D<W>>,
+    y: &Vec3<D<W>>,
+    ox: &mut Vec3<Tangent>,
+    oy: &mut Vec3<Tangent>,
+) {
+    for k in 0..3 {
+        pad(&x.0[k], &mut ox.0[k]);
+        pad(&y.0[k], &mut oy.0[k]);
+    }
 }
