@@ -1,8 +1,8 @@
 //! Second order: `d2 tau / dq2`, `d2 tau / dq dqd`, `d2 tau / dqd2` by hyper-dual RNEA passes
 //! over `(q, qd)` (blocks of `Dual<Dual<f64, 6>, 6>`, upper triangle of the symmetric Hessian),
-//! and `dM / dq` by a `Dual<f64, 12>` CRBA pass over `q`.
+//! and `dM / dq` by a `Dual<f64, 6>` CRBA pass over `q`.
 
-use super::seed::{FIRST_WIDTH, HYPER_WIDTH, Hyper, chunks, seed1, seed2};
+use super::seed::{HYPER_WIDTH, Hyper, chunks, seed1, seed2};
 use super::types::SecondOrder;
 use crate::algorithm::{crba_with, rnea_with};
 use crate::error::{DynamicsError, check_input};
@@ -58,16 +58,17 @@ impl Workspace {
                 }
             }
         }
-        // dM_ij / dq_k from the CRBA on dual q.
-        let tq = &mut d.t_in[0];
-        for start in chunks(n, FIRST_WIDTH) {
+        // dM_ij / dq_k from the CRBA on dual q: n directions, so chunks of the hyper-dual's
+        // inner width (6) rather than the 12 of the first-order pass (half of them unused).
+        let tq = &mut d.q_in;
+        for start in chunks(n, HYPER_WIDTH) {
             for i in 0..n {
                 tq[i] = seed1(q[i], i, start);
             }
-            crba_with(model, &mut d.tangent, tq, true);
+            crba_with(model, &mut d.q_tangent, tq, true);
             for i in 0..n {
                 for j in 0..n {
-                    let m = &d.tangent.mass[i * n + j];
+                    let m = &d.q_tangent.mass[i * n + j];
                     for (k, &e) in m.eps.iter().enumerate() {
                         if start + k < n {
                             so.dm_dq.set(i, j, start + k, e);
