@@ -100,31 +100,64 @@ pub(crate) fn chain_rnea(
             f: &mut buf.f[i],
         };
         let args = (b, xf, rot, vp, ap, qdi, qdd[i], out);
-        // Width of body i: the directions of joints j0..=i.
-        match 2 * (i + 1).saturating_sub(j0).min(CHUNK_JOINTS) {
-            0 => forward_body::<0>(args),
-            2 => forward_body::<2>(args),
-            4 => forward_body::<4>(args),
-            6 => forward_body::<6>(args),
-            8 => forward_body::<8>(args),
-            10 => forward_body::<10>(args),
-            _ => forward_body::<FIRST_WIDTH>(args),
+        // Width of body i: the directions of joints j0..=i; q_i is the second last of them
+        // unless body i lies past the chunk. Both are compile-time constants in the body code,
+        // so the one-hot index is a constant (a dynamic index would keep the duals in memory).
+        const NONE: usize = OneHot::NONE;
+        match (2 * (i + 1).saturating_sub(j0).min(CHUNK_JOINTS), kq) {
+            (0, _) => forward_body::<0, NONE>(args),
+            (2, _) => forward_body::<2, 0>(args),
+            (4, _) => forward_body::<4, 2>(args),
+            (6, _) => forward_body::<6, 4>(args),
+            (8, _) => forward_body::<8, 6>(args),
+            (10, _) => forward_body::<10, 8>(args),
+            (_, 10) => forward_body::<FIRST_WIDTH, 10>(args),
+            _ => forward_body::<FIRST_WIDTH, NONE>(args),
         }
     }
-    for (i, (b, xf)) in model.bodies.iter().zip(&model.xf).enumerate().rev() {
-        let (f_done, f_rest) = buf.f.split_at_mut(i);
-        let fi = &f_rest[0];
-        let kq = q_direction(i, j0);
-        let qdi = OneHot::variable(qd[i], kq.saturating_add(1)).to_dual::<FIRST_WIDTH>();
-        // S . f with S = (z, 0).
-        buf.tau[i] = fi.angular.0[2] + motor_torque(model, &b.actuator, qdi, qdd[i]);
-        if let Some(p) = b.parent {
-            let (s, c) = buf.rot[i];
-            f_done[p] += xf.act_force(&Force {
-                angular: rz(c, s, &fi.angular),
-                linear: rz(c, s, &fi.linear),
-            });
+    for i in (0..model.bodies.len()).rev() {
+        const NONE: usize = OneHot::NONE;
+        match q_direction(i, j0) {
+            0 => backward_body::<0>(model, buf, i, qd[i], qdd[i]),
+            2 => backward_body::<2>(model, buf, i, qd[i], qdd[i]),
+            4 => backward_body::<4>(model, buf, i, qd[i], qdd[i]),
+            6 => backward_body::<6>(model, buf, i, qd[i], qdd[i]),
+            8 => backward_body::<8>(model, buf, i, qd[i], qdd[i]),
+            10 => backward_body::<10>(model, buf, i, qd[i], qdd[i]),
+            _ => backward_body::<NONE>(model, buf, i, qd[i], qdd[i]),
         }
+    }
+}
+
+/// `OneHot` `h` with its direction fixed to the compile-time `K`.
+#[inline(always)]
+fn at<const K: usize>(h: OneHot) -> OneHot {
+    OneHot { k: K, ..h }
+}
+
+/// Backward pass of body `i` (full width; `q_i` along direction `K`): `tau_i = S . f_i` plus
+/// the motor terms, `f_p += pX_i^* f_i`.
+#[inline(always)]
+fn backward_body<const K: usize>(
+    model: &Model,
+    buf: &mut ChainBuffers,
+    i: usize,
+    qd: f64,
+    qdd: f64,
+) {
+    let b = &model.bodies[i];
+    let (f_done, f_rest) = buf.f.split_at_mut(i);
+    let fi = &f_rest[0];
+    let qdi = OneHot::variable(qd, K.saturating_add(1)).to_dual::<FIRST_WIDTH>();
+    // S . f with S = (z, 0).
+    buf.tau[i] = fi.angular.0[2] + motor_torque(model, &b.actuator, qdi, qdd);
+    if let Some(p) = b.parent {
+        let (s, c) = buf.rot[i];
+        let (s, c) = (at::<K>(s), at::<K>(c));
+        f_done[p] += model.xf[i].act_force(&Force {
+            angular: rz(c, s, &fi.angular),
+            linear: rz(c, s, &fi.linear),
+        });
     }
 }
 
@@ -150,10 +183,19 @@ struct Out<'a> {
 
 type D<const W: usize> = Dual<f64, W>;
 
-/// Forward pass of one body on width `W` (parent quantities narrowed from the full width):
+/// Forward pass of one body on width `W`, `q_i` along direction `K` (parent quantities narrowed
+/// from the full width):
 /// `v = Rz^T X^-1 v_p + z qd`, `a = Rz^T X^-1 a_p + z qdd + v x z qd`, `f = I a + v x* I v`.
 #[inline(always)]
-fn forward_body<const W: usize>((b, xf, (s, c), vp, ap, qd, qdd, out): BodyArgs<'_>) {
+fn forward_body<const W: usize, const K: usize>(
+    (b, xf, (s, c), vp, ap, qd, qdd, out): BodyArgs<'_>,
+) {
+    debug_assert!(s.k == K && qd.k == K.saturating_add(1));
+    let (s, c) = (at::<K>(s), at::<K>(c));
+    let qd = OneHot {
+        k: K.saturating_add(1),
+        ..qd
+    };
     let vp = xf.act_inv_motion(&narrow_motion::<W>(vp));
     let ap = xf.act_inv_motion(&narrow_motion::<W>(ap));
     let mut v = Motion::new(rz_t(c, s, &vp.angular), rz_t(c, s, &vp.linear));
