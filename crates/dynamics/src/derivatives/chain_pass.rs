@@ -11,7 +11,8 @@
 //!
 //! Joint rotations and joint rates are [`OneHot`] duals (`cos q_i`, `sin q_i`, `qd_i` have one
 //! nonzero derivative), so `Rz(q_i)` and `v x S qd_i` cost a constant product each; constant
-//! inertias and placements multiply by `f64` with their zero entries skipped. All derivatives
+//! inertias multiply by `f64` (dense: branching on their zero entries measured slower), constant
+//! placements by the signed permutations of `ConstXf`. All derivatives
 //! are those of dual arithmetic on the same recursion as [`crate::algorithm::rnea`].
 
 use super::motor::motor_torque;
@@ -214,7 +215,7 @@ fn forward_body<const W: usize, const K: usize>(
     pad6(&f.angular, &f.linear, &mut out.f.angular, &mut out.f.linear);
 }
 
-/// `I v = (I_o w + h x u, m u - h x w)` for the body's constant inertia, zero entries skipped.
+/// `I v = (I_o w + h x u, m u - h x w)` for the body's constant inertia.
 #[inline(always)]
 fn inertia_mul<const W: usize>(b: &Body, v: &Motion<D<W>>) -> Force<D<W>> {
     let y = &b.inertia;
@@ -238,7 +239,8 @@ fn inertia_mul<const W: usize>(b: &Body, v: &Motion<D<W>>) -> Force<D<W>> {
     Force::new(Vec3(angular), Vec3(linear))
 }
 
-/// `sum_k c_k x_k` over the nonzero constants only (no product, no addition of a zero).
+/// `sum_k c_k x_k` for constants `c_k` (branch-free: skipping the zero constants of the PUMA
+/// inertias cost more instructions than the products it saved, 41.1k vs 38.1k per linearize).
 #[inline(always)]
 fn dot_c<const W: usize, const K: usize>(c: [f64; K], x: [&D<W>; K]) -> D<W> {
     let mut acc = x[0].mul_f64(c[0]);
