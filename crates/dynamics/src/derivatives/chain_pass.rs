@@ -1,0 +1,304 @@
+//! The first-order dual RNEA specialised for trees of revolute joints about their z axis (every
+//! DH model, the PUMA-560), with the dual width growing along the chain.
+//!
+//! Directions are interleaved per joint, `q_j -> 2 (j - j0)`, `qd_j -> 2 (j - j0) + 1`, for the
+//! chunk of joints `j0 .. j0 + 6`. Body `i`'s velocity, acceleration and force of the forward pass
+//! depend on its ancestors' joints only, all `<= i` (parents come first), so their derivative
+//! parts beyond `w_i = 2 (i + 1 - j0)` are exactly zero: the forward pass of body `i` runs on
+//! `Dual<f64, w_i>` (widths 2, 4, ..., 12, and 0 = plain values for bodies before the chunk),
+//! about 7/12 of the dense work for six joints. The backward pass accumulates the subtree forces
+//! and needs every direction (`Dual<f64, 12>`).
+//!
+//! Joint rotations and joint rates are [`OneHot`] duals (`cos q_i`, `sin q_i`, `qd_i` have one
+//! nonzero derivative), so `Rz(q_i)` and `v x S qd_i` cost a constant product each; constant
+//! inertias multiply by `f64` (dense: branching on their zero entries measured slower), constant
+//! placements by the signed permutations of `ConstXf`. All derivatives
+//! are those of dual arithmetic on the same recursion as [`crate::algorithm::rnea`].
+
+use super::motor::motor_torque;
+use super::onehot::OneHot;
+use super::seed::{FIRST_WIDTH, Tangent};
+use crate::model::{Body, JointKind, Model};
+use crate::scalar::Real;
+use crate::spatial::{ConstXf, Force, Motion, Vec3};
+use dual::Dual;
+
+/// Joints per chunk: two directions (`q_j`, `qd_j`) each.
+pub(crate) const CHUNK_JOINTS: usize = FIRST_WIDTH / 2;
+
+/// Whether [`chain_rnea`] applies: every joint revolute about its frame's +z axis.
+pub(crate) fn applies(model: &Model) -> bool {
+    model
+        .bodies
+        .iter()
+        .all(|b| b.kind == JointKind::Revolute && b.axis.0 == [0.0, 0.0, 1.0])
+}
+
+/// Per-pass state: forward-pass quantities zero-padded to the full width.
+#[derive(Clone, Debug)]
+pub(crate) struct ChainBuffers {
+    v: Vec<Motion<Tangent>>,
+    a: Vec<Motion<Tangent>>,
+    f: Vec<Force<Tangent>>,
+    /// `(sin q_i, cos q_i)` as one-hot duals.
+    rot: Vec<(OneHot, OneHot)>,
+    /// `tau` of the last pass.
+    pub(crate) tau: Vec<Tangent>,
+}
+
+impl ChainBuffers {
+    pub(crate) fn new(n: usize) -> Self {
+        ChainBuffers {
+            v: vec![Motion::zeros(); n],
+            a: vec![Motion::zeros(); n],
+            f: vec![Force::zeros(); n],
+            rot: vec![(OneHot::variable(0.0, 0), OneHot::variable(1.0, 0)); n],
+            tau: vec![Tangent::constant(0.0); n],
+        }
+    }
+}
+
+/// Direction of `q_i` (`qd_i` is the next one) in the chunk starting at joint `j0`, or
+/// [`OneHot::NONE`] outside it.
+#[inline(always)]
+pub(crate) fn q_direction(i: usize, j0: usize) -> usize {
+    if i >= j0 && i < j0 + CHUNK_JOINTS {
+        2 * (i - j0)
+    } else {
+        OneHot::NONE
+    }
+}
+
+/// `tau(q, qd, qdd)` on `Dual<f64, 12>` with the derivatives along the joints `j0 .. j0 + 6`
+/// (interleaved, see the module doc) into `buf.tau`. `motor` adds armature and friction.
+/// Requires [`applies`].
+pub(crate) fn chain_rnea(
+    model: &Model,
+    buf: &mut ChainBuffers,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    j0: usize,
+) {
+    let g = Vec3::<Tangent>::from_f64(&model.gravity);
+    let a0 = Motion::new(Vec3::zeros(), -g);
+    let v0 = Motion::zeros();
+    for (i, (b, xf)) in model.bodies.iter().zip(&model.xf).enumerate() {
+        let kq = q_direction(i, j0);
+        let rot = OneHot::variable(q[i], kq).sin_cos();
+        buf.rot[i] = rot;
+        let qdi = OneHot::variable(qd[i], kq.saturating_add(1));
+        // Parents come first: split so the parent is read while body i is written in place.
+        let (v_done, v_rest) = buf.v.split_at_mut(i);
+        let (a_done, a_rest) = buf.a.split_at_mut(i);
+        let (vp, ap) = match b.parent {
+            Some(p) => (&v_done[p], &a_done[p]),
+            None => (&v0, &a0),
+        };
+        let out = Out {
+            v: &mut v_rest[0],
+            a: &mut a_rest[0],
+            f: &mut buf.f[i],
+        };
+        let args = (b, xf, rot, vp, ap, qdi, qdd[i], out);
+        // Width of body i: the directions of joints j0..=i; q_i is the second last of them
+        // unless body i lies past the chunk. Both are compile-time constants in the body code,
+        // so the one-hot index is a constant (a dynamic index would keep the duals in memory).
+        const NONE: usize = OneHot::NONE;
+        match (2 * (i + 1).saturating_sub(j0).min(CHUNK_JOINTS), kq) {
+            (0, _) => forward_body::<0, NONE>(args),
+            (2, _) => forward_body::<2, 0>(args),
+            (4, _) => forward_body::<4, 2>(args),
+            (6, _) => forward_body::<6, 4>(args),
+            (8, _) => forward_body::<8, 6>(args),
+            (10, _) => forward_body::<10, 8>(args),
+            (_, 10) => forward_body::<FIRST_WIDTH, 10>(args),
+            _ => forward_body::<FIRST_WIDTH, NONE>(args),
+        }
+    }
+    for i in (0..model.bodies.len()).rev() {
+        const NONE: usize = OneHot::NONE;
+        match q_direction(i, j0) {
+            0 => backward_body::<0>(model, buf, i, qd[i], qdd[i]),
+            2 => backward_body::<2>(model, buf, i, qd[i], qdd[i]),
+            4 => backward_body::<4>(model, buf, i, qd[i], qdd[i]),
+            6 => backward_body::<6>(model, buf, i, qd[i], qdd[i]),
+            8 => backward_body::<8>(model, buf, i, qd[i], qdd[i]),
+            10 => backward_body::<10>(model, buf, i, qd[i], qdd[i]),
+            _ => backward_body::<NONE>(model, buf, i, qd[i], qdd[i]),
+        }
+    }
+}
+
+/// `OneHot` `h` with its direction fixed to the compile-time `K`.
+#[inline(always)]
+fn at<const K: usize>(h: OneHot) -> OneHot {
+    OneHot { k: K, ..h }
+}
+
+/// Backward pass of body `i` (full width; `q_i` along direction `K`): `tau_i = S . f_i` plus
+/// the motor terms, `f_p += pX_i^* f_i`.
+#[inline(always)]
+fn backward_body<const K: usize>(
+    model: &Model,
+    buf: &mut ChainBuffers,
+    i: usize,
+    qd: f64,
+    qdd: f64,
+) {
+    let b = &model.bodies[i];
+    let (f_done, f_rest) = buf.f.split_at_mut(i);
+    let fi = &f_rest[0];
+    let qdi = OneHot::variable(qd, K.saturating_add(1)).to_dual::<FIRST_WIDTH>();
+    // S . f with S = (z, 0).
+    buf.tau[i] = fi.angular.0[2] + motor_torque(model, &b.actuator, qdi, qdd);
+    if let Some(p) = b.parent {
+        let (s, c) = buf.rot[i];
+        let (s, c) = (at::<K>(s), at::<K>(c));
+        f_done[p] += model.xf[i].act_force(&Force {
+            angular: rz(c, s, &fi.angular),
+            linear: rz(c, s, &fi.linear),
+        });
+    }
+}
+
+/// The inputs of [`forward_body`]: body, placement, `(sin q, cos q)`, parent velocity and
+/// acceleration, `qd` (one-hot), `qdd`, outputs.
+type BodyArgs<'a> = (
+    &'a Body,
+    &'a ConstXf,
+    (OneHot, OneHot),
+    &'a Motion<Tangent>,
+    &'a Motion<Tangent>,
+    OneHot,
+    f64,
+    Out<'a>,
+);
+
+/// Where body `i`'s forward-pass results go (full width, zero-padded).
+struct Out<'a> {
+    v: &'a mut Motion<Tangent>,
+    a: &'a mut Motion<Tangent>,
+    f: &'a mut Force<Tangent>,
+}
+
+type D<const W: usize> = Dual<f64, W>;
+
+/// Forward pass of one body on width `W`, `q_i` along direction `K` (parent quantities narrowed
+/// from the full width):
+/// `v = Rz^T X^-1 v_p + z qd`, `a = Rz^T X^-1 a_p + z qdd + v x z qd`, `f = I a + v x* I v`.
+#[inline(always)]
+fn forward_body<const W: usize, const K: usize>(
+    (b, xf, (s, c), vp, ap, qd, qdd, out): BodyArgs<'_>,
+) {
+    debug_assert!(s.k == K && qd.k == K.saturating_add(1));
+    let (s, c) = (at::<K>(s), at::<K>(c));
+    let qd = OneHot {
+        k: K.saturating_add(1),
+        ..qd
+    };
+    let vp = xf.act_inv_motion(&narrow_motion::<W>(vp));
+    let ap = xf.act_inv_motion(&narrow_motion::<W>(ap));
+    let mut v = Motion::new(rz_t(c, s, &vp.angular), rz_t(c, s, &vp.linear));
+    v.angular.0[2] = qd.add_to(v.angular.0[2]);
+    let mut a = Motion::new(rz_t(c, s, &ap.angular), rz_t(c, s, &ap.linear));
+    a.angular.0[2].re += qdd;
+    // v x (z qd) = (w x z, u x z) qd, with w x z = (w_y, -w_x, 0).
+    a.angular.0[0] += qd.mul(v.angular.0[1]);
+    a.angular.0[1] -= qd.mul(v.angular.0[0]);
+    a.linear.0[0] += qd.mul(v.linear.0[1]);
+    a.linear.0[1] -= qd.mul(v.linear.0[0]);
+    let hv = inertia_mul(b, &v);
+    let f = inertia_mul(b, &a) + v.cross_force_r(&hv);
+    pad6(&v.angular, &v.linear, &mut out.v.angular, &mut out.v.linear);
+    pad6(&a.angular, &a.linear, &mut out.a.angular, &mut out.a.linear);
+    pad6(&f.angular, &f.linear, &mut out.f.angular, &mut out.f.linear);
+}
+
+/// `I v = (I_o w + h x u, m u - h x w)` for the body's constant inertia.
+#[inline(always)]
+fn inertia_mul<const W: usize>(b: &Body, v: &Motion<D<W>>) -> Force<D<W>> {
+    let y = &b.inertia;
+    let io = &y.rot_origin.0;
+    let h = &y.first_moment.0;
+    let (w, u) = (&v.angular.0, &v.linear.0);
+    // [h]x rows.
+    let hx = [[0.0, -h[2], h[1]], [h[2], 0.0, -h[0]], [-h[1], h[0], 0.0]];
+    let mut angular = [D::<W>::constant(0.0); 3];
+    let mut linear = [D::<W>::constant(0.0); 3];
+    for r in 0..3 {
+        angular[r] = dot_c(
+            [io[r][0], io[r][1], io[r][2], hx[r][0], hx[r][1], hx[r][2]],
+            [&w[0], &w[1], &w[2], &u[0], &u[1], &u[2]],
+        );
+        linear[r] = dot_c(
+            [y.mass, -hx[r][0], -hx[r][1], -hx[r][2]],
+            [&u[r], &w[0], &w[1], &w[2]],
+        );
+    }
+    Force::new(Vec3(angular), Vec3(linear))
+}
+
+/// `sum_k c_k x_k` for constants `c_k` (branch-free: skipping the zero constants of the PUMA
+/// inertias cost more instructions than the products it saved, 41.1k vs 38.1k per linearize).
+#[inline(always)]
+fn dot_c<const W: usize, const K: usize>(c: [f64; K], x: [&D<W>; K]) -> D<W> {
+    let mut acc = x[0].mul_f64(c[0]);
+    for k in 1..K {
+        acc += x[k].mul_f64(c[k]);
+    }
+    acc
+}
+
+/// `Rz v` with one-hot `cos`, `sin`.
+#[inline(always)]
+fn rz<const W: usize>(c: OneHot, s: OneHot, v: &Vec3<D<W>>) -> Vec3<D<W>> {
+    let [x, y, z] = v.0;
+    Vec3([c.mul(x) - s.mul(y), s.mul(x) + c.mul(y), z])
+}
+
+/// `Rz^T v` with one-hot `cos`, `sin`.
+#[inline(always)]
+fn rz_t<const W: usize>(c: OneHot, s: OneHot, v: &Vec3<D<W>>) -> Vec3<D<W>> {
+    let [x, y, z] = v.0;
+    Vec3([c.mul(x) + s.mul(y), c.mul(y) - s.mul(x), z])
+}
+
+/// The first `W` directions (the rest are zero by the chain structure).
+#[inline(always)]
+fn narrow<const W: usize>(x: &Tangent) -> D<W> {
+    let mut eps = [0.0; W];
+    eps.copy_from_slice(&x.eps[..W]);
+    Dual::new(x.re, eps)
+}
+
+#[inline(always)]
+fn narrow_motion<const W: usize>(m: &Motion<Tangent>) -> Motion<D<W>> {
+    let [a0, a1, a2] = &m.angular.0;
+    let [l0, l1, l2] = &m.linear.0;
+    Motion::new(
+        Vec3([narrow(a0), narrow(a1), narrow(a2)]),
+        Vec3([narrow(l0), narrow(l1), narrow(l2)]),
+    )
+}
+
+/// Stores `x` zero-padded to the full width.
+#[inline(always)]
+fn pad<const W: usize>(x: &D<W>, out: &mut Tangent) {
+    out.re = x.re;
+    out.eps[..W].copy_from_slice(&x.eps);
+    out.eps[W..].fill(0.0);
+}
+
+#[inline(always)]
+fn pad6<const W: usize>(
+    x: &Vec3<D<W>>,
+    y: &Vec3<D<W>>,
+    ox: &mut Vec3<Tangent>,
+    oy: &mut Vec3<Tangent>,
+) {
+    for k in 0..3 {
+        pad(&x.0[k], &mut ox.0[k]);
+        pad(&y.0[k], &mut oy.0[k]);
+    }
+}
