@@ -36,5 +36,5 @@ pub(crate) use crba::crba_with;
 pub(crate) use forward::forward_unchecked;
 pub(crate) use joint::JointXf;
 pub(crate) use local::LocalXf;
-pub(crate) use rnea::rnea_with;
+pub(crate) use rnea::{coulomb_torque, rnea_with};
 pub(crate) use subspace_f64::Subspace;
