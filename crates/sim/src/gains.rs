@@ -9,9 +9,16 @@
 //!    with `L_xx = Q`, `L_xtau = 0`, `L_tautau = R` and the lambda-weighted Hessian of the
 //!    forward dynamics by nested duals (`costate_hessian`; skipped only where lambda is exactly
 //!    zero, when it contributes exactly zero);
-//! 5. the sweep (eq. 29-40) of the `sweep` crate, continuous (the stage matrices are evaluated
-//!    exactly at every RK4 node, between knots too) or discrete (zero-order hold at the
-//!    controller period), giving K1, K2 at the controller ticks; x0 and tau0 are filled in.
+//! 5. the sweep (eq. 29-40) of the `sweep` crate, continuous or discrete (zero-order hold at
+//!    the controller period), giving K1, K2 at the controller ticks; x0 and tau0 are filled in.
+//!
+//! Between knots the sweep's RK4 nodes need the stage matrices too. By default
+//! ([`StageSource::CubicKnots`]) they come from the exact stages at the knots (the same
+//! linearizations the costate needs) by cubic Lagrange interpolation, error
+//! `(3/128) h^4 max|F''''|` at mid-interval, the order of RK4 itself; [`StageSource::Exact`]
+//! linearizes at every RK4 node instead (about 9x the linearizations; kept as the reference,
+//! tests compare the two). The sweep takes [`SWEEP_SUBSTEPS`] RK4 steps per knot interval, with
+//! the sweep crate's graded refinement near tf.
 //!
 //! Terminal data (eq. 34-35): `S_f = phi_xx = H` (phi's weight; `(psi_x^T nu)_x = 0` for the
 //! linear constraint psi = x(tf) - xf), `psi_x = I` with the constraint, none without.
@@ -21,7 +28,7 @@ use std::time::Instant;
 
 use dynamics::{Model, Workspace};
 use nalgebra::{DMatrix, DVector};
-use sweep::{FnModel, GainSchedule, Stage, SweepOptions, Terminal};
+use sweep::{FnModel, GainSchedule, Interpolation, Stage, SweepOptions, Tabulated, Terminal};
 
 use crate::controller::FeedbackGains;
 use crate::costate::costate_backward;
@@ -34,32 +41,90 @@ use crate::scenario::{Scenario, SweepMethod};
 /// A sweep [`GainSchedule`] as the optimal controller's [`FeedbackGains`]: zero-order-hold
 /// lookup, `K1[k]` applies on `[t_k, t_k+1)` (the schedule's convention for a sampled
 /// controller; the controller ticks are the knots).
+///
+/// K1 is copied once, at construction, into one row-major table (knot after knot), so a tick
+/// borrows its m x n block instead of transposing nalgebra's column-major matrix per tick.
 #[derive(Debug, Clone)]
-pub struct ScheduleGains(pub GainSchedule);
+pub struct ScheduleGains {
+    schedule: GainSchedule,
+    /// Row-major K1 of every knot, `m * n` entries per knot.
+    k1_rows: Vec<f64>,
+    /// `(m, n)`.
+    dims: (usize, usize),
+    /// `(t_0, h)` when the knots are uniform (the controller ticks): the knot lookup then
+    /// starts at `floor((t - t_0) / h)` instead of a binary search.
+    uniform: Option<(f64, f64)>,
+}
+
+impl ScheduleGains {
+    /// Wraps a schedule (its K1 all of one shape, as the sweeps produce).
+    pub fn new(schedule: GainSchedule) -> Self {
+        let (m, n, _) = schedule.dims();
+        let mut k1_rows = Vec::with_capacity(schedule.k1.len() * m * n);
+        for k in &schedule.k1 {
+            for i in 0..m {
+                k1_rows.extend((0..n).map(|j| k[(i, j)]));
+            }
+        }
+        let ts = &schedule.t;
+        let uniform = match (ts.first(), ts.last()) {
+            (Some(&t0), Some(&tl)) if ts.len() >= 2 => {
+                let h = (tl - t0) / (ts.len() - 1) as f64;
+                let even = ts
+                    .windows(2)
+                    .all(|w| ((w[1] - w[0]) - h).abs() <= 1e-9 * h.abs());
+                (even && h > 0.0).then_some((t0, h))
+            }
+            _ => None,
+        };
+        Self {
+            schedule,
+            k1_rows,
+            dims: (m, n),
+            uniform,
+        }
+    }
+
+    /// The knot whose gains apply at `t`: exactly [`GainSchedule::index_at`] (the last knot
+    /// `t_k <= t`, clamped), found from the uniform guess and corrected by at most a step or
+    /// two for round-off in `(t - t_0) / h`.
+    fn knot(&self, t: f64) -> usize {
+        let ts = &self.schedule.t;
+        let Some((t0, h)) = self.uniform else {
+            return self.schedule.index_at(t);
+        };
+        let last = ts.len() - 1;
+        if t >= ts[last] {
+            return last;
+        }
+        // `as usize` saturates: NaN and negative guesses give 0, the walk below fixes the rest.
+        let mut k = (((t - t0) / h).floor() as usize).min(last);
+        while k > 0 && ts[k] > t {
+            k -= 1;
+        }
+        while k < last && ts[k + 1] <= t {
+            k += 1;
+        }
+        k
+    }
+
+    /// The wrapped schedule.
+    pub fn schedule(&self) -> &GainSchedule {
+        &self.schedule
+    }
+}
 
 impl FeedbackGains for ScheduleGains {
     fn inputs(&self) -> usize {
-        self.0.dims().0
+        self.dims.0
     }
     fn states(&self) -> usize {
-        self.0.dims().1
+        self.dims.1
     }
-    fn k1(&self, t: f64, out: &mut [f64]) -> Result<()> {
-        let k = &self.0.k1[self.0.index_at(t)];
-        let (m, n) = k.shape();
-        if out.len() != m * n {
-            return Err(SimError::Dimension {
-                what: "K1 buffer",
-                expected: m * n,
-                got: out.len(),
-            });
-        }
-        for i in 0..m {
-            for j in 0..n {
-                out[i * n + j] = k[(i, j)];
-            }
-        }
-        Ok(())
+    fn k1_rows(&self, t: f64) -> &[f64] {
+        let len = self.dims.0 * self.dims.1;
+        let k = self.knot(t);
+        &self.k1_rows[k * len..(k + 1) * len]
     }
 }
 
@@ -110,6 +175,13 @@ impl StageEval<'_> {
     /// The full stage at time t.
     fn stage(&mut self, t: f64, out: &mut Stage) -> Result<()> {
         self.linear(t, out)?;
+        self.hamiltonian(t, out, false)
+    }
+
+    /// `H_xx`, `H_xtau`, `H_tautau` at time t (eq. 24) into `out`; `F`, `G` are left alone.
+    /// `reload_nominal`: recompute the nominal (q, qd, tau) at t (not needed right after
+    /// `linear(t)`, which leaves it in the buffers).
+    fn hamiltonian(&mut self, t: f64, out: &mut Stage, reload_nominal: bool) -> Result<()> {
         out.hxx.copy_from(&self.q_w);
         out.hxu.fill(0.0);
         out.huu.copy_from(&self.r_w);
@@ -122,6 +194,9 @@ impl StageEval<'_> {
             self.lam[i] = self.lambda[k][i] + w * (self.lambda[k + 1][i] - self.lambda[k][i]);
         }
         if self.lam.iter().any(|v| *v != 0.0) {
+            if reload_nominal {
+                self.nominal_at(t)?;
+            }
             let h = self
                 .ws
                 .costate_hessian(self.model, &self.q, &self.qd, &self.tau, &self.lam)
@@ -134,15 +209,39 @@ impl StageEval<'_> {
     }
 }
 
-/// The gain schedule of the scenario along `nominal` with the control model `model`, with the
-/// sweep's default options.
+/// Where the sweep's RK4 nodes between the knots get their stage matrices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StageSource {
+    /// A dual-number linearization at every RK4 node (the reference).
+    Exact,
+    /// Exact linearizations at the knots only, cubic Lagrange interpolation in between
+    /// ([`sweep::Interpolation::Cubic`]).
+    CubicKnots,
+}
+
+/// RK4 steps per knot interval of the gain sweeps (continuous sweep and ZOH discretization),
+/// before the graded refinement near tf. Halving the step from here (2 -> 4) changes the
+/// built-in scenario's K1 by about 1e-10 relative away from tf (tests/sweep_accuracy.rs), an
+/// order below the 1e-9 criterion of issue 4; one step per interval would not meet it.
+pub const SWEEP_SUBSTEPS: usize = 2;
+
+/// The sweep options of [`gain_schedule`]: the sweep crate's defaults with [`SWEEP_SUBSTEPS`].
+pub fn sweep_options() -> SweepOptions {
+    SweepOptions {
+        substeps: SWEEP_SUBSTEPS,
+        ..SweepOptions::default()
+    }
+}
+
+/// The gain schedule of the scenario along `nominal` with the control model `model`, with
+/// [`sweep_options`] and [`StageSource::CubicKnots`].
 pub fn gain_schedule(
     model: &Model,
     scenario: &Scenario,
     nominal: &Nominal,
     method: SweepMethod,
 ) -> Result<GainSchedule> {
-    gain_schedule_with(model, scenario, nominal, method, &SweepOptions::default())
+    gain_schedule_with(model, scenario, nominal, method, &sweep_options())
 }
 
 /// [`gain_schedule`] with explicit sweep options (integration substeps, backend, formulation),
@@ -153,6 +252,25 @@ pub fn gain_schedule_with(
     nominal: &Nominal,
     method: SweepMethod,
     opts: &SweepOptions,
+) -> Result<GainSchedule> {
+    gain_schedule_from(
+        model,
+        scenario,
+        nominal,
+        method,
+        opts,
+        StageSource::CubicKnots,
+    )
+}
+
+/// [`gain_schedule_with`] with an explicit [`StageSource`].
+pub fn gain_schedule_from(
+    model: &Model,
+    scenario: &Scenario,
+    nominal: &Nominal,
+    method: SweepMethod,
+    opts: &SweepOptions,
+    source: StageSource,
 ) -> Result<GainSchedule> {
     let n = nominal.n;
     let nx = 2 * n;
@@ -176,12 +294,13 @@ pub fn gain_schedule_with(
     };
     // Eq. (19): F at the knots, L_x = Q (x0 - x_d) = 0 (the desired trajectory is the nominal),
     // lambda(tf) = phi_x + psi_x^T nu = H (x0(tf) - xf) + nu = 0 with nu = 0 on the nominal.
-    let mut st = Stage::zeros(nx, n);
-    let mut f_knots = Vec::with_capacity(grid.len());
+    let mut knots = Vec::with_capacity(grid.len());
     for &t in &grid {
+        let mut st = Stage::zeros(nx, n);
         ev.linear(t, &mut st)?;
-        f_knots.push(st.f.clone());
+        knots.push(st);
     }
+    let f_knots: Vec<DMatrix<f64>> = knots.iter().map(|st| st.f.clone()).collect();
     let lx = vec![DVector::zeros(nx); grid.len()];
     let lambda_f = DVector::zeros(nx);
     ev.lambda = costate_backward(&grid, &f_knots, &lx, &lambda_f);
@@ -191,14 +310,27 @@ pub fn gain_schedule_with(
     } else {
         Terminal::free(phi)
     };
-    let mut sm = FnModel::new(nx, n, |t: f64, out: &mut Stage| {
-        ev.stage(t, out).map_err(|e| Box::new(e) as sweep::BoxError)
-    });
-    let mut sched = match method {
-        SweepMethod::Continuous => sweep::sweep_continuous(&mut sm, &terminal, &grid, opts),
-        SweepMethod::Discrete => sweep::sweep_discrete(&mut sm, &terminal, &grid, opts),
-    }
-    .map_err(|e| SimError::Sweep(e.to_string()))?;
+    let sweep_on = |sm: &mut dyn sweep::StageModel| match method {
+        SweepMethod::Continuous => sweep::sweep_continuous(sm, &terminal, &grid, opts),
+        SweepMethod::Discrete => sweep::sweep_discrete(sm, &terminal, &grid, opts),
+    };
+    let swept = match source {
+        StageSource::Exact => {
+            let mut sm = FnModel::new(nx, n, |t: f64, out: &mut Stage| {
+                ev.stage(t, out).map_err(|e| Box::new(e) as sweep::BoxError)
+            });
+            sweep_on(&mut sm)
+        }
+        StageSource::CubicKnots => {
+            for (st, &t) in knots.iter_mut().zip(&grid) {
+                ev.hamiltonian(t, st, true)?;
+            }
+            let mut tab = Tabulated::with_interpolation(grid.clone(), knots, Interpolation::Cubic)
+                .map_err(|e| SimError::Sweep(e.to_string()))?;
+            sweep_on(&mut tab)
+        }
+    };
+    let mut sched = swept.map_err(|e| SimError::Sweep(e.to_string()))?;
     let x0 = (0..=nominal.intervals)
         .map(|k| {
             DVector::from_iterator(
@@ -229,7 +361,7 @@ pub fn optimal_gains(
     let start = Instant::now();
     let sched = gain_schedule(model, scenario, nominal, scenario.cost.method)?;
     Ok(OptimalGains {
-        gains: Arc::new(ScheduleGains(sched)),
+        gains: Arc::new(ScheduleGains::new(sched)),
         wall_time: start.elapsed().as_secs_f64(),
     })
 }

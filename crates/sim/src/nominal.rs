@@ -100,9 +100,11 @@ impl Nominal {
         let s = (t / self.h).clamp(0.0, self.intervals as f64);
         let k = (s.floor() as usize).min(self.intervals.saturating_sub(1));
         let w = s - k as f64;
-        let (a, b) = (self.row(&self.tau0, k), self.row(&self.tau0, k + 1));
-        for i in 0..self.n {
-            out[i] = a[i] + w * (b[i] - a[i]);
+        // One slice of both knots (rows k and k + 1), then zipped: no per-joint bounds checks.
+        let ab = &self.tau0[k * self.n..(k + 2) * self.n];
+        let (a, b) = ab.split_at(self.n);
+        for (o, (&ai, &bi)) in out.iter_mut().zip(a.iter().zip(b)) {
+            *o = ai + w * (bi - ai);
         }
     }
 

@@ -78,11 +78,15 @@ impl Quintic {
         let s = t3 * (10.0 - 15.0 * tau + 6.0 * t2);
         let ds = 30.0 * t2 * (1.0 - 2.0 * tau + t2) / big_t;
         let dds = 60.0 * tau * (1.0 - 3.0 * tau + 2.0 * t2) / (big_t * big_t);
-        for i in 0..self.qa.len() {
-            let dq = self.qb[i] - self.qa[i];
-            q[i] = self.qa[i] + dq * s;
-            qd[i] = dq * ds;
-            qdd[i] = dq * dds;
+        // Zipped iterators: one length check instead of five bounds checks per joint (this
+        // runs in every control tick).
+        let ends = self.qa.iter().zip(&self.qb);
+        let outs = q.iter_mut().zip(qd.iter_mut()).zip(qdd.iter_mut());
+        for ((&qa, &qb), ((qi, qdi), qddi)) in ends.zip(outs) {
+            let dq = qb - qa;
+            *qi = qa + dq * s;
+            *qdi = dq * ds;
+            *qddi = dq * dds;
         }
     }
 }

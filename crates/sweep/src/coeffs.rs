@@ -72,13 +72,20 @@ impl<B: LinAlg> Coeffs<B> {
             });
         }
         la::load_transposed::<B>(&mut self.hxu_t, &st.hxu);
-        la::copy::<B>(&mut self.x, &self.hxu_t);
-        la::chol_solve::<B>(&self.l, &mut self.x);
         la::load_transposed::<B>(&mut self.y, &st.g);
         la::chol_solve::<B>(&self.l, &mut self.y);
-        B::mul(&mut self.mm, true, -1.0, &self.g, false, &self.x);
         B::mul(&mut self.d, false, 1.0, &self.g, false, &self.y);
         la::symmetrize::<B>(&mut self.d);
+        if st.hxu.iter().all(|v| *v == 0.0) {
+            // No cross weight (a tracking cost): X = 0, M = F and E = H_xx, so the two products
+            // with X, which would only add zeros, are skipped.
+            la::scale::<B>(&mut self.x, 0.0);
+            la::symmetrize::<B>(&mut self.e);
+            return Ok(());
+        }
+        la::copy::<B>(&mut self.x, &self.hxu_t);
+        la::chol_solve::<B>(&self.l, &mut self.x);
+        B::mul(&mut self.mm, true, -1.0, &self.g, false, &self.x);
         B::mul(&mut self.e, true, -1.0, &self.hxu, false, &self.x);
         la::symmetrize::<B>(&mut self.e);
         Ok(())
@@ -118,7 +125,9 @@ impl<'a, Mdl: StageModel + ?Sized> Evaluator<'a, Mdl> {
         self.model
             .stage(t, &mut self.stage)
             .map_err(|source| SweepError::Model { t, source })?;
-        self.stage.validate(self.n, self.m, t)?;
+        if !self.model.prevalidated() {
+            self.stage.validate(self.n, self.m, t)?;
+        }
         c.load(&self.stage, t)
     }
 }

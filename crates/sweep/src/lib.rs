@@ -48,7 +48,7 @@ mod zoh;
 
 pub use continuous::RiccatiTrace;
 pub use error::{BoxError, SweepError};
-pub use model::{FnModel, Stage, StageModel, Tabulated, Terminal};
+pub use model::{FnModel, Interpolation, Stage, StageModel, Tabulated, Terminal};
 pub use options::{Backend, FAER_CROSSOVER, Formulation, SweepOptions};
 pub use schedule::GainSchedule;
 

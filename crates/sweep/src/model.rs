@@ -162,6 +162,12 @@ pub trait StageModel {
     fn dims(&self) -> (usize, usize);
     /// Writes the stage matrices at time `t` into `out`.
     fn stage(&mut self, t: f64, out: &mut Stage) -> Result<(), BoxError>;
+    /// `true` when every stage this model writes is already known to have the shapes of
+    /// [`Stage::zeros`]`(n, m)`, finite entries and symmetric `H_xx`, `H_ττ` (e.g. a table checked
+    /// once at construction): the sweep then skips [`Stage::validate`] at each evaluation.
+    fn prevalidated(&self) -> bool {
+        false
+    }
 }
 
 /// A [`StageModel`] from a closure `FnMut(t, &mut Stage) -> Result<(), BoxError>`.
@@ -214,22 +220,48 @@ where
     }
 }
 
-/// Tabulated stage matrices at knots `t[0] < ... < t[N-1]`, linearly interpolated in between
-/// (elementwise; a convex combination of positive definite `H_ττ` stays positive definite).
-/// Outside `[t[0], t[N-1]]` the end knots are held. When the sweep grid coincides with the knots
-/// the RK4 substeps never straddle a kink, so the integration keeps fourth order per interval.
+/// How [`Tabulated`] interpolates between knots.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interpolation {
+    /// Piecewise linear (elementwise; a convex combination of positive definite `H_ττ` stays
+    /// positive definite). Error `h²/8 · max|A⁽²⁾|` between uniform knots.
+    Linear,
+    /// Piecewise cubic Lagrange through the four knots around `t` (`k-1 .. k+2`, shifted inward
+    /// at the ends). Error `(3/128) h⁴ · max|A⁽⁴⁾|` at mid-interval (uniform knots), the order of
+    /// the RK4 sweep itself; exact at the knots. The weights can be negative, so `H_ττ` between
+    /// knots is positive definite only up to that error (the sweep's Cholesky checks it).
+    Cubic,
+}
+
+/// Tabulated stage matrices at knots `t[0] < ... < t[N-1]`, interpolated in between
+/// ([`Interpolation`]). Outside `[t[0], t[N-1]]` the end knots are held. When the sweep grid
+/// coincides with the knots the RK4 substeps never straddle a kink, so the integration keeps
+/// fourth order per interval. Every stage is validated once, at construction; a matrix that is
+/// the same at every knot (e.g. constant cost weights) is copied, not interpolated.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tabulated {
     t: Vec<f64>,
     stages: Vec<Stage>,
     n: usize,
     m: usize,
+    interp: Interpolation,
+    /// Per matrix (F, G, H_xx, H_xτ, H_ττ): identical at every knot.
+    constant: [bool; 5],
 }
 
 impl Tabulated {
     /// Builds the table; checks the times are finite and strictly increasing and every stage has
     /// consistent shapes and finite, symmetric entries.
     pub fn new(t: Vec<f64>, stages: Vec<Stage>) -> Result<Self, SweepError> {
+        Self::with_interpolation(t, stages, Interpolation::Linear)
+    }
+
+    /// [`Tabulated::new`] with the given interpolation between knots.
+    pub fn with_interpolation(
+        t: Vec<f64>,
+        stages: Vec<Stage>,
+        interp: Interpolation,
+    ) -> Result<Self, SweepError> {
         if t.is_empty() || t.len() != stages.len() {
             return Err(SweepError::InvalidGrid(format!(
                 "tabulated model needs as many stages as times (>= 1), got {} times and {} stages",
@@ -242,7 +274,16 @@ impl Tabulated {
         for (tk, st) in t.iter().zip(&stages) {
             st.validate(n, m, *tk)?;
         }
-        Ok(Self { t, stages, n, m })
+        let first = &stages[0];
+        let constant = PICK.map(|pick| stages.iter().all(|s| pick(s) == pick(first)));
+        Ok(Self {
+            t,
+            stages,
+            n,
+            m,
+            interp,
+            constant,
+        })
     }
 
     /// Knot times.
@@ -256,28 +297,86 @@ impl StageModel for Tabulated {
         (self.n, self.m)
     }
     fn stage(&mut self, t: f64, out: &mut Stage) -> Result<(), BoxError> {
-        let (k, w) = bracket(&self.t, t);
-        let a = &self.stages[k];
-        let b = &self.stages[(k + 1).min(self.t.len() - 1)];
-        let lerp = |dst: &mut DMatrix<f64>, x: &DMatrix<f64>, y: &DMatrix<f64>| {
-            let it = x.as_slice().iter().zip(y.as_slice());
-            for (d, (&xa, &yb)) in dst.as_mut_slice().iter_mut().zip(it) {
-                *d = xa + w * (yb - xa);
-            }
-        };
-        if out.f.shape() != a.f.shape()
-            || out.g.shape() != a.g.shape()
-            || out.huu.shape() != a.huu.shape()
+        if t.is_nan() {
+            return Err(Box::new(SweepError::InvalidGrid(
+                "tabulated model evaluated at t = NaN".into(),
+            )));
+        }
+        let first = &self.stages[0];
+        if PICK
+            .iter()
+            .any(|pick| pick(out).shape() != pick(first).shape())
         {
             *out = Stage::zeros(self.n, self.m);
         }
-        lerp(&mut out.f, &a.f, &b.f);
-        lerp(&mut out.g, &a.g, &b.g);
-        lerp(&mut out.hxx, &a.hxx, &b.hxx);
-        lerp(&mut out.hxu, &a.hxu, &b.hxu);
-        lerp(&mut out.huu, &a.huu, &b.huu);
+        let (k, w) = bracket(&self.t, t);
+        let nk = self.t.len();
+        let outs: [&mut DMatrix<f64>; 5] = [
+            &mut out.f,
+            &mut out.g,
+            &mut out.hxx,
+            &mut out.hxu,
+            &mut out.huu,
+        ];
+        if self.interp == Interpolation::Cubic && nk >= 4 {
+            // Window of four knots around the bracket, shifted inward at the ends.
+            let j0 = k.saturating_sub(1).min(nk - 4);
+            let tw = [self.t[j0], self.t[j0 + 1], self.t[j0 + 2], self.t[j0 + 3]];
+            let wts = lagrange4(&tw, t.clamp(self.t[0], self.t[nk - 1]));
+            let st = &self.stages[j0..j0 + 4];
+            for ((dst, pick), constant) in outs.into_iter().zip(PICK).zip(self.constant) {
+                if constant {
+                    dst.copy_from(pick(first));
+                    continue;
+                }
+                let (a, b, c, d) = (
+                    pick(&st[0]).as_slice(),
+                    pick(&st[1]).as_slice(),
+                    pick(&st[2]).as_slice(),
+                    pick(&st[3]).as_slice(),
+                );
+                let src = a.iter().zip(b).zip(c.iter().zip(d));
+                for (o, ((&ai, &bi), (&ci, &di))) in dst.as_mut_slice().iter_mut().zip(src) {
+                    *o = wts[0] * ai + wts[1] * bi + wts[2] * ci + wts[3] * di;
+                }
+            }
+        } else {
+            let a = &self.stages[k];
+            let b = &self.stages[(k + 1).min(nk - 1)];
+            for (dst, pick) in outs.into_iter().zip(PICK) {
+                let it = pick(a).as_slice().iter().zip(pick(b).as_slice());
+                for (d, (&xa, &yb)) in dst.as_mut_slice().iter_mut().zip(it) {
+                    *d = xa + w * (yb - xa);
+                }
+            }
+        }
         Ok(())
     }
+
+    fn prevalidated(&self) -> bool {
+        // Interpolating validated knots gives finite, symmetric matrices (the same weights for
+        // `a_ij` and `a_ji`), of the shapes set above.
+        true
+    }
+}
+
+/// The five matrices of a [`Stage`], in a fixed order (F, G, H_xx, H_xτ, H_ττ).
+const PICK: [fn(&Stage) -> &DMatrix<f64>; 5] =
+    [|s| &s.f, |s| &s.g, |s| &s.hxx, |s| &s.hxu, |s| &s.huu];
+
+/// Lagrange weights of the cubic through the nodes `tw` at `t`:
+/// `l_i = Π_{j≠i} (t - t_j)/(t_i - t_j)`. At a node its weight is exactly 1 and the others are
+/// exactly 0 (a factor `t - t_i = 0`), so the table is reproduced bit for bit at the knots.
+fn lagrange4(tw: &[f64; 4], t: f64) -> [f64; 4] {
+    std::array::from_fn(|i| {
+        let mut l = 1.0;
+        for (j, &tj) in tw.iter().enumerate() {
+            if j != i {
+                l *= (t - tj) / (tw[i] - tj);
+            }
+        }
+        l
+    })
 }
 
 /// Index `k` and weight `w ∈ [0, 1]` with `t ≈ (1-w) t[k] + w t[k+1]`; clamps outside the range.
