@@ -2,11 +2,11 @@
 //! 1 ms knots change by less than 1e-9 (relative) when the sweep's RK4 step is halved, away from
 //! tf (where the gains grow like 1/(tf - t)^k and only the last knots are sensitive); and the
 //! two approximations of the fast gain precompute (stage matrices interpolated between the
-//! knots, [`SWEEP_SUBSTEPS`] RK4 steps per interval) stay below that criterion against the
+//! knots, `sweep_substeps(method)` RK4 steps per interval) stay below that criterion against the
 //! reference (a linearization at every RK4 node, 4 and 8 steps per interval), continuous and
 //! discrete.
 
-use dualtrack::sim::gains::{SWEEP_SUBSTEPS, StageSource, gain_schedule_from, sweep_options};
+use dualtrack::sim::gains::{StageSource, gain_schedule_from, sweep_options, sweep_substeps};
 use dualtrack::sim::nominal::Nominal;
 use dualtrack::sim::robots::ModelRobot;
 use dualtrack::sim::scenario::{Scenario, SweepMethod};
@@ -52,7 +52,7 @@ impl Setup {
     fn run(&self, method: SweepMethod, substeps: usize, source: StageSource) -> GainSchedule {
         let opts = SweepOptions {
             substeps,
-            ..sweep_options()
+            ..sweep_options(method)
         };
         let (model, s, nom) = (&self.robot.control, &self.s, &self.nominal);
         gain_schedule_from(model, s, nom, method, &opts, source).unwrap()
@@ -63,13 +63,14 @@ impl Setup {
 fn halving_the_sweep_step_changes_puma_gains_below_1e_9() {
     let su = setup();
     for method in [SweepMethod::Continuous, SweepMethod::Discrete] {
+        let sub = sweep_substeps(method);
         // The default step, and half of it.
-        let coarse = su.run(method, SWEEP_SUBSTEPS, StageSource::CubicKnots);
-        let fine = su.run(method, 2 * SWEEP_SUBSTEPS, StageSource::CubicKnots);
+        let coarse = su.run(method, sub, StageSource::CubicKnots);
+        let fine = su.run(method, 2 * sub, StageSource::CubicKnots);
         let (away, near) = k1_change(&coarse, &fine);
         eprintln!(
-            "PUMA K1 {method:?}, {SWEEP_SUBSTEPS} -> {} substeps: away from tf {away:e}, last 50 ms {near:e}",
-            2 * SWEEP_SUBSTEPS
+            "PUMA K1 {method:?}, {sub} -> {} substeps: away from tf {away:e}, last 50 ms {near:e}",
+            2 * sub
         );
         assert!(
             away < 1e-9,
@@ -82,13 +83,14 @@ fn halving_the_sweep_step_changes_puma_gains_below_1e_9() {
 fn interpolated_stages_match_a_linearization_at_every_rk4_node() {
     let su = setup();
     for method in [SweepMethod::Continuous, SweepMethod::Discrete] {
+        let sub = sweep_substeps(method);
         // Interpolation alone (same step), then the whole fast precompute against the
         // previous default (exact stages, 4 steps per interval) and a finer reference (8).
-        let exact = su.run(method, SWEEP_SUBSTEPS, StageSource::Exact);
-        let fast = su.run(method, SWEEP_SUBSTEPS, StageSource::CubicKnots);
+        let exact = su.run(method, sub, StageSource::Exact);
+        let fast = su.run(method, sub, StageSource::CubicKnots);
         let (away, near) = k1_change(&fast, &exact);
         eprintln!(
-            "PUMA K1 {method:?}, cubic knots vs exact at every node ({SWEEP_SUBSTEPS} substeps): away from tf {away:e}, last 50 ms {near:e}"
+            "PUMA K1 {method:?}, cubic knots vs exact at every node ({sub} substeps): away from tf {away:e}, last 50 ms {near:e}"
         );
         assert!(
             away < 1e-9,

@@ -17,7 +17,7 @@
 //! linearizations the costate needs) by cubic Lagrange interpolation, error
 //! `(3/128) h^4 max|F''''|` at mid-interval, the order of RK4 itself; [`StageSource::Exact`]
 //! linearizes at every RK4 node instead (about 9x the linearizations; kept as the reference,
-//! tests compare the two). The sweep takes [`SWEEP_SUBSTEPS`] RK4 steps per knot interval, with
+//! tests compare the two). The sweep takes [`sweep_substeps`] RK4 steps per knot interval, with
 //! the sweep crate's graded refinement near tf.
 //!
 //! Terminal data (eq. 34-35): `S_f = phi_xx = H` (phi's weight; `(psi_x^T nu)_x = 0` for the
@@ -219,16 +219,24 @@ pub enum StageSource {
     CubicKnots,
 }
 
-/// RK4 steps per knot interval of the gain sweeps (continuous sweep and ZOH discretization),
-/// before the graded refinement near tf. Halving the step from here (2 -> 4) changes the
-/// built-in scenario's K1 by about 1e-10 relative away from tf (tests/sweep_accuracy.rs), an
-/// order below the 1e-9 criterion of issue 4; one step per interval would not meet it.
-pub const SWEEP_SUBSTEPS: usize = 2;
+/// RK4 steps per knot interval of the gain sweeps, before the continuous sweep's graded
+/// refinement near tf. Measured on the built-in scenario (tests/sweep_accuracy.rs, max relative
+/// K1 change per knot away from tf when the step is halved): continuous 2 -> 4 steps 1.4e-10
+/// (1 -> 2 would be about 16x that, above the 1e-9 criterion of issue 4), so 2; the ZOH
+/// discretization of the discrete sweep integrates only the linear Phi, Gamma and the cost
+/// over one period, 1 -> 2 steps changes K1 by about 1e-10, so 1.
+pub fn sweep_substeps(method: SweepMethod) -> usize {
+    match method {
+        SweepMethod::Continuous => 2,
+        SweepMethod::Discrete => 1,
+    }
+}
 
-/// The sweep options of [`gain_schedule`]: the sweep crate's defaults with [`SWEEP_SUBSTEPS`].
-pub fn sweep_options() -> SweepOptions {
+/// The sweep options of [`gain_schedule`]: the sweep crate's defaults with
+/// [`sweep_substeps`]`(method)`.
+pub fn sweep_options(method: SweepMethod) -> SweepOptions {
     SweepOptions {
-        substeps: SWEEP_SUBSTEPS,
+        substeps: sweep_substeps(method),
         ..SweepOptions::default()
     }
 }
@@ -241,7 +249,7 @@ pub fn gain_schedule(
     nominal: &Nominal,
     method: SweepMethod,
 ) -> Result<GainSchedule> {
-    gain_schedule_with(model, scenario, nominal, method, &sweep_options())
+    gain_schedule_with(model, scenario, nominal, method, &sweep_options(method))
 }
 
 /// [`gain_schedule`] with explicit sweep options (integration substeps, backend, formulation),

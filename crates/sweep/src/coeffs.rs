@@ -33,6 +33,10 @@ pub(crate) struct Coeffs<B: LinAlg> {
     pub hxx: B::Mat,
     /// `H_ττ`, m×m.
     pub huu: B::Mat,
+    /// `E` is diagonal (then `P E`, `E P` are column / row scalings).
+    pub e_diag: bool,
+    /// `H_xx` is diagonal.
+    pub hxx_diag: bool,
 }
 
 impl<B: LinAlg> Coeffs<B> {
@@ -51,6 +55,8 @@ impl<B: LinAlg> Coeffs<B> {
             f: B::zeros(n, n),
             hxx: B::zeros(n, n),
             huu: B::zeros(m, m),
+            e_diag: false,
+            hxx_diag: false,
         }
     }
 
@@ -65,6 +71,7 @@ impl<B: LinAlg> Coeffs<B> {
         la::load::<B>(&mut self.e, &st.hxx);
         la::load::<B>(&mut self.huu, &st.huu);
         la::load::<B>(&mut self.l, &st.huu);
+        self.hxx_diag = la::is_diagonal::<B>(&self.hxx);
         if la::cholesky::<B>(&mut self.l).is_none() {
             return Err(SweepError::NotPositiveDefinite {
                 t,
@@ -81,6 +88,7 @@ impl<B: LinAlg> Coeffs<B> {
             // with X, which would only add zeros, are skipped.
             la::scale::<B>(&mut self.x, 0.0);
             la::symmetrize::<B>(&mut self.e);
+            self.e_diag = self.hxx_diag;
             return Ok(());
         }
         la::copy::<B>(&mut self.x, &self.hxu_t);
@@ -88,6 +96,7 @@ impl<B: LinAlg> Coeffs<B> {
         B::mul(&mut self.mm, true, -1.0, &self.g, false, &self.x);
         B::mul(&mut self.e, true, -1.0, &self.hxu, false, &self.x);
         la::symmetrize::<B>(&mut self.e);
+        self.e_diag = la::is_diagonal::<B>(&self.e);
         Ok(())
     }
 }

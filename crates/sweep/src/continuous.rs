@@ -135,7 +135,12 @@ fn rhs<B: LinAlg>(c: &Coeffs<B>, y: &Srq<B>, w: &mut RhsWork<B>, dy: &mut Srq<B>
 /// (from `δx = P δλ + W δψ` substituted into eq. 27-28). Stored in `(s, r)` of the state.
 fn rhs_inverse<B: LinAlg>(c: &Coeffs<B>, y: &Srq<B>, w: &mut RhsWork<B>, dy: &mut Srq<B>) {
     B::mul(&mut w.a, false, 1.0, &c.mm, false, &y.s);
-    B::mul(&mut w.sd, false, 1.0, &y.s, false, &c.e);
+    if c.e_diag {
+        // A diagonal E (tracking cost): P E scales the columns of P.
+        la::mul_diag_right::<B>(&mut w.sd, &y.s, &c.e);
+    } else {
+        B::mul(&mut w.sd, false, 1.0, &y.s, false, &c.e);
+    }
     B::mul(&mut dy.s, false, 1.0, &w.sd, false, &y.s);
     la::add_sym_part::<B>(&mut dy.s, 1.0, &w.a);
     la::axpy::<B>(&mut dy.s, -1.0, &c.d);

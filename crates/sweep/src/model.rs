@@ -407,3 +407,43 @@ pub(crate) fn check_grid(t: &[f64]) -> Result<(), SweepError> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod cubic_tests {
+    use super::*;
+
+    /// A stage whose F(0,0) is `p(t)`, G(0,0) = 2 (constant), H_ττ = 1.
+    fn stage(v: f64) -> Stage {
+        let mut s = Stage::zeros(1, 1);
+        s.f[(0, 0)] = v;
+        s.g[(0, 0)] = 2.0;
+        s.huu[(0, 0)] = 1.0;
+        s
+    }
+
+    #[test]
+    fn cubic_table_is_exact_at_knots_and_for_cubic_polynomials() {
+        let p = |t: f64| 1.0 - 2.0 * t + 0.5 * t * t * t;
+        let t: Vec<f64> = (0..=6)
+            .map(|k| 0.1 * f64::from(k) + 0.03 * f64::from(k % 2))
+            .collect();
+        let stages = t.iter().map(|&tk| stage(p(tk))).collect();
+        let mut tab =
+            Tabulated::with_interpolation(t.clone(), stages, Interpolation::Cubic).unwrap();
+        assert!(tab.prevalidated());
+        let mut out = Stage::zeros(1, 1);
+        for &tk in &t {
+            tab.stage(tk, &mut out).unwrap();
+            assert_eq!(out.f[(0, 0)], p(tk), "knot {tk}");
+        }
+        for tq in [0.0, 0.05, 0.17, 0.31, 0.5, 0.55, 0.59] {
+            tab.stage(tq, &mut out).unwrap();
+            assert!((out.f[(0, 0)] - p(tq)).abs() < 1e-13, "t = {tq}");
+            assert_eq!(out.g[(0, 0)], 2.0, "constant matrices are copied");
+        }
+        // Held outside the knots; NaN is an error, not a panic.
+        tab.stage(10.0, &mut out).unwrap();
+        assert_eq!(out.f[(0, 0)], p(t[6]));
+        assert!(tab.stage(f64::NAN, &mut out).is_err());
+    }
+}

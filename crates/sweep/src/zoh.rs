@@ -62,10 +62,19 @@ fn rhs<B: LinAlg>(c: &Coeffs<B>, y: &Zoh<B>, hphi: &mut B::Mat, hgam: &mut B::Ma
     B::mul(&mut d.phi, false, 1.0, &c.f, false, &y.phi);
     B::mul(&mut d.gam, false, 1.0, &c.f, false, &y.gam);
     la::axpy::<B>(&mut d.gam, 1.0, &c.g);
-    B::mul(hphi, false, 1.0, &c.hxx, false, &y.phi);
+    // A diagonal H_xx (tracking cost) scales rows instead of a dense product.
+    if c.hxx_diag {
+        la::mul_diag_left::<B>(hphi, &c.hxx, &y.phi);
+    } else {
+        B::mul(hphi, false, 1.0, &c.hxx, false, &y.phi);
+    }
     B::mul(&mut d.qd, false, 1.0, &y.phi, true, hphi);
     la::symmetrize::<B>(&mut d.qd);
-    B::mul(hgam, false, 1.0, &c.hxx, false, &y.gam);
+    if c.hxx_diag {
+        la::mul_diag_left::<B>(hgam, &c.hxx, &y.gam);
+    } else {
+        B::mul(hgam, false, 1.0, &c.hxx, false, &y.gam);
+    }
     la::axpy::<B>(hgam, 1.0, &c.hxu);
     B::mul(&mut d.nd, false, 1.0, &y.phi, true, hgam);
     B::mul(&mut d.rd, false, 1.0, &y.gam, true, hgam);

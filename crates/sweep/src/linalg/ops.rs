@@ -222,3 +222,40 @@ pub(crate) fn chol_solve_cols<B: LinAlg + ?Sized>(l: &B::Mat, b: &mut B::Mat) {
         }
     }
 }
+
+/// `true` when the square `a` has no nonzero entry off its diagonal (checked once per stage, so
+/// a diagonal weight, e.g. a tracking cost `Q = diag(q)`, is applied by scaling instead of a
+/// dense product).
+pub(crate) fn is_diagonal<B: LinAlg>(a: &B::Mat) -> bool {
+    let (_, c) = B::shape(a);
+    (0..c).all(|j| {
+        B::col(a, j)
+            .iter()
+            .enumerate()
+            .all(|(i, &v)| i == j || v == 0.0)
+    })
+}
+
+/// `out = a · diag(d)` (column `j` of `a` times `d_jj`), for a diagonal `d`: the same products as
+/// the dense `a d` with the zero terms left out, so the same values up to the sign of zeros.
+pub(crate) fn mul_diag_right<B: LinAlg>(out: &mut B::Mat, a: &B::Mat, d: &B::Mat) {
+    let (_, c) = B::shape(a);
+    for j in 0..c {
+        let djj = B::col(d, j)[j];
+        for (o, &v) in B::col_mut(out, j).iter_mut().zip(B::col(a, j)) {
+            *o = v * djj;
+        }
+    }
+}
+
+/// `out = diag(d) · a` (row `i` of `a` times `d_ii`), for a diagonal `d` (see
+/// [`mul_diag_right`]).
+pub(crate) fn mul_diag_left<B: LinAlg>(out: &mut B::Mat, d: &B::Mat, a: &B::Mat) {
+    let (_, c) = B::shape(a);
+    for j in 0..c {
+        let col = B::col_mut(out, j);
+        for (i, (o, &v)) in col.iter_mut().zip(B::col(a, j)).enumerate() {
+            *o = B::col(d, i)[i] * v;
+        }
+    }
+}
