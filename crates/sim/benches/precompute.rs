@@ -2,11 +2,12 @@
 //! knots): the nominal's linearizations (dual-number `state_space`, eq. 12-13) and the sweep
 //! (eq. 29-40), continuous and discrete.
 //!
-//! - `continuous`, `discrete`: `sim::gains::gain_schedule`, the function the program runs (its
-//!   continuous sweep evaluates the stage matrices, i.e. a linearization, at every RK4 node);
+//! - `continuous`, `discrete`: `sim::gains::gain_schedule`, the function the program runs
+//!   (2001 knot linearizations, cubic interpolation of the stage matrices between knots, the
+//!   sweep with `sim::gains::sweep_substeps` RK4 steps per interval: 2 continuous, 1 discrete);
 //! - breakdown and alternative: `knot_linearizations_only` (the 2001 `state_space` calls),
 //!   `sweep_only_{continuous,discrete}` (the sweep crate on the stage matrices tabulated at the
-//!   knots, `sweep::Tabulated`, linear in between), and `tabulated_{continuous,discrete}` (both:
+//!   knots, `sweep::Tabulated`, linear in between, the sweep crate's default 4 substeps), and `tabulated_{continuous,discrete}` (both:
 //!   2001 linearizations, then the sweep on the table). The stage matrices are those of
 //!   `gain_schedule` for this scenario: `F`, `G` at `(q0, qd0, tau0)`, `H_xx = Q`, `H_xtau = 0`,
 //!   `H_tautau = R` (the costate is zero for a tracking cost), terminal `S_f = phi_xx` with the
