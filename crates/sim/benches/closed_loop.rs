@@ -1,7 +1,7 @@
 //! Issue 6 bench 6: one closed-loop simulation of the built-in 2 s PUMA-560 scenario: the
 //! optimal controller (precomputed gains, eq. 38/41) at 1 kHz with zero-order hold, the plant
 //! (the "nominal" plant: a separate copy of the control model) integrated by RK4 with the
-//! scenario's 10 substeps, from the disturbed start `q0 + 0.1 direction`. Also the same loop on
+//! scenario's per-period step selection (2 smooth substeps, 10 across a Coulomb switch), from the disturbed start `q0 + 0.1 direction`. Also the same loop on
 //! the "friction" plant.
 
 mod common;
@@ -37,6 +37,7 @@ fn benches(c: &mut Criterion) {
         .collect();
     let opts = LoopOptions {
         substeps: s.scenario.timing.substeps,
+        smooth_substeps: s.scenario.timing.smooth_substeps,
         saturation: s.scenario.timing.saturation,
         ..LoopOptions::default()
     };

@@ -1,6 +1,20 @@
-//! Closed loop: the plant model integrated with classical RK4 (`substeps` steps per control
-//! period) while the controller runs at its own rate with zero-order hold, the commanded torque
-//! optionally clipped at the torque limits (and the clipped ticks counted).
+//! Closed loop: the plant model integrated with classical RK4 while the controller runs at its
+//! own rate with zero-order hold, the commanded torque optionally clipped at the torque limits
+//! (and the clipped ticks counted).
+//!
+//! Step selection per control period: RK4 is fourth order only where the right-hand side is
+//! smooth. The plant's forward dynamics are smooth except at a joint velocity switch (an exact
+//! Coulomb step at `qd_i = 0`, [`RobotDynamics::velocity_switch_band`]). Each period is first
+//! integrated with the coarse `smooth_substeps` steps while watching every switching joint's
+//! velocity at the period's start, at every RK4 stage state and at every step end; if one enters
+//! its band `|qd_i| <= band_i` or changes sign, the coarse result is discarded and the period is
+//! redone from its start state with the fine `substeps` steps (RK4 is first order across a step
+//! discontinuity, so the small fine step is what bounds that error). A period that follows one
+//! whose fine steps crossed a switch goes to the fine steps directly (a sticking joint's velocity
+//! chatters about zero for many periods; the coarse attempt would be wasted there). Either way a
+//! period's result is the fixed fine step's or a coarse one over a smooth stretch. On a smooth plant every
+//! period takes the coarse step; at 1 ms the PUMA-560 nominal plant is converged to round-off
+//! with 2 steps (tests/plant_step_selection.rs).
 //!
 //! The plant is a separate [`RobotDynamics`] object: model/plant mismatch is always explicit.
 
@@ -13,8 +27,12 @@ use crate::robot::RobotDynamics;
 /// Loop options.
 #[derive(Debug, Clone)]
 pub struct LoopOptions {
-    /// RK4 substeps per control period.
+    /// RK4 substeps per control period where the plant is not smooth over the period (a
+    /// watched joint velocity reaches its switch band); the fine step.
     pub substeps: usize,
+    /// RK4 substeps per control period where the plant is smooth over the period; the coarse
+    /// step. Values `>= substeps` mean the fixed fine step in every period.
+    pub smooth_substeps: usize,
     /// Clip the commanded torque at the plant's torque limits.
     pub saturation: bool,
     /// Position measurement noise standard deviation (rad).
@@ -33,6 +51,7 @@ impl Default for LoopOptions {
     fn default() -> Self {
         Self {
             substeps: 10,
+            smooth_substeps: 2,
             saturation: false,
             noise_q: 0.0,
             noise_qd: 0.0,
@@ -101,33 +120,81 @@ impl Rk4 {
         Ok(())
     }
 
-    /// One classical RK4 step of length `dt` with constant torque.
+    /// One classical RK4 step of length `dt` with constant torque; `watch` sees every state the
+    /// right-hand side is evaluated at (the step start and the three stage states).
     fn step(
         &mut self,
         plant: &mut dyn RobotDynamics,
         x: &mut [f64],
         tau: &[f64],
         dt: f64,
+        mut watch: impl FnMut(&[f64]),
     ) -> Result<()> {
         let len = x.len();
         let [k1, k2, k3, k4] = &mut self.k;
+        watch(x);
         Self::deriv(plant, x, tau, &mut self.qdd, k1)?;
         for i in 0..len {
             self.tmp[i] = x[i] + 0.5 * dt * k1[i];
         }
+        watch(&self.tmp);
         Self::deriv(plant, &self.tmp, tau, &mut self.qdd, k2)?;
         for i in 0..len {
             self.tmp[i] = x[i] + 0.5 * dt * k2[i];
         }
+        watch(&self.tmp);
         Self::deriv(plant, &self.tmp, tau, &mut self.qdd, k3)?;
         for i in 0..len {
             self.tmp[i] = x[i] + dt * k3[i];
         }
+        watch(&self.tmp);
         Self::deriv(plant, &self.tmp, tau, &mut self.qdd, k4)?;
         for i in 0..len {
             x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
         Ok(())
+    }
+}
+
+/// The joints whose velocity switches the plant's dynamics, with their bands
+/// ([`RobotDynamics::velocity_switch_band`]), and the velocity signs at the period start.
+#[derive(Debug, Clone)]
+struct SwitchWatch {
+    /// `(joint, band)` for every switching joint.
+    joints: Vec<(usize, f64)>,
+    /// `qd_i > 0` at the start of the period, per entry of `joints`.
+    positive: Vec<bool>,
+}
+
+impl SwitchWatch {
+    fn new(plant: &dyn RobotDynamics) -> Self {
+        let joints: Vec<(usize, f64)> = (0..plant.dof())
+            .filter_map(|j| plant.velocity_switch_band(j).map(|b| (j, b.max(0.0))))
+            .collect();
+        let positive = vec![false; joints.len()];
+        Self { joints, positive }
+    }
+
+    /// Records the velocity signs of the period's start state `x = (q, qd)`.
+    fn start(&mut self, x: &[f64]) {
+        let n = x.len() / 2;
+        for (p, &(j, _)) in self.positive.iter_mut().zip(&self.joints) {
+            *p = x[n + j] > 0.0;
+        }
+    }
+
+    /// Whether `x` leaves the smooth region of the period: a watched `|qd_j| <= band_j` (for an
+    /// exact step, `qd_j == 0`, where the step takes its middle value) or a sign other than at
+    /// the start. A NaN velocity also counts (the fine pass then reports the divergence).
+    fn leaves(&self, x: &[f64]) -> bool {
+        let n = x.len() / 2;
+        self.positive
+            .iter()
+            .zip(&self.joints)
+            .any(|(&p, &(j, band))| {
+                let v = x[n + j];
+                v.is_nan() || v.abs() <= band || (v > 0.0) != p
+            })
     }
 }
 
@@ -153,6 +220,14 @@ fn check_state(x: &[f64], t: f64, opts: &LoopOptions) -> Result<()> {
     Ok(())
 }
 
+/// Prefixes a dynamics error with the time of the failing step.
+fn at_time(e: SimError, t: f64) -> SimError {
+    match e {
+        SimError::Dynamics(m) => SimError::Dynamics(format!("at t = {t:.6} s: {m}")),
+        e => e,
+    }
+}
+
 /// Simulates from `x0` (length 2n, the true initial state) over the nominal's grid.
 pub fn simulate(
     plant: &mut dyn RobotDynamics,
@@ -171,7 +246,12 @@ pub fn simulate(
     }
     let ticks = nominal.intervals;
     let h = nominal.h;
-    let dt = h / opts.substeps.max(1) as f64;
+    let fine = opts.substeps.max(1);
+    let coarse = opts.smooth_substeps.clamp(1, fine);
+    let mut watch = SwitchWatch::new(plant);
+    let mut x_start = vec![0.0; 2 * n];
+    // Whether the last period took the fine steps and a watched velocity crossed in them.
+    let mut fine_crossed = false;
     let mut tr = Trace {
         n,
         t: nominal.times(),
@@ -215,15 +295,42 @@ pub fn simulate(
             tr.saturated_samples += usize::from(clipped);
         }
         tr.tau[k * n..(k + 1) * n].copy_from_slice(&tau);
-        for s in 0..opts.substeps.max(1) {
-            rk.step(plant, &mut x, &tau, dt).map_err(|e| match e {
-                SimError::Dynamics(m) => {
-                    SimError::Dynamics(format!("at t = {:.6} s: {m}", t + s as f64 * dt))
-                }
-                e => e,
-            })?;
+        watch.start(&x);
+        let steps = if coarse == fine {
+            fine
+        } else if watch.joints.is_empty() {
+            // Smooth plant: the coarse step in every period.
+            coarse
+        } else if fine_crossed {
+            // The previous period crossed a switch within its fine steps: a velocity is at
+            // (or chattering about) zero, so the coarse attempt would most likely be discarded.
+            fine
+        } else {
+            // Try the coarse step; keep it only if no watched velocity left the smooth region.
+            x_start.copy_from_slice(&x);
+            let mut smooth = true;
+            let dt = h / coarse as f64;
+            for _ in 0..coarse {
+                rk.step(plant, &mut x, &tau, dt, |xs| smooth &= !watch.leaves(xs))
+                    .map_err(|e| at_time(e, t))?;
+            }
+            smooth &= !watch.leaves(&x);
+            if smooth {
+                check_state(&x, t + h, opts)?;
+                tr.x[(k + 1) * 2 * n..(k + 2) * 2 * n].copy_from_slice(&x);
+                continue;
+            }
+            x.copy_from_slice(&x_start);
+            fine
+        };
+        let dt = h / steps as f64;
+        let mut crossed = false;
+        for s in 0..steps {
+            rk.step(plant, &mut x, &tau, dt, |xs| crossed |= watch.leaves(xs))
+                .map_err(|e| at_time(e, t + s as f64 * dt))?;
             check_state(&x, t + (s + 1) as f64 * dt, opts)?;
         }
+        fine_crossed = steps == fine && (crossed || watch.leaves(&x));
         tr.x[(k + 1) * 2 * n..(k + 2) * 2 * n].copy_from_slice(&x);
     }
     Ok(tr)

@@ -1,7 +1,7 @@
 //! [`RobotDynamics`] for a `dynamics::Model`: the model plus its own preallocated
 //! `dynamics::Workspace`, so every call is allocation-free.
 
-use dynamics::{DynamicsError, Model, Workspace};
+use dynamics::{CoulombMode, DynamicsError, Model, Workspace};
 
 use crate::error::{Result, SimError};
 use crate::robot::RobotDynamics;
@@ -22,6 +22,12 @@ impl ModelDynamics {
         Self { model, ws }
     }
 }
+
+/// Half-width of the stiff layer of a smooth Coulomb term, in units of its `eps`: the friction
+/// torque `c tanh(qd / eps)` has slope `c / eps sech^2(qd / eps)`, which is below `2e-4 c / eps`
+/// beyond `|qd| = 5 eps` (`sech^2(5) = 1.8e-4`), so outside the band it is as smooth as the
+/// rigid-body terms at the plant's step sizes.
+pub const SMOOTH_COULOMB_BAND_EPS: f64 = 5.0;
 
 /// Converts a dynamics error.
 pub fn dyn_err(e: DynamicsError) -> SimError {
@@ -62,5 +68,18 @@ impl RobotDynamics for ModelDynamics {
     }
     fn torque_limits(&self) -> &[f64] {
         self.model.torque_limits()
+    }
+    /// A joint with a Coulomb term (either sign nonzero) switches at `qd = 0`: exactly for
+    /// [`CoulombMode::Exact`] (band 0), in a layer of [`SMOOTH_COULOMB_BAND_EPS`] `eps` for
+    /// [`CoulombMode::Smooth`]. Viscous friction and armature are smooth.
+    fn velocity_switch_band(&self, joint: usize) -> Option<f64> {
+        let c = self.model.bodies().get(joint)?.actuator.coulomb;
+        if c.positive == 0.0 && c.negative == 0.0 {
+            return None;
+        }
+        Some(match self.model.coulomb_mode() {
+            CoulombMode::Exact => 0.0,
+            CoulombMode::Smooth { eps } => SMOOTH_COULOMB_BAND_EPS * eps,
+        })
     }
 }

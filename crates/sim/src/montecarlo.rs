@@ -245,6 +245,7 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
             }
             let lo = LoopOptions {
                 substeps: s.timing.substeps,
+                smooth_substeps: s.timing.smooth_substeps,
                 saturation: s.timing.saturation,
                 ..LoopOptions::default()
             };

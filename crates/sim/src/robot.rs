@@ -31,6 +31,17 @@ pub trait RobotDynamics: Send {
 
     /// Torque limits per joint (N m), positive.
     fn torque_limits(&self) -> &[f64];
+
+    /// Where joint `joint`'s dynamics stop being smooth in its velocity: `Some(band)` when the
+    /// forward dynamics have a switch (an exact Coulomb step, `band = 0`) or a stiff layer (a
+    /// smooth `tanh(qd / eps)` Coulomb term, `band` a few `eps`) at `qd = 0`, `None` when they
+    /// are smooth in `qd` everywhere (the default). The closed loop integrates a control period
+    /// with its coarse RK4 step only while no such joint velocity enters `|qd| <= band` or
+    /// changes sign (RK4's fourth order needs a smooth right-hand side over the step).
+    fn velocity_switch_band(&self, joint: usize) -> Option<f64> {
+        let _ = joint;
+        None
+    }
 }
 
 /// A closed-form test robot: n decoupled joints `m_i qdd_i + b_i qd_i + k_i sin(q_i) = tau_i`

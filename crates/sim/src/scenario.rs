@@ -85,9 +85,15 @@ pub struct ViaSpec {
 pub struct TimingSpec {
     /// Controller rate (Hz); the controller output is held between ticks (zero-order hold).
     pub rate_hz: f64,
-    /// RK4 substeps of the plant per control period.
+    /// RK4 substeps of the plant per control period where the plant is not smooth over the
+    /// period (a joint velocity with an exact Coulomb step changes sign); the fine step.
     #[serde(default = "ten")]
     pub substeps: usize,
+    /// RK4 substeps of the plant per control period where the plant is smooth over the period
+    /// (every period of a friction-free plant); the coarse step. A value `>= substeps` means
+    /// the fixed fine step everywhere. See `closed_loop` for the selection rule.
+    #[serde(default = "two")]
+    pub smooth_substeps: usize,
     /// Clip the commanded torque at the torque limits (counted in the metrics).
     #[serde(default)]
     pub saturation: bool,
@@ -95,6 +101,10 @@ pub struct TimingSpec {
 
 fn ten() -> usize {
     10
+}
+
+fn two() -> usize {
+    2
 }
 
 /// Sweep method for the optimal gains.
@@ -291,6 +301,12 @@ impl Scenario {
         }
         if tm.substeps == 0 || tm.substeps > 1000 {
             return Err(SimError::invalid("timing.substeps", "must be in 1..=1000"));
+        }
+        if tm.smooth_substeps == 0 || tm.smooth_substeps > 1000 {
+            return Err(SimError::invalid(
+                "timing.smooth_substeps",
+                "must be in 1..=1000",
+            ));
         }
         self.cost_q(n)?;
         self.cost_r(n)?;
@@ -582,6 +598,7 @@ mod tests {
         let s = Scenario::builtin().unwrap();
         s.validate(6, &limits()).unwrap();
         assert_eq!(s.ticks(), 2000);
+        assert_eq!((s.timing.substeps, s.timing.smooth_substeps), (10, 2));
         assert_eq!(s.disturbances.magnitudes, vec![0.05, 0.1, 0.2, 0.4]);
         assert_eq!(s.controllers.len(), 4);
         assert_eq!(s.cost_r(6).unwrap()[3][3], 0.37);
@@ -605,6 +622,8 @@ mod tests {
         assert_eq!(err_key(&tf), "trajectory.tf");
         let len = BUILTIN_PAPER.replace("r_diag = [0.1,", "r_diag = [");
         assert_eq!(err_key(&len), "cost.r_diag");
+        let coarse = BUILTIN_PAPER.replace("smooth_substeps = 2", "smooth_substeps = 0");
+        assert_eq!(err_key(&coarse), "timing.smooth_substeps");
         let s = Scenario::builtin().unwrap();
         let tight = vec![(-0.1, 0.1); 6];
         match s.validate(6, &tight).unwrap_err() {

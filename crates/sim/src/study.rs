@@ -140,6 +140,7 @@ pub fn run_study(s: &Scenario, robot: &dyn RobotProvider, progress: bool) -> Res
             }
             let opts = LoopOptions {
                 substeps: s.timing.substeps,
+                smooth_substeps: s.timing.smooth_substeps,
                 saturation: s.timing.saturation,
                 noise_q: p.noise_q,
                 noise_qd: p.noise_qd,
