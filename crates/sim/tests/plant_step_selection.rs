@@ -229,3 +229,32 @@ fn selected_steps_are_as_accurate_as_fixed_ten_on_a_short_horizon() {
 fn selected_steps_are_as_accurate_as_fixed_ten_on_the_full_scenario() {
     check(2000, &[0.05, 0.1, 0.2, 0.4], 40);
 }
+
+/// Whether a finer step across the switches pays: against fixed 160 substeps, the friction
+/// plant's error of 10, 20 and 40 fine steps (2 coarse ones elsewhere), with the calls per run.
+/// Measured (release): fixed 10 2.85e-4 rad (80000 calls per run); 2|10 2.85e-4 rad (44430);
+/// 2|20 1.29e-4 rad (79980); 2|40 5.44e-5 rad (151201): first order in the fine step, and a
+/// sticking joint keeps many periods on it, so the scenario keeps `substeps = 10` (its results
+/// unchanged) and `substeps = 20` buys 2.2x accuracy at the old cost.
+#[test]
+#[ignore = "full 2 s runs at 160 substeps; run in release"]
+fn finer_switch_steps_against_a_fine_reference() {
+    let magnitudes = [0.05, 0.1, 0.2, 0.4];
+    let (reference, _) = runs(2000, &magnitudes, &steps(160, 160));
+    let (fixed, calls_fixed) = runs(2000, &magnitudes, &steps(10, 10));
+    for fine in [10, 20, 40] {
+        let (selected, calls) = runs(2000, &magnitudes, &steps(fine, 2));
+        let (fq, fqd) = max_state_diff(&fixed, &reference, "friction");
+        let (sq, sqd) = max_state_diff(&selected, &reference, "friction");
+        let per_run = |c: &[(String, usize)]| c[1].1 / (4 * magnitudes.len());
+        eprintln!(
+            "friction plant vs fixed 160: fixed 10 {fq:.3e} rad / {fqd:.3e} rad/s ({} calls per run), selected 2|{fine} {sq:.3e} rad / {sqd:.3e} rad/s ({} calls per run)",
+            per_run(&calls_fixed),
+            per_run(&calls)
+        );
+        assert!(
+            sq <= fq * (1.0 + 1e-6) + 1e-12,
+            "2|{fine}: {sq:e} vs {fq:e}"
+        );
+    }
+}
