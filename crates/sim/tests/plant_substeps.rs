@@ -10,9 +10,12 @@ use sim::robots::ModelRobot;
 use sim::scenario::Scenario;
 use sim::study::{StudyResult, run_study};
 
+/// The fixed-step scheme: `substeps` RK4 steps in every period (smooth_substeps = substeps
+/// turns the per-period step selection off; tests/plant_step_selection.rs measures that).
 fn study(substeps: usize) -> StudyResult {
     let mut s = Scenario::builtin().unwrap();
     s.timing.substeps = substeps;
+    s.timing.smooth_substeps = substeps;
     let robot = ModelRobot::from_spec(&s.robot).unwrap();
     run_study(&s, &robot, false).unwrap()
 }
