@@ -326,7 +326,9 @@ impl StageModel for Tabulated {
             let st = &self.stages[j0..j0 + 4];
             for ((dst, pick), constant) in outs.into_iter().zip(PICK).zip(self.constant) {
                 if constant {
-                    dst.copy_from(pick(first));
+                    // One whole-slice copy (same shape, checked above), not nalgebra's
+                    // element-by-element `copy_from`.
+                    dst.as_mut_slice().copy_from_slice(pick(first).as_slice());
                     continue;
                 }
                 let (a, b, c, d) = (

@@ -197,6 +197,40 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
             super::ops::add_sym_part_elems::<Self>(a, alpha, b);
         }
     }
+    // Stage loads: one contiguous copy when the logical rows fill the column stride (`r = N`),
+    // compile-time-length column copies when `r = M` (no per-column `memcpy` call).
+    fn load_packed(dst: &mut Self::Mat, src: &[f64]) {
+        let (r, c) = (dst.r, dst.c);
+        if r == N {
+            dst.m.as_mut_slice()[..N * c].copy_from_slice(&src[..N * c]);
+        } else if r == M {
+            for (d, s) in dst.m.data.0.iter_mut().zip(src.chunks_exact(M)).take(c) {
+                d[..M].copy_from_slice(&s[..M]);
+            }
+        } else {
+            super::ops::load_packed_cols::<Self>(dst, src);
+        }
+    }
+    fn load_packed_transposed(dst: &mut Self::Mat, src: &[f64]) {
+        // dst (r × c) = srcᵀ, src packed c × r: dst(i, j) = src[i·c + j].
+        let (r, c) = (dst.r, dst.c);
+        let cols = &mut dst.m.data.0;
+        if (r, c) == (M, N) {
+            for (j, d) in cols.iter_mut().enumerate().take(N) {
+                for (i, v) in d.iter_mut().enumerate().take(M) {
+                    *v = src[i * N + j];
+                }
+            }
+        } else if (r, c) == (N, M) {
+            for (j, d) in cols.iter_mut().enumerate().take(M) {
+                for (i, v) in d.iter_mut().enumerate().take(N) {
+                    *v = src[i * M + j];
+                }
+            }
+        } else {
+            super::ops::load_packed_transposed_elems::<Self>(dst, src);
+        }
+    }
     fn mul(c: &mut Self::Mat, acc: bool, alpha: f64, a: &Self::Mat, ta: bool, b: &Self::Mat) {
         let (ar, ac) = if ta { (a.c, a.r) } else { (a.r, a.c) };
         debug_assert_eq!((c.r, c.c, ac), (ar, b.c, b.r));

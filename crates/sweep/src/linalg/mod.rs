@@ -53,4 +53,12 @@ pub(crate) trait LinAlg {
     fn add_sym_part(a: &mut Self::Mat, alpha: f64, b: &Self::Mat) {
         ops::add_sym_part_elems::<Self>(a, alpha, b)
     }
+    /// `dst = src` from packed column-major data of `dst`'s shape (leading dimension = rows).
+    fn load_packed(dst: &mut Self::Mat, src: &[f64]) {
+        ops::load_packed_cols::<Self>(dst, src)
+    }
+    /// `dst = srcᵀ` from packed column-major `src` of the transposed shape of `dst`.
+    fn load_packed_transposed(dst: &mut Self::Mat, src: &[f64]) {
+        ops::load_packed_transposed_elems::<Self>(dst, src)
+    }
 }

@@ -88,6 +88,11 @@ impl<S: Buffer> LinAlg for Nalgebra<S> {
         let r = a.r;
         &mut a.buf.data_mut()[j * r..(j + 1) * r]
     }
+    fn load_packed(dst: &mut Self::Mat, src: &[f64]) {
+        // Same packing (leading dimension = rows): one contiguous copy.
+        let len = dst.r * dst.c;
+        dst.buf.data_mut()[..len].copy_from_slice(&src[..len]);
+    }
     fn mul(c: &mut Self::Mat, acc: bool, alpha: f64, a: &Self::Mat, ta: bool, b: &Self::Mat) {
         let (ar, ac) = if ta { (a.c, a.r) } else { (a.r, a.c) };
         debug_assert_eq!((c.r, c.c, ac), (ar, b.c, b.r));

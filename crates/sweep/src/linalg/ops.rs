@@ -117,17 +117,31 @@ pub(crate) fn max_abs<B: LinAlg>(a: &B::Mat) -> f64 {
 
 /// `dst = src` from an nalgebra matrix of the same shape.
 pub(crate) fn load<B: LinAlg>(dst: &mut B::Mat, src: &DMatrix<f64>) {
-    let r = src.nrows();
-    for j in 0..src.ncols() {
-        B::col_mut(dst, j).copy_from_slice(&src.as_slice()[j * r..(j + 1) * r]);
+    debug_assert_eq!(B::shape(dst), src.shape());
+    B::load_packed(dst, src.as_slice())
+}
+
+/// [`LinAlg::load_packed`] column by column (the default).
+pub(crate) fn load_packed_cols<B: LinAlg + ?Sized>(dst: &mut B::Mat, src: &[f64]) {
+    let (r, c) = B::shape(dst);
+    for (j, s) in src.chunks_exact(r.max(1)).take(c).enumerate() {
+        B::col_mut(dst, j).copy_from_slice(s);
     }
 }
 
 /// `dst = srcᵀ` from an nalgebra matrix.
 pub(crate) fn load_transposed<B: LinAlg>(dst: &mut B::Mat, src: &DMatrix<f64>) {
-    for j in 0..src.ncols() {
-        for i in 0..src.nrows() {
-            set::<B>(dst, j, i, src[(i, j)]);
+    debug_assert_eq!(B::shape(dst), (src.ncols(), src.nrows()));
+    B::load_packed_transposed(dst, src.as_slice())
+}
+
+/// [`LinAlg::load_packed_transposed`] element by element (the default): `dst(i, j) =
+/// src[i·c + j]` for `dst` of shape `r × c` (column `i` of the `c × r` source is row `i`).
+pub(crate) fn load_packed_transposed_elems<B: LinAlg + ?Sized>(dst: &mut B::Mat, src: &[f64]) {
+    let (r, c) = B::shape(dst);
+    for j in 0..c {
+        for (i, d) in B::col_mut(dst, j).iter_mut().enumerate().take(r) {
+            *d = src[i * c + j];
         }
     }
 }
