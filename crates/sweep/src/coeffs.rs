@@ -37,6 +37,27 @@ pub(crate) struct Coeffs<B: LinAlg> {
     pub e_diag: bool,
     /// `H_xx` is diagonal.
     pub hxx_diag: bool,
+    /// `hxx`, `hxx_diag` hold a loaded `H_xx`.
+    hxx_current: bool,
+    /// `l` is the Cholesky factor of the current `huu` (a later load with the same `H_ττ`
+    /// bits, e.g. constant input weights, reuses it).
+    l_current: bool,
+    /// `e`, `e_diag` are `E = H_xx` of the current `hxx` with no cross weight (a later load with
+    /// the same `H_xx` bits and no cross weight reuses them).
+    e_current: bool,
+}
+
+/// `a` holds exactly the bits of the packed column-major `b` (a cache test: `-0.0` and `0.0`
+/// differ, NaN equals itself).
+fn same_bits<B: LinAlg>(a: &B::Mat, b: &[f64]) -> bool {
+    let (r, c) = B::shape(a);
+    b.len() == r * c
+        && (0..c).all(|j| {
+            B::col(a, j)
+                .iter()
+                .zip(&b[j * r..(j + 1) * r])
+                .all(|(x, y)| x.to_bits() == y.to_bits())
+        })
 }
 
 impl<B: LinAlg> Coeffs<B> {
@@ -57,40 +78,63 @@ impl<B: LinAlg> Coeffs<B> {
             huu: B::zeros(m, m),
             e_diag: false,
             hxx_diag: false,
+            hxx_current: false,
+            l_current: false,
+            e_current: false,
         }
     }
 
-    /// Loads a validated stage and forms M, D, E.
+    /// Loads a validated stage and forms M, D, E. A matrix with the same bits as at the previous
+    /// load of this `Coeffs` (constant weights `H_ττ`, `H_xx`) keeps its derived quantities (the
+    /// Cholesky factor of `H_ττ`; `E`, its diagonality), which are then bit-identical to a
+    /// recomputation.
     pub fn load(&mut self, st: &Stage, t: f64) -> Result<(), SweepError> {
         self.t = t;
+        let huu_same = self.l_current && same_bits::<B>(&self.huu, st.huu.as_slice());
+        let hxx_same = self.hxx_current && same_bits::<B>(&self.hxx, st.hxx.as_slice());
+        let cross_zero = st.hxu.iter().all(|v| *v == 0.0);
         la::load::<B>(&mut self.f, &st.f);
         la::load::<B>(&mut self.mm, &st.f);
         la::load::<B>(&mut self.g, &st.g);
         la::load::<B>(&mut self.hxu, &st.hxu);
-        la::load::<B>(&mut self.hxx, &st.hxx);
-        la::load::<B>(&mut self.e, &st.hxx);
-        la::load::<B>(&mut self.huu, &st.huu);
-        la::load::<B>(&mut self.l, &st.huu);
-        self.hxx_diag = la::is_diagonal::<B>(&self.hxx);
-        if la::cholesky::<B>(&mut self.l).is_none() {
-            return Err(SweepError::NotPositiveDefinite {
-                t,
-                what: "H_tautau",
-            });
+        if !hxx_same {
+            // `e` no longer belongs to `hxx` (even if this load fails below).
+            self.e_current = false;
+            la::load::<B>(&mut self.hxx, &st.hxx);
+            self.hxx_diag = la::is_diagonal::<B>(&self.hxx);
+            self.hxx_current = true;
+        }
+        if !huu_same {
+            self.l_current = false;
+            la::load::<B>(&mut self.huu, &st.huu);
+            la::load::<B>(&mut self.l, &st.huu);
+            if la::cholesky::<B>(&mut self.l).is_none() {
+                return Err(SweepError::NotPositiveDefinite {
+                    t,
+                    what: "H_tautau",
+                });
+            }
+            self.l_current = true;
         }
         la::load_transposed::<B>(&mut self.hxu_t, &st.hxu);
         la::load_transposed::<B>(&mut self.y, &st.g);
         la::chol_solve::<B>(&self.l, &mut self.y);
         B::mul(&mut self.d, false, 1.0, &self.g, false, &self.y);
         la::symmetrize::<B>(&mut self.d);
-        if st.hxu.iter().all(|v| *v == 0.0) {
+        if cross_zero {
             // No cross weight (a tracking cost): X = 0, M = F and E = H_xx, so the two products
             // with X, which would only add zeros, are skipped.
             la::scale::<B>(&mut self.x, 0.0);
-            la::symmetrize::<B>(&mut self.e);
-            self.e_diag = self.hxx_diag;
+            if !(hxx_same && self.e_current) {
+                la::load::<B>(&mut self.e, &st.hxx);
+                la::symmetrize::<B>(&mut self.e);
+                self.e_diag = self.hxx_diag;
+                self.e_current = true;
+            }
             return Ok(());
         }
+        self.e_current = false;
+        la::load::<B>(&mut self.e, &st.hxx);
         la::copy::<B>(&mut self.x, &self.hxu_t);
         la::chol_solve::<B>(&self.l, &mut self.x);
         B::mul(&mut self.mm, true, -1.0, &self.g, false, &self.x);
@@ -138,5 +182,49 @@ impl<'a, Mdl: StageModel + ?Sized> Evaluator<'a, Mdl> {
             self.stage.validate(self.n, self.m, t)?;
         }
         c.load(&self.stage, t)
+    }
+}
+
+#[cfg(test)]
+mod cache_tests {
+    use super::*;
+    use crate::linalg::Fixed;
+
+    type B = Fixed<2, 1>;
+
+    fn stage(q: f64, r: f64) -> Stage {
+        let mut s = Stage::zeros(2, 1);
+        s.f[(0, 1)] = 1.0;
+        s.g[(1, 0)] = 2.0;
+        s.hxx[(0, 0)] = q;
+        s.hxx[(1, 1)] = 1.0;
+        s.huu[(0, 0)] = r;
+        s
+    }
+
+    fn bits(c: &Coeffs<B>) -> Vec<u64> {
+        [&c.l, &c.e, &c.d, &c.y, &c.hxx, &c.huu]
+            .iter()
+            .flat_map(|a| (0..B::shape(a).1).flat_map(|j| B::col(a, j).to_vec()))
+            .map(f64::to_bits)
+            .collect()
+    }
+
+    /// A reused factor / `E` is bit-identical to a fresh load, and a failed load (non-positive
+    /// `H_ττ`) does not leave a stale `E` or factor behind.
+    #[test]
+    fn reused_weights_match_a_fresh_load_also_after_a_failed_load() {
+        let mut c = Coeffs::<B>::new(2, 1);
+        c.load(&stage(3.0, 0.5), 0.0).unwrap();
+        c.load(&stage(3.0, 0.5), 0.1).unwrap();
+        let mut fresh = Coeffs::<B>::new(2, 1);
+        fresh.load(&stage(3.0, 0.5), 0.1).unwrap();
+        assert_eq!(bits(&c), bits(&fresh));
+        assert!(c.load(&stage(5.0, -1.0), 0.2).is_err());
+        c.load(&stage(5.0, 0.5), 0.3).unwrap();
+        let mut fresh = Coeffs::<B>::new(2, 1);
+        fresh.load(&stage(5.0, 0.5), 0.3).unwrap();
+        assert_eq!(bits(&c), bits(&fresh));
+        assert_eq!((c.e_diag, c.hxx_diag), (fresh.e_diag, fresh.hxx_diag));
     }
 }
