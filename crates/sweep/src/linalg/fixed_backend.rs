@@ -197,6 +197,32 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
             super::ops::add_sym_part_elems::<Self>(a, alpha, b);
         }
     }
+    // Diagonal scalings of `N × N` matrices on whole fixed-size columns (the same products as
+    // the column-wise defaults, without the per-element slicing).
+    fn mul_diag_right(out: &mut Self::Mat, a: &Self::Mat, d: &Self::Mat) {
+        if (a.r, a.c) == (N, N) {
+            for (j, (o, x)) in out.m.data.0.iter_mut().zip(&a.m.data.0).enumerate() {
+                let djj = d.m.data.0[j][j];
+                for (oi, &xi) in o.iter_mut().zip(x) {
+                    *oi = xi * djj;
+                }
+            }
+        } else {
+            super::ops::mul_diag_right_cols::<Self>(out, a, d);
+        }
+    }
+    fn mul_diag_left(out: &mut Self::Mat, d: &Self::Mat, a: &Self::Mat) {
+        if (a.r, a.c) == (N, N) {
+            let dd: [f64; N] = std::array::from_fn(|i| d.m.data.0[i][i]);
+            for (o, x) in out.m.data.0.iter_mut().zip(&a.m.data.0) {
+                for ((oi, &xi), &di) in o.iter_mut().zip(x).zip(&dd) {
+                    *oi = di * xi;
+                }
+            }
+        } else {
+            super::ops::mul_diag_left_cols::<Self>(out, d, a);
+        }
+    }
     // Stage loads: one contiguous copy when the logical rows fill the column stride (`r = N`),
     // compile-time-length column copies when `r = M` (no per-column `memcpy` call).
     fn load_packed(dst: &mut Self::Mat, src: &[f64]) {

@@ -53,6 +53,14 @@ pub(crate) trait LinAlg {
     fn add_sym_part(a: &mut Self::Mat, alpha: f64, b: &Self::Mat) {
         ops::add_sym_part_elems::<Self>(a, alpha, b)
     }
+    /// `out = a · diag(d)`, see [`ops::mul_diag_right`].
+    fn mul_diag_right(out: &mut Self::Mat, a: &Self::Mat, d: &Self::Mat) {
+        ops::mul_diag_right_cols::<Self>(out, a, d)
+    }
+    /// `out = diag(d) · a`, see [`ops::mul_diag_left`].
+    fn mul_diag_left(out: &mut Self::Mat, d: &Self::Mat, a: &Self::Mat) {
+        ops::mul_diag_left_cols::<Self>(out, d, a)
+    }
     /// `dst = src` from packed column-major data of `dst`'s shape (leading dimension = rows).
     fn load_packed(dst: &mut Self::Mat, src: &[f64]) {
         ops::load_packed_cols::<Self>(dst, src)

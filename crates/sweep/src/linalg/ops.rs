@@ -253,6 +253,11 @@ pub(crate) fn is_diagonal<B: LinAlg>(a: &B::Mat) -> bool {
 /// `out = a · diag(d)` (column `j` of `a` times `d_jj`), for a diagonal `d`: the same products as
 /// the dense `a d` with the zero terms left out, so the same values up to the sign of zeros.
 pub(crate) fn mul_diag_right<B: LinAlg>(out: &mut B::Mat, a: &B::Mat, d: &B::Mat) {
+    B::mul_diag_right(out, a, d)
+}
+
+/// [`mul_diag_right`] column by column (the default of [`LinAlg::mul_diag_right`]).
+pub(crate) fn mul_diag_right_cols<B: LinAlg + ?Sized>(out: &mut B::Mat, a: &B::Mat, d: &B::Mat) {
     let (_, c) = B::shape(a);
     for j in 0..c {
         let djj = B::col(d, j)[j];
@@ -265,6 +270,11 @@ pub(crate) fn mul_diag_right<B: LinAlg>(out: &mut B::Mat, a: &B::Mat, d: &B::Mat
 /// `out = diag(d) · a` (row `i` of `a` times `d_ii`), for a diagonal `d` (see
 /// [`mul_diag_right`]).
 pub(crate) fn mul_diag_left<B: LinAlg>(out: &mut B::Mat, d: &B::Mat, a: &B::Mat) {
+    B::mul_diag_left(out, d, a)
+}
+
+/// [`mul_diag_left`] column by column (the default of [`LinAlg::mul_diag_left`]).
+pub(crate) fn mul_diag_left_cols<B: LinAlg + ?Sized>(out: &mut B::Mat, d: &B::Mat, a: &B::Mat) {
     let (_, c) = B::shape(a);
     for j in 0..c {
         let col = B::col_mut(out, j);
