@@ -23,11 +23,7 @@ pub fn forward_dynamics<'a, S: Real>(
     qd: &[S],
     tau: &[S],
 ) -> Result<&'a [S], DynamicsError> {
-    data.check(model)?;
-    let n = model.dof();
-    check_input("q", q, n)?;
-    check_input("qd", qd, n)?;
-    check_input("tau", tau, n)?;
+    check_forward_inputs(model, data, q, qd, tau)?;
     forward_unchecked(model, data, q, qd, tau)?;
     Ok(&data.qdd)
 }
@@ -42,11 +38,7 @@ pub fn aba<'a>(
     qd: &[f64],
     tau: &[f64],
 ) -> Result<&'a [f64], DynamicsError> {
-    data.check(model)?;
-    let n = model.dof();
-    check_input("q", q, n)?;
-    check_input("qd", qd, n)?;
-    check_input("tau", tau, n)?;
+    check_forward_inputs(model, data, q, qd, tau)?;
     aba_f64(model, data, q, qd, tau)?;
     Ok(&data.qdd)
 }
@@ -59,13 +51,25 @@ pub fn forward_dynamics_crba<'a>(
     qd: &[f64],
     tau: &[f64],
 ) -> Result<&'a [f64], DynamicsError> {
+    check_forward_inputs(model, data, q, qd, tau)?;
+    forward_crba_f64(model, data, q, qd, tau)?;
+    Ok(&data.qdd)
+}
+
+/// The checks every public forward-dynamics entry point makes: workspace sized for `model`,
+/// `q`, `qd`, `tau` of length `n` and finite.
+fn check_forward_inputs<S: Real>(
+    model: &Model,
+    data: &Data<S>,
+    q: &[S],
+    qd: &[S],
+    tau: &[S],
+) -> Result<(), DynamicsError> {
     data.check(model)?;
     let n = model.dof();
     check_input("q", q, n)?;
     check_input("qd", qd, n)?;
-    check_input("tau", tau, n)?;
-    forward_crba_f64(model, data, q, qd, tau)?;
-    Ok(&data.qdd)
+    check_input("tau", tau, n)
 }
 
 /// Forward dynamics into `data.qdd` (and, on the CRBA route, `M` into `data.mass` and its
