@@ -11,7 +11,6 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -22,8 +21,8 @@ use crate::heatmap::{self, HeatPanel};
 use crate::metrics;
 use crate::provider::RobotProvider;
 use crate::rng::Gaussian;
-use crate::scenario::{ControllerSpec, PlantSpec, Scenario};
-use crate::study::{make_controller, prepare};
+use crate::scenario::{PlantSpec, Scenario};
+use crate::study::{gains_if_needed, make_controller, prepare, progress_bar};
 
 /// Options of the robustness study.
 #[derive(Debug, Clone)]
@@ -196,33 +195,14 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
     }
     let start = std::time::Instant::now();
     let nominal = prepare(s, robot)?;
-    let gains = if s
-        .controllers
-        .iter()
-        .any(|c| matches!(c, ControllerSpec::Optimal { .. }))
-    {
-        Some(robot.optimal_gains(s, &nominal)?)
-    } else {
-        None
-    };
+    let gains = gains_if_needed(s, robot, &nominal)?;
     let n = robot.dof();
     let limits = robot.torque_limits();
     let cases = draw_cases(n, opts);
     let jobs: Vec<(usize, usize)> = (0..s.controllers.len())
         .flat_map(|c| (0..cases.len()).map(move |k| (c, k)))
         .collect();
-    let bar = if opts.progress {
-        let b = ProgressBar::new(jobs.len() as u64);
-        if let Ok(st) =
-            ProgressStyle::with_template("{msg:>12} [{bar:40}] {pos}/{len} runs ({eta})")
-        {
-            b.set_style(st.progress_chars("=> "));
-        }
-        b.set_message("monte carlo");
-        b
-    } else {
-        ProgressBar::hidden()
-    };
+    let bar = progress_bar(opts.progress, jobs.len(), "monte carlo", "eta");
     let outcomes: Vec<Result<Outcome>> = jobs
         .par_iter()
         .map(|&(ci, k)| {

@@ -67,6 +67,44 @@ pub fn prepare(s: &Scenario, robot: &dyn RobotProvider) -> Result<Arc<Nominal>> 
     )?))
 }
 
+/// The optimal gains if any controller of the scenario needs them (the sweep is the costly
+/// part of a study's set-up).
+pub(crate) fn gains_if_needed(
+    s: &Scenario,
+    robot: &dyn RobotProvider,
+    nominal: &Nominal,
+) -> Result<Option<OptimalGains>> {
+    let needed = s
+        .controllers
+        .iter()
+        .any(|c| matches!(c, ControllerSpec::Optimal { .. }));
+    Ok(if needed {
+        Some(robot.optimal_gains(s, nominal)?)
+    } else {
+        None
+    })
+}
+
+/// A progress bar on stderr over `len` runs labelled `message`, showing the indicatif key
+/// `clock` (`elapsed` or `eta`); hidden unless `show`.
+pub(crate) fn progress_bar(
+    show: bool,
+    len: usize,
+    message: &'static str,
+    clock: &str,
+) -> ProgressBar {
+    if !show {
+        return ProgressBar::hidden();
+    }
+    let b = ProgressBar::new(len as u64);
+    let template = format!("{{msg:>12}} [{{bar:40}}] {{pos}}/{{len}} runs ({{{clock}}})");
+    if let Ok(style) = ProgressStyle::with_template(&template) {
+        b.set_style(style.progress_chars("=> "));
+    }
+    b.set_message(message);
+    b
+}
+
 /// The controller of a scenario entry (the optimal one takes the precomputed gains).
 pub(crate) fn make_controller(
     spec: &ControllerSpec,
@@ -97,15 +135,7 @@ pub(crate) fn make_controller(
 /// Runs the whole study (in parallel; a progress bar on stderr when `progress`).
 pub fn run_study(s: &Scenario, robot: &dyn RobotProvider, progress: bool) -> Result<StudyResult> {
     let nominal = prepare(s, robot)?;
-    let gains = if s
-        .controllers
-        .iter()
-        .any(|c| matches!(c, ControllerSpec::Optimal { .. }))
-    {
-        Some(robot.optimal_gains(s, &nominal)?)
-    } else {
-        None
-    };
+    let gains = gains_if_needed(s, robot, &nominal)?;
     let n = robot.dof();
     let limits = robot.torque_limits();
     let mut cases = Vec::new();
@@ -116,18 +146,12 @@ pub fn run_study(s: &Scenario, robot: &dyn RobotProvider, progress: bool) -> Res
             }
         }
     }
-    let bar = if progress && cases.len() > 1 {
-        let b = ProgressBar::new(cases.len() as u64);
-        if let Ok(style) =
-            ProgressStyle::with_template("{msg:>12} [{bar:40}] {pos}/{len} runs ({elapsed})")
-        {
-            b.set_style(style.progress_chars("=> "));
-        }
-        b.set_message("simulating");
-        b
-    } else {
-        ProgressBar::hidden()
-    };
+    let bar = progress_bar(
+        progress && cases.len() > 1,
+        cases.len(),
+        "simulating",
+        "elapsed",
+    );
     let start = Instant::now();
     let runs: Vec<Result<RunResult>> = cases
         .par_iter()
