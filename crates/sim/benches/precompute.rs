@@ -5,6 +5,11 @@
 //! - `continuous`, `discrete`: `sim::gains::gain_schedule`, the function the program runs
 //!   (2001 knot linearizations, cubic interpolation of the stage matrices between knots, the
 //!   sweep with `sim::gains::sweep_substeps` RK4 steps per interval: 2 continuous, 1 discrete);
+//! - `continuous_2threads`, `discrete_2threads`: the same with the knot linearizations on two
+//!   threads (`sim::gains::gain_schedule_threads`);
+//! - `knot_linearizations_gains_{1,2}threads`: the knot linearizations as `gain_schedule` does
+//!   them (`sim::gains::knot_linearizations`: `linearize` at the nominal's `qdd0`, one blocked
+//!   solve), on one and two threads;
 //! - breakdown and alternative: `knot_linearizations_only` (the 2001 `state_space` calls),
 //!   `sweep_only_{continuous,discrete}` (the sweep crate on the stage matrices tabulated at the
 //!   knots, `sweep::Tabulated`, linear in between, the sweep crate's default 4 substeps), and `tabulated_{continuous,discrete}` (both:
@@ -121,6 +126,32 @@ fn benches(c: &mut Criterion) {
                 let gs = sim::gains::gain_schedule(model, black_box(&s.scenario), nominal, method)
                     .expect("gains");
                 black_box(gs);
+            })
+        });
+    }
+    for &(name, method) in &methods {
+        g.bench_function(format!("{name}_2threads"), |b| {
+            b.iter(|| {
+                let gs = sim::gains::gain_schedule_threads(
+                    model,
+                    black_box(&s.scenario),
+                    nominal,
+                    method,
+                    &sim::gains::sweep_options(method),
+                    sim::gains::StageSource::CubicKnots,
+                    2,
+                )
+                .expect("gains");
+                black_box(gs);
+            })
+        });
+    }
+    for threads in [1, 2] {
+        g.bench_function(format!("knot_linearizations_gains_{threads}threads"), |b| {
+            b.iter(|| {
+                let st = sim::gains::knot_linearizations(model, black_box(nominal), threads)
+                    .expect("knots");
+                black_box(st);
             })
         });
     }

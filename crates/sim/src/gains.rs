@@ -38,6 +38,8 @@ use crate::nominal::Nominal;
 use crate::provider::OptimalGains;
 use crate::scenario::{Scenario, SweepMethod};
 
+mod knots;
+
 /// A sweep [`GainSchedule`] as the optimal controller's [`FeedbackGains`]: zero-order-hold
 /// lookup, `K1[k]` applies on `[t_k, t_k+1)` (the schedule's convention for a sampled
 /// controller; the controller ticks are the knots).
@@ -271,7 +273,8 @@ pub fn gain_schedule_with(
     )
 }
 
-/// [`gain_schedule_with`] with an explicit [`StageSource`].
+/// [`gain_schedule_with`] with an explicit [`StageSource`], the knot linearizations on
+/// [`DEFAULT_LINEARIZATION_THREADS`] threads.
 pub fn gain_schedule_from(
     model: &Model,
     scenario: &Scenario,
@@ -279,6 +282,39 @@ pub fn gain_schedule_from(
     method: SweepMethod,
     opts: &SweepOptions,
     source: StageSource,
+) -> Result<GainSchedule> {
+    gain_schedule_threads(
+        model,
+        scenario,
+        nominal,
+        method,
+        opts,
+        source,
+        DEFAULT_LINEARIZATION_THREADS,
+    )
+}
+
+/// `F`, `G` at every knot of `nominal` (the other stage blocks zero), the knots split over
+/// `threads` threads: the first part of [`gain_schedule`], public for benchmarks.
+pub fn knot_linearizations(model: &Model, nominal: &Nominal, threads: usize) -> Result<Vec<Stage>> {
+    knots::knot_stages(model, nominal, threads)
+}
+
+/// Threads for the knot linearizations of [`gain_schedule`] (they are independent per knot;
+/// the gains do not depend on the thread count).
+pub const DEFAULT_LINEARIZATION_THREADS: usize = 1;
+
+/// [`gain_schedule_from`] with the knot linearizations split over `threads` threads (at least
+/// one; `std::thread::scope`, one dynamics workspace per thread). The schedule is the same for
+/// every thread count.
+pub fn gain_schedule_threads(
+    model: &Model,
+    scenario: &Scenario,
+    nominal: &Nominal,
+    method: SweepMethod,
+    opts: &SweepOptions,
+    source: StageSource,
+    threads: usize,
 ) -> Result<GainSchedule> {
     let n = nominal.n;
     let nx = 2 * n;
@@ -300,18 +336,21 @@ pub fn gain_schedule_from(
         tau: vec![0.0; n],
         lam: vec![0.0; nx],
     };
-    // Eq. (19): F at the knots, L_x = Q (x0 - x_d) = 0 (the desired trajectory is the nominal),
+    // F, G at the knots from the nominal's (q0, qd0, qdd0) (module `knots`).
+    let mut knots = knots::knot_stages(model, nominal, threads)?;
+    // Eq. (19): L_x = Q (x0 - x_d) = 0 (the desired trajectory is the nominal),
     // lambda(tf) = phi_x + psi_x^T nu = H (x0(tf) - xf) + nu = 0 with nu = 0 on the nominal.
-    let mut knots = Vec::with_capacity(grid.len());
-    for &t in &grid {
-        let mut st = Stage::zeros(nx, n);
-        ev.linear(t, &mut st)?;
-        knots.push(st);
-    }
-    let f_knots: Vec<DMatrix<f64>> = knots.iter().map(|st| st.f.clone()).collect();
     let lx = vec![DVector::zeros(nx); grid.len()];
     let lambda_f = DVector::zeros(nx);
-    ev.lambda = costate_backward(&grid, &f_knots, &lx, &lambda_f);
+    ev.lambda =
+        if lambda_f.iter().all(|v| *v == 0.0) && lx.iter().all(|v| v.iter().all(|x| *x == 0.0)) {
+            // The linear homogeneous costate equation with zero terminal value: lambda = 0
+            // exactly (what the integration would return), without the 2000 RK4 steps.
+            vec![DVector::zeros(nx); grid.len()]
+        } else {
+            let f_knots: Vec<DMatrix<f64>> = knots.iter().map(|st| st.f.clone()).collect();
+            costate_backward(&grid, &f_knots, &lx, &lambda_f)
+        };
 
     let terminal = if scenario.cost.terminal_constraint {
         Terminal::full_state(phi)
