@@ -37,6 +37,8 @@ pub(crate) struct Coeffs<B: LinAlg> {
     pub e_diag: bool,
     /// `H_xx` is diagonal.
     pub hxx_diag: bool,
+    /// `M` (continuous) or `F` (ZOH) has top rows `[0 | I]` (module `linalg::structure`).
+    pub shift_top: bool,
     /// `hxx`, `hxx_diag` hold a loaded `H_xx`.
     hxx_current: bool,
     /// `l` is the Cholesky factor of the current `huu` (a later load with the same `H_ττ`
@@ -45,6 +47,10 @@ pub(crate) struct Coeffs<B: LinAlg> {
     /// `e`, `e_diag` are `E = H_xx` of the current `hxx` with no cross weight (a later load with
     /// the same `H_xx` bits and no cross weight reuses them).
     e_current: bool,
+    /// Loads serve the ZOH discretization only (`f`, `g`, `hxx`, `hxu`, `huu`, `hxx_diag`; the
+    /// `H_ττ` factor is still formed, as the positive-definiteness check): `M`, `D`, `E` and
+    /// their factors are not formed. Otherwise `f` is not loaded (the continuous sweep uses `M`).
+    zoh_only: bool,
 }
 
 /// `a` holds exactly the bits of the packed column-major `b` (a cache test: `-0.0` and `0.0`
@@ -78,9 +84,19 @@ impl<B: LinAlg> Coeffs<B> {
             huu: B::zeros(m, m),
             e_diag: false,
             hxx_diag: false,
+            shift_top: false,
             hxx_current: false,
             l_current: false,
             e_current: false,
+            zoh_only: false,
+        }
+    }
+
+    /// Coefficients for the ZOH discretization only (see `zoh_only`).
+    pub fn new_zoh(n: usize, m: usize) -> Self {
+        Self {
+            zoh_only: true,
+            ..Self::new(n, m)
         }
     }
 
@@ -93,8 +109,11 @@ impl<B: LinAlg> Coeffs<B> {
         let huu_same = self.l_current && same_bits::<B>(&self.huu, st.huu.as_slice());
         let hxx_same = self.hxx_current && same_bits::<B>(&self.hxx, st.hxx.as_slice());
         let cross_zero = st.hxu.iter().all(|v| *v == 0.0);
-        la::load::<B>(&mut self.f, &st.f);
-        la::load::<B>(&mut self.mm, &st.f);
+        if self.zoh_only {
+            la::load::<B>(&mut self.f, &st.f);
+        } else {
+            la::load::<B>(&mut self.mm, &st.f);
+        }
         la::load::<B>(&mut self.g, &st.g);
         la::load::<B>(&mut self.hxu, &st.hxu);
         if !hxx_same {
@@ -116,10 +135,19 @@ impl<B: LinAlg> Coeffs<B> {
             }
             self.l_current = true;
         }
+        if self.zoh_only {
+            self.shift_top = la::is_shift_top::<B>(&self.f);
+            return Ok(());
+        }
         la::load_transposed::<B>(&mut self.hxu_t, &st.hxu);
         la::load_transposed::<B>(&mut self.y, &st.g);
-        la::chol_solve::<B>(&self.l, &mut self.y);
-        B::mul(&mut self.d, false, 1.0, &self.g, false, &self.y);
+        if la::is_zero_top::<B>(&self.g) {
+            // G = [[0], [A⁻¹]]: D has only its lower-right block (same bits).
+            B::gram_zero_top(&mut self.d, &self.l, &self.g, &mut self.y);
+        } else {
+            la::chol_solve::<B>(&self.l, &mut self.y);
+            B::mul(&mut self.d, false, 1.0, &self.g, false, &self.y);
+        }
         la::symmetrize::<B>(&mut self.d);
         if cross_zero {
             // No cross weight (a tracking cost): X = 0, M = F and E = H_xx, so the two products
@@ -131,6 +159,7 @@ impl<B: LinAlg> Coeffs<B> {
                 self.e_diag = self.hxx_diag;
                 self.e_current = true;
             }
+            self.shift_top = la::is_shift_top::<B>(&self.mm);
             return Ok(());
         }
         self.e_current = false;
@@ -141,6 +170,7 @@ impl<B: LinAlg> Coeffs<B> {
         B::mul(&mut self.e, true, -1.0, &self.hxu, false, &self.x);
         la::symmetrize::<B>(&mut self.e);
         self.e_diag = la::is_diagonal::<B>(&self.e);
+        self.shift_top = la::is_shift_top::<B>(&self.mm);
         Ok(())
     }
 }

@@ -63,20 +63,28 @@ struct Srq<B: LinAlg> {
     s: B::Mat,
     r: B::Mat,
     q: B::Mat,
+    /// `q` is integrated. The inverse formulation has no `Q` equation (its `q` stays zero), so
+    /// the RK4 combinations skip it.
+    has_q: bool,
 }
 
 impl<B: LinAlg> Srq<B> {
-    fn new(n: usize, p: usize) -> Self {
+    fn new(n: usize, p: usize, has_q: bool) -> Self {
         Self {
             s: B::zeros(n, n),
             r: B::zeros(n, p),
             q: B::zeros(p, p),
+            has_q,
         }
     }
     fn max_abs(&self) -> f64 {
         let a = la::max_abs::<B>(&self.s);
         let b = la::max_abs::<B>(&self.r);
-        let c = la::max_abs::<B>(&self.q);
+        let c = if self.has_q {
+            la::max_abs::<B>(&self.q)
+        } else {
+            0.0
+        };
         if a.is_nan() || b.is_nan() || c.is_nan() {
             f64::NAN
         } else {
@@ -87,12 +95,16 @@ impl<B: LinAlg> Srq<B> {
     fn set_combo(&mut self, y: &Self, alpha: f64, k: &Self) {
         la::add_scaled::<B>(&mut self.s, &y.s, alpha, &k.s);
         la::add_scaled::<B>(&mut self.r, &y.r, alpha, &k.r);
-        la::add_scaled::<B>(&mut self.q, &y.q, alpha, &k.q);
+        if self.has_q {
+            la::add_scaled::<B>(&mut self.q, &y.q, alpha, &k.q);
+        }
     }
     fn axpy(&mut self, alpha: f64, k: &Self) {
         la::axpy::<B>(&mut self.s, alpha, &k.s);
         la::axpy::<B>(&mut self.r, alpha, &k.r);
-        la::axpy::<B>(&mut self.q, alpha, &k.q);
+        if self.has_q {
+            la::axpy::<B>(&mut self.q, alpha, &k.q);
+        }
     }
 }
 
@@ -134,17 +146,27 @@ fn rhs<B: LinAlg>(c: &Coeffs<B>, y: &Srq<B>, w: &mut RhsWork<B>, dy: &mut Srq<B>
 /// invertible: `Ṗ = MP + PMᵀ - D + PEP`, `P(t_f) = 0`; `Ẇ = (M + PE)W`, `W(t_f) = ψ_x⁻¹`
 /// (from `δx = P δλ + W δψ` substituted into eq. 27-28). Stored in `(s, r)` of the state.
 fn rhs_inverse<B: LinAlg>(c: &Coeffs<B>, y: &Srq<B>, w: &mut RhsWork<B>, dy: &mut Srq<B>) {
-    B::mul(&mut w.a, false, 1.0, &c.mm, false, &y.s);
+    if c.shift_top {
+        // M = F = [[0, I], [X, Y]] (no cross weight): the top half of M P is a copy.
+        B::mul_shift_top(&mut w.a, &c.mm, &y.s);
+    } else {
+        B::mul(&mut w.a, false, 1.0, &c.mm, false, &y.s);
+    }
     if c.e_diag {
         // A diagonal E (tracking cost): P E scales the columns of P.
         la::mul_diag_right::<B>(&mut w.sd, &y.s, &c.e);
     } else {
         B::mul(&mut w.sd, false, 1.0, &y.s, false, &c.e);
     }
-    B::mul(&mut dy.s, false, 1.0, &w.sd, false, &y.s);
+    // P E P is symmetric (P symmetrized after every step, E symmetric): one triangle.
+    let mirrored = B::mul_symmetric(&mut dy.s, &w.sd, &y.s);
     la::add_sym_part::<B>(&mut dy.s, 1.0, &w.a);
     la::axpy::<B>(&mut dy.s, -1.0, &c.d);
-    la::symmetrize::<B>(&mut dy.s);
+    if !mirrored {
+        // With a mirrored P E P every term is exactly symmetric (`a + aᵀ` entry by entry, `D`
+        // symmetrized at load), so is their sum, and the symmetrization would be a no-op.
+        la::symmetrize::<B>(&mut dy.s);
+    }
     // Ẇ = (M + PE) W: form the n×n factor (n² adds) and multiply once.
     la::add_scaled::<B>(&mut w.f, &c.mm, 1.0, &w.sd);
     B::mul(&mut dy.r, false, 1.0, &w.f, false, &y.r);
@@ -277,12 +299,11 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
     let nk = grid.len();
     let tf = grid[nk - 1];
     let mut ev = Evaluator::new(model);
-    let mut c0 = Coeffs::<B>::new(n, m);
-    let mut c1 = Coeffs::<B>::new(n, m);
-    let mut c2 = Coeffs::<B>::new(n, m);
-    let mut y = Srq::<B>::new(n, p);
-    let mut tmp = Srq::<B>::new(n, p);
-    let mut k: [Srq<B>; 4] = std::array::from_fn(|_| Srq::new(n, p));
+    // Stage coefficients at the start, middle and end of an RK4 step, addressed by index: the
+    // end of one step is the start of the next (a rotation of indices, not a copy of the
+    // ~14 KB `Coeffs`).
+    let mut cs: [Coeffs<B>; 3] = std::array::from_fn(|_| Coeffs::new(n, m));
+    let (mut i_start, mut i_end) = (0, 2);
     let mut rw = RhsWork::<B> {
         a: B::zeros(n, n),
         sd: B::zeros(n, n),
@@ -301,6 +322,9 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
         Formulation::Inverse => true,
         Formulation::Auto => p == n,
     };
+    let mut y = Srq::<B>::new(n, p, !inverse);
+    let mut tmp = Srq::<B>::new(n, p, !inverse);
+    let mut k: [Srq<B>; 4] = std::array::from_fn(|_| Srq::new(n, p, !inverse));
     let (rhs_fn, gains_fn): (RhsFn<B>, GainsFn<B>) = if inverse {
         let w_f = terminal.psi_x.clone().try_inverse().ok_or_else(|| {
             SweepError::InvalidOptions("psi_x is singular: constraints are dependent".into())
@@ -324,10 +348,10 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
         }
     };
 
-    ev.eval(tf, &mut c0)?;
+    ev.eval(tf, &mut cs[i_start])?;
     record(nk - 1, &y, &mut trace);
     if p == 0 {
-        gains(&c0, &y, &mut gw, opts.q_rcond_min)?;
+        gains(&cs[i_start], &y, &mut gw, opts.q_rcond_min)?;
         la::store::<B>(&gw.k1, &mut sched.k1[nk - 1]);
         la::store::<B>(&gw.k2, &mut sched.k2[nk - 1]);
     }
@@ -343,23 +367,26 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
                 ta - (s + 1) as f64 * h
             };
             let hh = t_hi - t_lo;
-            ev.eval(t_hi - 0.5 * hh, &mut c1)?;
-            ev.eval(t_lo, &mut c2)?;
+            ev.eval(t_hi - 0.5 * hh, &mut cs[1])?;
+            ev.eval(t_lo, &mut cs[i_end])?;
+            let (c0, c1, c2) = (&cs[i_start], &cs[1], &cs[i_end]);
             // Classical RK4 with step -hh.
             let [k1, k2, k3, k4] = &mut k;
-            rhs_fn(&c0, &y, &mut rw, k1);
+            rhs_fn(c0, &y, &mut rw, k1);
             tmp.set_combo(&y, -0.5 * hh, k1);
-            rhs_fn(&c1, &tmp, &mut rw, k2);
+            rhs_fn(c1, &tmp, &mut rw, k2);
             tmp.set_combo(&y, -0.5 * hh, k2);
-            rhs_fn(&c1, &tmp, &mut rw, k3);
+            rhs_fn(c1, &tmp, &mut rw, k3);
             tmp.set_combo(&y, -hh, k3);
-            rhs_fn(&c2, &tmp, &mut rw, k4);
+            rhs_fn(c2, &tmp, &mut rw, k4);
             y.axpy(-hh / 6.0, k1);
             y.axpy(-hh / 3.0, k2);
             y.axpy(-hh / 3.0, k3);
             y.axpy(-hh / 6.0, k4);
             la::symmetrize::<B>(&mut y.s);
-            la::symmetrize::<B>(&mut y.q);
+            if y.has_q {
+                la::symmetrize::<B>(&mut y.q);
+            }
             let norm = y.max_abs();
             if norm.is_nan() || norm > opts.blowup_bound {
                 return Err(SweepError::BlowUp {
@@ -368,10 +395,10 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
                     bound: opts.blowup_bound,
                 });
             }
-            std::mem::swap(&mut c0, &mut c2);
+            std::mem::swap(&mut i_start, &mut i_end);
         }
         record(idx, &y, &mut trace);
-        gains_fn(&c0, &y, &mut gw, opts.q_rcond_min)?;
+        gains_fn(&cs[i_start], &y, &mut gw, opts.q_rcond_min)?;
         la::store::<B>(&gw.k1, &mut sched.k1[idx]);
         la::store::<B>(&gw.k2, &mut sched.k2[idx]);
         if p > 0 && idx == nk - 2 {

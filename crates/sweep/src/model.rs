@@ -275,7 +275,13 @@ impl Tabulated {
             st.validate(n, m, *tk)?;
         }
         let first = &stages[0];
-        let constant = PICK.map(|pick| stages.iter().all(|s| pick(s) == pick(first)));
+        // Shapes were checked above; whole-slice comparisons (nalgebra's element-wise `==`
+        // was most of this constructor's time). Same semantics: f64 `==` per entry.
+        let constant = PICK.map(|pick| {
+            stages
+                .iter()
+                .all(|s| pick(s).as_slice() == pick(first).as_slice())
+        });
         Ok(Self {
             t,
             stages,

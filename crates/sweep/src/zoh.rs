@@ -53,14 +53,26 @@ pub(crate) struct ZohIntegrator<B: LinAlg> {
     pub out: Zoh<B>,
     tmp: Zoh<B>,
     k: [Zoh<B>; 4],
+    /// Stage slots: `c[1]` the midpoints, `c[i_start]`, `c[i_end]` the step ends.
     c: [Coeffs<B>; 3],
+    i_start: usize,
+    i_end: usize,
+    /// `c[i_end]` holds a successfully evaluated stage at its own `t` (after a run of one step:
+    /// the stage at that run's `t0`, which is the next period's `t1`).
+    end_valid: bool,
     hphi: B::Mat,
     hgam: B::Mat,
 }
 
 fn rhs<B: LinAlg>(c: &Coeffs<B>, y: &Zoh<B>, hphi: &mut B::Mat, hgam: &mut B::Mat, d: &mut Zoh<B>) {
-    B::mul(&mut d.phi, false, 1.0, &c.f, false, &y.phi);
-    B::mul(&mut d.gam, false, 1.0, &c.f, false, &y.gam);
+    if c.shift_top {
+        // F = [[0, I], [X, Y]]: the top halves of F Φ, F Γ are copies.
+        B::mul_shift_top(&mut d.phi, &c.f, &y.phi);
+        B::mul_shift_top(&mut d.gam, &c.f, &y.gam);
+    } else {
+        B::mul(&mut d.phi, false, 1.0, &c.f, false, &y.phi);
+        B::mul(&mut d.gam, false, 1.0, &c.f, false, &y.gam);
+    }
     la::axpy::<B>(&mut d.gam, 1.0, &c.g);
     // A diagonal H_xx (tracking cost) scales rows instead of a dense product.
     if c.hxx_diag {
@@ -83,16 +95,55 @@ fn rhs<B: LinAlg>(c: &Coeffs<B>, y: &Zoh<B>, hphi: &mut B::Mat, hgam: &mut B::Ma
     la::symmetrize::<B>(&mut d.rd);
 }
 
+/// `rhs` at the start of a period, where `Φ = I` and `Γ = Q_d = N_d = R_d = 0`:
+/// `Φ̇ = F`, `Γ̇ = G`, `Q̇_d = H_xx`, `Ṅ_d = H_xτ`, `Ṙ_d = H_ττ` (symmetrized as `rhs` does),
+/// without the products by the identity and by zero.
+fn rhs_at_start<B: LinAlg>(c: &Coeffs<B>, d: &mut Zoh<B>) {
+    la::copy::<B>(&mut d.phi, &c.f);
+    la::copy::<B>(&mut d.gam, &c.g);
+    la::copy::<B>(&mut d.qd, &c.hxx);
+    la::symmetrize::<B>(&mut d.qd);
+    la::copy::<B>(&mut d.nd, &c.hxu);
+    la::copy::<B>(&mut d.rd, &c.huu);
+    la::symmetrize::<B>(&mut d.rd);
+}
+
 impl<B: LinAlg> ZohIntegrator<B> {
     pub fn new(n: usize, m: usize) -> Self {
         Self {
             out: Zoh::new(n, m),
             tmp: Zoh::new(n, m),
             k: std::array::from_fn(|_| Zoh::new(n, m)),
-            c: std::array::from_fn(|_| Coeffs::new(n, m)),
+            c: std::array::from_fn(|_| Coeffs::new_zoh(n, m)),
+            i_start: 0,
+            i_end: 2,
+            end_valid: false,
             hphi: B::zeros(n, n),
             hgam: B::zeros(n, m),
         }
+    }
+
+    /// Evaluates the model at `t` into slot `i`, unless slot `i_end` already holds the stage at
+    /// exactly `t` from an earlier successful evaluation (the discrete sweep runs the periods
+    /// backward, so the start of one period is the end of the next one run): then the two
+    /// slots' indices are exchanged instead.
+    fn eval_into<Mdl: StageModel + ?Sized>(
+        &mut self,
+        ev: &mut Evaluator<'_, Mdl>,
+        t: f64,
+        i: usize,
+    ) -> Result<(), SweepError> {
+        if self.end_valid && self.c[self.i_end].t.to_bits() == t.to_bits() {
+            if i == self.i_start {
+                std::mem::swap(&mut self.i_start, &mut self.i_end);
+            }
+            self.end_valid = false;
+            return Ok(());
+        }
+        if i == self.i_end {
+            self.end_valid = false;
+        }
+        ev.eval(t, &mut self.c[i])
     }
 
     /// Discretizes `[t0, t1]` with `steps` RK4 steps into `self.out`.
@@ -104,38 +155,56 @@ impl<B: LinAlg> ZohIntegrator<B> {
         steps: usize,
     ) -> Result<(), SweepError> {
         let (n, _) = B::shape(&self.out.phi);
-        let y = &mut self.out;
-        for z in [&mut y.phi, &mut y.gam, &mut y.qd, &mut y.nd, &mut y.rd] {
-            la::scale::<B>(z, 0.0);
-        }
-        for i in 0..n {
-            la::set::<B>(&mut y.phi, i, i, 1.0);
+        {
+            let y = &mut self.out;
+            for z in [&mut y.phi, &mut y.gam, &mut y.qd, &mut y.nd, &mut y.rd] {
+                la::scale::<B>(z, 0.0);
+            }
+            for i in 0..n {
+                la::set::<B>(&mut y.phi, i, i, 1.0);
+            }
         }
         let h = (t1 - t0) / steps as f64;
-        let [c0, c1, c2] = &mut self.c;
-        ev.eval(t0, c0)?;
+        let i_start = self.i_start;
+        self.eval_into(ev, t0, i_start)?;
         for s in 0..steps {
             let ta = t0 + s as f64 * h;
             let tb = if s + 1 == steps { t1 } else { ta + h };
             let hh = tb - ta;
-            ev.eval(ta + 0.5 * hh, c1)?;
-            ev.eval(tb, c2)?;
+            ev.eval(ta + 0.5 * hh, &mut self.c[1])?;
+            let i_end = self.i_end;
+            if s + 1 == steps {
+                self.eval_into(ev, tb, i_end)?;
+            } else {
+                self.end_valid = false;
+                ev.eval(tb, &mut self.c[i_end])?;
+            }
+            let (c0, c1, c2) = (&self.c[self.i_start], &self.c[1], &self.c[self.i_end]);
+            let y = &mut self.out;
             let [k1, k2, k3, k4] = &mut self.k;
-            rhs(c0, y, &mut self.hphi, &mut self.hgam, k1);
+            let (hphi, hgam) = (&mut self.hphi, &mut self.hgam);
+            if s == 0 {
+                rhs_at_start(c0, k1);
+            } else {
+                rhs(c0, y, hphi, hgam, k1);
+            }
             self.tmp.set_combo(y, 0.5 * hh, k1);
-            rhs(c1, &self.tmp, &mut self.hphi, &mut self.hgam, k2);
+            rhs(c1, &self.tmp, hphi, hgam, k2);
             self.tmp.set_combo(y, 0.5 * hh, k2);
-            rhs(c1, &self.tmp, &mut self.hphi, &mut self.hgam, k3);
+            rhs(c1, &self.tmp, hphi, hgam, k3);
             self.tmp.set_combo(y, hh, k3);
-            rhs(c2, &self.tmp, &mut self.hphi, &mut self.hgam, k4);
+            rhs(c2, &self.tmp, hphi, hgam, k4);
             y.axpy(hh / 6.0, k1);
             y.axpy(hh / 3.0, k2);
             y.axpy(hh / 3.0, k3);
             y.axpy(hh / 6.0, k4);
             la::symmetrize::<B>(&mut y.qd);
             la::symmetrize::<B>(&mut y.rd);
-            std::mem::swap(c0, c2);
+            // The end of this step is the start of the next; the old start (the stage at this
+            // period's t0 after the last step) becomes the reusable end for the period before.
+            std::mem::swap(&mut self.i_start, &mut self.i_end);
         }
+        self.end_valid = true;
         Ok(())
     }
 }

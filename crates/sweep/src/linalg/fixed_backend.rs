@@ -40,7 +40,34 @@ fn kern<const N: usize, const R: usize, const K: usize, const C: usize>(
         a
     };
     let (acols, bcols) = (&a.data.0, &b.data.0);
-    for (cj, bj) in c.data.0.iter_mut().zip(bcols).take(C) {
+    let store = |cj: &mut [f64; N], acc: &[f64; R]| {
+        if beta == 0.0 {
+            cj[..R].copy_from_slice(acc);
+        } else {
+            for (x, &v) in cj.iter_mut().zip(acc) {
+                *x = beta * *x + v;
+            }
+        }
+    };
+    // Two columns of c per pass: each loaded column `a_k` serves both (the same sums, entry by
+    // entry, as one column at a time; half the loads of `a`).
+    let pairs = C / 2;
+    let (cpairs, crest) = c.data.0.split_at_mut(2 * pairs);
+    for (cc, bb) in cpairs.chunks_exact_mut(2).zip(bcols.chunks_exact(2)) {
+        let (mut acc0, mut acc1) = ([0.0_f64; R], [0.0_f64; R]);
+        for ((ak, &b0), &b1) in acols.iter().zip(&bb[0]).zip(&bb[1]).take(K) {
+            let (s0, s1) = (alpha * b0, alpha * b1);
+            for ((x0, x1), &aik) in acc0.iter_mut().zip(acc1.iter_mut()).zip(ak) {
+                *x0 += aik * s0;
+                *x1 += aik * s1;
+            }
+        }
+        let (c0, c1) = cc.split_at_mut(1);
+        store(&mut c0[0], &acc0);
+        store(&mut c1[0], &acc1);
+    }
+    if C % 2 == 1 {
+        let (cj, bj) = (&mut crest[0], &bcols[C - 1]);
         let mut acc = [0.0_f64; R];
         for (ak, &bkj) in acols.iter().zip(bj).take(K) {
             let s = alpha * bkj;
@@ -48,13 +75,75 @@ fn kern<const N: usize, const R: usize, const K: usize, const C: usize>(
                 *x += aik * s;
             }
         }
-        if beta == 0.0 {
-            cj[..R].copy_from_slice(&acc);
-        } else {
-            for (x, &v) in cj.iter_mut().zip(&acc) {
-                *x = beta * *x + v;
+        store(cj, &acc);
+    }
+}
+
+/// `c = a b` for `a = [[0, I], [a₂₁, a₂₂]]` (`N = 2M`, `b` with `C` columns): the top `M`
+/// rows of `c` are the bottom rows of `b` (exactly what the general kernel's sums of `0·b` and
+/// `1·b` give), the bottom rows the general kernel's sums restricted to rows `M..N` of `a`.
+fn kern_shift<const N: usize, const M: usize, const C: usize>(
+    c: &mut SMatrix<f64, N, N>,
+    a: &SMatrix<f64, N, N>,
+    b: &SMatrix<f64, N, N>,
+) {
+    let acols = &a.data.0;
+    for (cj, bj) in c.data.0.iter_mut().zip(&b.data.0).take(C) {
+        let mut acc = [0.0_f64; M];
+        for (ak, &bkj) in acols.iter().zip(bj) {
+            for (x, &aik) in acc.iter_mut().zip(&ak[M..]) {
+                *x += aik * bkj;
             }
         }
+        cj[..M].copy_from_slice(&bj[M..]);
+        cj[M..].copy_from_slice(&acc);
+    }
+}
+
+/// `c₂₂ = a₂ b₂` (rows `M..N` of `a` times columns `M..N` of `b`, `N = 2M`) into the lower-right
+/// block of `c`, each entry the general kernel's sum in the same order; `c₁₂ = c₂₁ᵀ` (mirror).
+fn kern_sym_rest<const N: usize, const M: usize>(
+    c: &mut SMatrix<f64, N, N>,
+    a: &SMatrix<f64, N, N>,
+    b: &SMatrix<f64, N, N>,
+) {
+    let acols = &a.data.0;
+    for j in M..N {
+        let bj = &b.data.0[j];
+        let mut acc = [0.0_f64; M];
+        for (ak, &bkj) in acols.iter().zip(bj) {
+            for (x, &aik) in acc.iter_mut().zip(&ak[M..]) {
+                *x += aik * bkj;
+            }
+        }
+        c.data.0[j][M..].copy_from_slice(&acc);
+        for i in 0..M {
+            c.data.0[j][i] = c.data.0[i][j];
+        }
+    }
+}
+
+/// `d = g y` for `g = [[0], [g₂]]` (`N × M`, `N = 2M`) and `y` (`M × N`) with its first `M`
+/// columns zero: only the lower-right `M × M` block is nonzero, each entry the general kernel's
+/// sum `Σ_k g_ik y_kj` in the same order.
+fn kern_gram_zero_top<const N: usize, const M: usize>(
+    d: &mut SMatrix<f64, N, N>,
+    g: &SMatrix<f64, N, N>,
+    y: &SMatrix<f64, N, N>,
+) {
+    let gcols = &g.data.0;
+    for (j, (dj, yj)) in d.data.0.iter_mut().zip(&y.data.0).enumerate() {
+        dj.fill(0.0);
+        if j < M {
+            continue;
+        }
+        let mut acc = [0.0_f64; M];
+        for (gk, &ykj) in gcols.iter().zip(yj).take(M) {
+            for (x, &gik) in acc.iter_mut().zip(&gk[M..]) {
+                *x += gik * ykj;
+            }
+        }
+        dj[M..].copy_from_slice(&acc);
     }
 }
 
@@ -93,15 +182,16 @@ fn cholesky_fixed<const N: usize, const D: usize>(a: &mut SMatrix<f64, N, N>) ->
     Some(if D == 0 { 1.0 } else { (dmin / dmax).powi(2) })
 }
 
-/// Cholesky solve with a compile-time order `D` on the first `cols` columns of `b`: the same
+/// Cholesky solve with a compile-time order `D` on columns `first..cols` of `b`: the same
 /// operations in the same order as [`super::ops::chol_solve_cols`] (identical results), unrolled.
 fn chol_solve_fixed<const N: usize, const D: usize>(
     l: &SMatrix<f64, N, N>,
     b: &mut SMatrix<f64, N, N>,
+    first: usize,
     cols: usize,
 ) {
     let lc = &l.data.0;
-    for x in b.data.0.iter_mut().take(cols) {
+    for x in b.data.0.iter_mut().take(cols).skip(first) {
         // Forward: L y = b.
         for k in 0..D {
             let xk = x[k] / lc[k][k];
@@ -182,11 +272,41 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
     }
     fn chol_solve(l: &Self::Mat, b: &mut Self::Mat) {
         if l.r == M && b.r == M {
-            chol_solve_fixed::<N, M>(&l.m, &mut b.m, b.c);
+            chol_solve_fixed::<N, M>(&l.m, &mut b.m, 0, b.c);
         } else if l.r == N && b.r == N {
-            chol_solve_fixed::<N, N>(&l.m, &mut b.m, b.c);
+            chol_solve_fixed::<N, N>(&l.m, &mut b.m, 0, b.c);
         } else {
             super::ops::chol_solve_cols::<Self>(l, b);
+        }
+    }
+    fn mul_shift_top(c: &mut Self::Mat, a: &Self::Mat, b: &Self::Mat) {
+        let square = (a.r, a.c) == (N, N) && b.r == N && (c.r, c.c) == (N, b.c);
+        match b.c {
+            _ if N != 2 * M || !square => super::structure::mul_shift_top_general::<Self>(c, a, b),
+            cols if cols == N => kern_shift::<N, M, N>(&mut c.m, &a.m, &b.m),
+            cols if cols == M => kern_shift::<N, M, M>(&mut c.m, &a.m, &b.m),
+            _ => super::structure::mul_shift_top_general::<Self>(c, a, b),
+        }
+    }
+    fn mul_symmetric(c: &mut Self::Mat, a: &Self::Mat, b: &Self::Mat) -> bool {
+        let square = [(a.r, a.c), (b.r, b.c), (c.r, c.c)] == [(N, N); 3];
+        if N == 2 * M && square {
+            // Columns 0..M (blocks c₁₁, c₂₁) by the general kernel, then c₂₂ and the mirror.
+            kern::<N, N, N, M>(&mut c.m, 0.0, 1.0, &a.m, false, &b.m);
+            kern_sym_rest::<N, M>(&mut c.m, &a.m, &b.m);
+            true
+        } else {
+            super::structure::mul_symmetric_general::<Self>(c, a, b)
+        }
+    }
+    fn gram_zero_top(d: &mut Self::Mat, l: &Self::Mat, g: &Self::Mat, y: &mut Self::Mat) {
+        let shapes = (g.r, g.c) == (N, M) && (y.r, y.c) == (M, N) && (d.r, d.c) == (N, N);
+        if N == 2 * M && shapes && l.r == M {
+            // The first M columns of y = gᵀ are zero and stay zero under the solve.
+            chol_solve_fixed::<N, M>(&l.m, &mut y.m, M, N);
+            kern_gram_zero_top::<N, M>(&mut d.m, &g.m, &y.m);
+        } else {
+            super::structure::gram_zero_top_general::<Self>(d, l, g, y);
         }
     }
     fn add_sym_part(a: &mut Self::Mat, alpha: f64, b: &Self::Mat) {

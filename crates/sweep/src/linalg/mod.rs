@@ -8,11 +8,13 @@ mod faer_backend;
 mod fixed_backend;
 mod nalgebra_backend;
 mod ops;
+mod structure;
 
 pub(crate) use faer_backend::Faer;
 pub(crate) use fixed_backend::Fixed;
 pub(crate) use nalgebra_backend::{NalgebraHeap, NalgebraStack, STACK_CAPACITY};
 pub(crate) use ops::*;
+pub(crate) use structure::{is_shift_top, is_zero_top};
 
 /// Column-major dense matrices with a product kernel.
 pub(crate) trait LinAlg {
@@ -60,6 +62,23 @@ pub(crate) trait LinAlg {
     /// `out = diag(d) · a`, see [`ops::mul_diag_left`].
     fn mul_diag_left(out: &mut Self::Mat, d: &Self::Mat, a: &Self::Mat) {
         ops::mul_diag_left_cols::<Self>(out, d, a)
+    }
+    /// `c = a b` for `a` whose top rows are `[0 | I]` ([`is_shift_top`]; the caller checks):
+    /// see [`structure`].
+    fn mul_shift_top(c: &mut Self::Mat, a: &Self::Mat, b: &Self::Mat) {
+        structure::mul_shift_top_general::<Self>(c, a, b)
+    }
+    /// `c = a b` for square `a`, `b` whose product is symmetric (e.g. `(P E) P` with `P`, `E`
+    /// symmetric): the lower triangle formed, the upper mirrored where a backend can (see
+    /// [`structure`]). Returns whether `c` is exactly symmetric (mirrored).
+    fn mul_symmetric(c: &mut Self::Mat, a: &Self::Mat, b: &Self::Mat) -> bool {
+        structure::mul_symmetric_general::<Self>(c, a, b)
+    }
+    /// `y = L⁻ᵀL⁻¹ y` (in place, `l` the Cholesky factor of `H_ττ`), then `d = g y`, for `g`
+    /// with its top rows zero ([`is_zero_top`]; the caller checks) and `y = gᵀ` on entry: see
+    /// [`structure`].
+    fn gram_zero_top(d: &mut Self::Mat, l: &Self::Mat, g: &Self::Mat, y: &mut Self::Mat) {
+        structure::gram_zero_top_general::<Self>(d, l, g, y)
     }
     /// `dst = src` from packed column-major data of `dst`'s shape (leading dimension = rows).
     fn load_packed(dst: &mut Self::Mat, src: &[f64]) {
