@@ -39,6 +39,9 @@ pub(crate) struct Coeffs<B: LinAlg> {
     pub hxx_diag: bool,
     /// `M` (continuous) or `F` (ZOH) has top rows `[0 | I]` (module `linalg::structure`).
     pub shift_top: bool,
+    /// `H_xτ = 0` exactly (a tracking cost): the ZOH skips its products and sums, which would
+    /// only add zeros.
+    pub hxu_zero: bool,
     /// `hxx`, `hxx_diag` hold a loaded `H_xx`.
     hxx_current: bool,
     /// `l` is the Cholesky factor of the current `huu` (a later load with the same `H_ττ`
@@ -85,6 +88,7 @@ impl<B: LinAlg> Coeffs<B> {
             e_diag: false,
             hxx_diag: false,
             shift_top: false,
+            hxu_zero: false,
             hxx_current: false,
             l_current: false,
             e_current: false,
@@ -109,6 +113,7 @@ impl<B: LinAlg> Coeffs<B> {
         let huu_same = self.l_current && same_bits::<B>(&self.huu, st.huu.as_slice());
         let hxx_same = self.hxx_current && same_bits::<B>(&self.hxx, st.hxx.as_slice());
         let cross_zero = st.hxu.iter().all(|v| *v == 0.0);
+        self.hxu_zero = cross_zero;
         if self.zoh_only {
             la::load::<B>(&mut self.f, &st.f);
         } else {

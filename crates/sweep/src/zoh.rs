@@ -87,10 +87,14 @@ fn rhs<B: LinAlg>(c: &Coeffs<B>, y: &Zoh<B>, hphi: &mut B::Mat, hgam: &mut B::Ma
     } else {
         B::mul(hgam, false, 1.0, &c.hxx, false, &y.gam);
     }
-    la::axpy::<B>(hgam, 1.0, &c.hxu);
+    if !c.hxu_zero {
+        la::axpy::<B>(hgam, 1.0, &c.hxu);
+    }
     B::mul(&mut d.nd, false, 1.0, &y.phi, true, hgam);
     B::mul(&mut d.rd, false, 1.0, &y.gam, true, hgam);
-    B::mul(&mut d.rd, true, 1.0, &c.hxu, true, &y.gam);
+    if !c.hxu_zero {
+        B::mul(&mut d.rd, true, 1.0, &c.hxu, true, &y.gam);
+    }
     la::axpy::<B>(&mut d.rd, 1.0, &c.huu);
     la::symmetrize::<B>(&mut d.rd);
 }

@@ -39,7 +39,8 @@ impl KnotLinearizer {
         }
     }
 
-    /// `F`, `G` at `(q, qd, qdd)` into `out.f`, `out.g` (the other blocks are left alone).
+    /// `F`, `G` at `(q, qd, qdd)` into `out.f`, `out.g` (of the shapes of `Stage::zeros(2n, n)`;
+    /// the other blocks are left alone).
     fn linearize(
         &mut self,
         model: &Model,
@@ -55,32 +56,43 @@ impl KnotLinearizer {
         let lin = self.ws.linearize(model, q, qd, qdd).map_err(err)?;
         // A = M is symmetric: its column-major storage is also row-major.
         self.chol.copy_from_slice(lin.a.as_slice());
-        for i in 0..n {
-            let row = &mut self.x[i * w..(i + 1) * w];
-            for j in 0..n {
-                row[j] = -lin.c[(i, j)];
-                row[n + j] = -lin.b[(i, j)];
-                row[2 * n + j] = if i == j { 1.0 } else { 0.0 };
+        // Row i of [-C | -B | I]: column-major C, B read along their column `j` strides.
+        let (c, b) = (lin.c.as_slice(), lin.b.as_slice());
+        for (i, row) in self.x.chunks_exact_mut(w).enumerate() {
+            let (rc, rest) = row.split_at_mut(n);
+            let (rb, ri) = rest.split_at_mut(n);
+            for (j, ((xc, xb), xi)) in rc.iter_mut().zip(rb).zip(ri).enumerate() {
+                *xc = -c[j * n + i];
+                *xb = -b[j * n + i];
+                *xi = if i == j { 1.0 } else { 0.0 };
             }
         }
         cholesky_in_place(&mut self.chol, n).map_err(err)?;
         solve_rows(&self.chol, n, &mut self.x);
-        out.f.fill(0.0);
-        out.g.fill(0.0);
-        for i in 0..n {
-            out.f[(i, n + i)] = 1.0;
-            let row = &self.x[i * w..(i + 1) * w];
-            for j in 0..2 * n {
-                out.f[(n + i, j)] = row[j];
-            }
-            for j in 0..n {
-                out.g[(n + i, j)] = row[2 * n + j];
-            }
-        }
-        if !(out.f.iter().all(|v| v.is_finite()) && out.g.iter().all(|v| v.is_finite())) {
+        if !self.x.iter().all(|v| v.is_finite()) {
             return Err(SimError::Dynamics(format!(
                 "non-finite state-space matrices at t = {t}"
             )));
+        }
+        // Column-major F (2n x 2n) and G (2n x n): rows n.. of column j are column j of the
+        // solution block (row-major n x 3n).
+        let nx = 2 * n;
+        let f = out.f.as_mut_slice();
+        f.fill(0.0);
+        for (j, col) in f.chunks_exact_mut(nx).enumerate() {
+            if j >= n {
+                col[j - n] = 1.0;
+            }
+            for (i, v) in col[n..].iter_mut().enumerate() {
+                *v = self.x[i * w + j];
+            }
+        }
+        let g = out.g.as_mut_slice();
+        for (j, col) in g.chunks_exact_mut(nx).enumerate() {
+            col[..n].fill(0.0);
+            for (i, v) in col[n..].iter_mut().enumerate() {
+                *v = self.x[i * w + 2 * n + j];
+            }
         }
         Ok(())
     }
