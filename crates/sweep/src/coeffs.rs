@@ -39,6 +39,8 @@ pub(crate) struct Coeffs<B: LinAlg> {
     pub hxx_diag: bool,
     /// `M` (continuous) or `F` (ZOH) has top rows `[0 | I]` (module `linalg::structure`).
     pub shift_top: bool,
+    /// `x` holds zeros (set by a load without cross weight).
+    x_zero: bool,
     /// `H_xτ = 0` exactly (a tracking cost): the ZOH skips its products and sums, which would
     /// only add zeros.
     pub hxu_zero: bool,
@@ -60,13 +62,20 @@ pub(crate) struct Coeffs<B: LinAlg> {
 /// differ, NaN equals itself).
 fn same_bits<B: LinAlg>(a: &B::Mat, b: &[f64]) -> bool {
     let (r, c) = B::shape(a);
+    // Branch-free: OR of the XORed bit patterns, column by column (vectorizes; this runs on
+    // every stage load).
     b.len() == r * c
-        && (0..c).all(|j| {
+        && (0..c).fold(0_u64, |acc, j| {
             B::col(a, j)
                 .iter()
                 .zip(&b[j * r..(j + 1) * r])
-                .all(|(x, y)| x.to_bits() == y.to_bits())
-        })
+                .fold(acc, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits()))
+        }) == 0
+}
+
+/// Every entry is `±0.0` (branch-free: the OR of the bit patterns without the sign bit).
+fn all_zero(v: &[f64]) -> bool {
+    v.iter().fold(0_u64, |acc, x| acc | (x.to_bits() << 1)) == 0
 }
 
 impl<B: LinAlg> Coeffs<B> {
@@ -89,6 +98,7 @@ impl<B: LinAlg> Coeffs<B> {
             hxx_diag: false,
             shift_top: false,
             hxu_zero: false,
+            x_zero: false,
             hxx_current: false,
             l_current: false,
             e_current: false,
@@ -112,7 +122,7 @@ impl<B: LinAlg> Coeffs<B> {
         self.t = t;
         let huu_same = self.l_current && same_bits::<B>(&self.huu, st.huu.as_slice());
         let hxx_same = self.hxx_current && same_bits::<B>(&self.hxx, st.hxx.as_slice());
-        let cross_zero = st.hxu.iter().all(|v| *v == 0.0);
+        let cross_zero = all_zero(st.hxu.as_slice());
         self.hxu_zero = cross_zero;
         if self.zoh_only {
             la::load::<B>(&mut self.f, &st.f);
@@ -157,7 +167,10 @@ impl<B: LinAlg> Coeffs<B> {
         if cross_zero {
             // No cross weight (a tracking cost): X = 0, M = F and E = H_xx, so the two products
             // with X, which would only add zeros, are skipped.
-            la::scale::<B>(&mut self.x, 0.0);
+            if !self.x_zero {
+                la::scale::<B>(&mut self.x, 0.0);
+                self.x_zero = true;
+            }
             if !(hxx_same && self.e_current) {
                 la::load::<B>(&mut self.e, &st.hxx);
                 la::symmetrize::<B>(&mut self.e);
@@ -169,6 +182,7 @@ impl<B: LinAlg> Coeffs<B> {
         }
         self.e_current = false;
         la::load::<B>(&mut self.e, &st.hxx);
+        self.x_zero = false;
         la::copy::<B>(&mut self.x, &self.hxu_t);
         la::chol_solve::<B>(&self.l, &mut self.x);
         B::mul(&mut self.mm, true, -1.0, &self.g, false, &self.x);

@@ -99,11 +99,12 @@ impl<B: LinAlg> Srq<B> {
             la::add_scaled::<B>(&mut self.q, &y.q, alpha, &k.q);
         }
     }
-    fn axpy(&mut self, alpha: f64, k: &Self) {
-        la::axpy::<B>(&mut self.s, alpha, &k.s);
-        la::axpy::<B>(&mut self.r, alpha, &k.r);
+    /// The RK4 update `self += a₁k₁ + ... + a₄k₄` (terms added in order).
+    fn rk4_update(&mut self, a: [f64; 4], k: &[Self; 4]) {
+        la::axpy4::<B>(&mut self.s, a, [&k[0].s, &k[1].s, &k[2].s, &k[3].s]);
+        la::axpy4::<B>(&mut self.r, a, [&k[0].r, &k[1].r, &k[2].r, &k[3].r]);
         if self.has_q {
-            la::axpy::<B>(&mut self.q, alpha, &k.q);
+            la::axpy4::<B>(&mut self.q, a, [&k[0].q, &k[1].q, &k[2].q, &k[3].q]);
         }
     }
 }
@@ -379,10 +380,7 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
             rhs_fn(c1, &tmp, &mut rw, k3);
             tmp.set_combo(&y, -hh, k3);
             rhs_fn(c2, &tmp, &mut rw, k4);
-            y.axpy(-hh / 6.0, k1);
-            y.axpy(-hh / 3.0, k2);
-            y.axpy(-hh / 3.0, k3);
-            y.axpy(-hh / 6.0, k4);
+            y.rk4_update([-hh / 6.0, -hh / 3.0, -hh / 3.0, -hh / 6.0], &k);
             la::symmetrize::<B>(&mut y.s);
             if y.has_q {
                 la::symmetrize::<B>(&mut y.q);

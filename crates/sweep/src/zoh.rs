@@ -38,12 +38,21 @@ impl<B: LinAlg> Zoh<B> {
         la::add_scaled::<B>(&mut self.nd, &y.nd, a, &k.nd);
         la::add_scaled::<B>(&mut self.rd, &y.rd, a, &k.rd);
     }
-    fn axpy(&mut self, a: f64, k: &Self) {
-        la::axpy::<B>(&mut self.phi, a, &k.phi);
-        la::axpy::<B>(&mut self.gam, a, &k.gam);
-        la::axpy::<B>(&mut self.qd, a, &k.qd);
-        la::axpy::<B>(&mut self.nd, a, &k.nd);
-        la::axpy::<B>(&mut self.rd, a, &k.rd);
+    /// The RK4 update `self += a₁k₁ + ... + a₄k₄` (terms added in order).
+    fn rk4_update(&mut self, a: [f64; 4], k: &[Self; 4]) {
+        la::axpy4::<B>(
+            &mut self.phi,
+            a,
+            [&k[0].phi, &k[1].phi, &k[2].phi, &k[3].phi],
+        );
+        la::axpy4::<B>(
+            &mut self.gam,
+            a,
+            [&k[0].gam, &k[1].gam, &k[2].gam, &k[3].gam],
+        );
+        la::axpy4::<B>(&mut self.qd, a, [&k[0].qd, &k[1].qd, &k[2].qd, &k[3].qd]);
+        la::axpy4::<B>(&mut self.nd, a, [&k[0].nd, &k[1].nd, &k[2].nd, &k[3].nd]);
+        la::axpy4::<B>(&mut self.rd, a, [&k[0].rd, &k[1].rd, &k[2].rd, &k[3].rd]);
     }
 }
 
@@ -198,10 +207,7 @@ impl<B: LinAlg> ZohIntegrator<B> {
             rhs(c1, &self.tmp, hphi, hgam, k3);
             self.tmp.set_combo(y, hh, k3);
             rhs(c2, &self.tmp, hphi, hgam, k4);
-            y.axpy(hh / 6.0, k1);
-            y.axpy(hh / 3.0, k2);
-            y.axpy(hh / 3.0, k3);
-            y.axpy(hh / 6.0, k4);
+            y.rk4_update([hh / 6.0, hh / 3.0, hh / 3.0, hh / 6.0], &self.k);
             la::symmetrize::<B>(&mut y.qd);
             la::symmetrize::<B>(&mut y.rd);
             // The end of this step is the start of the next; the old start (the stage at this

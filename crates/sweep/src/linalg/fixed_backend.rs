@@ -253,6 +253,30 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
             super::ops::axpy_cols::<Self>(y, alpha, x);
         }
     }
+    fn axpy4(y: &mut Self::Mat, a: [f64; 4], k: [&Self::Mat; 4]) {
+        if (y.r, y.c) == (N, N) {
+            // One pass, the four terms per entry in the order of four axpys (same bits).
+            let ys = y.m.as_mut_slice();
+            let ks = k.map(|m| m.m.as_slice());
+            for (i, v) in ys.iter_mut().enumerate() {
+                let mut x = *v;
+                x += a[0] * ks[0][i];
+                x += a[1] * ks[1][i];
+                x += a[2] * ks[2][i];
+                x += a[3] * ks[3][i];
+                *v = x;
+            }
+        } else {
+            for (ai, ki) in a.into_iter().zip(k) {
+                Self::axpy(y, ai, ki);
+            }
+        }
+    }
+    fn transpose_into(dst: &mut Self::Mat, src: &Self::Mat) {
+        // The whole buffer: the logical `c × r` block of `dst` is the transposed logical block
+        // of `src`; entries outside the logical shapes are never read.
+        dst.m = src.m.transpose();
+    }
     fn symmetrize(a: &mut Self::Mat) {
         if a.r == N {
             let t = a.m.transpose();

@@ -39,6 +39,17 @@ pub(crate) trait LinAlg {
     fn axpy(y: &mut Self::Mat, alpha: f64, x: &Self::Mat) {
         ops::axpy_cols::<Self>(y, alpha, x)
     }
+    /// `y += a₁k₁ + a₂k₂ + a₃k₃ + a₄k₄`, each term added in turn (four [`LinAlg::axpy`]s;
+    /// a backend may fuse them into one pass with the same per-entry operations).
+    fn axpy4(y: &mut Self::Mat, a: [f64; 4], k: [&Self::Mat; 4]) {
+        for (ai, ki) in a.into_iter().zip(k) {
+            Self::axpy(y, ai, ki);
+        }
+    }
+    /// `dst = srcᵀ` (`dst` of the transposed shape).
+    fn transpose_into(dst: &mut Self::Mat, src: &Self::Mat) {
+        ops::transpose_into_elems::<Self>(dst, src)
+    }
     /// `a = (a + aᵀ)/2` (square `a`).
     fn symmetrize(a: &mut Self::Mat) {
         ops::symmetrize_elems::<Self>(a)

@@ -91,6 +91,11 @@ pub(crate) fn add_sym_part_elems<B: LinAlg + ?Sized>(a: &mut B::Mat, alpha: f64,
 
 /// `dst = srcᵀ`.
 pub(crate) fn transpose_into<B: LinAlg>(dst: &mut B::Mat, src: &B::Mat) {
+    B::transpose_into(dst, src)
+}
+
+/// [`transpose_into`] element by element (the default of [`LinAlg::transpose_into`]).
+pub(crate) fn transpose_into_elems<B: LinAlg + ?Sized>(dst: &mut B::Mat, src: &B::Mat) {
     let (r, c) = B::shape(src);
     for j in 0..c {
         let s = B::col(src, j);
@@ -98,6 +103,11 @@ pub(crate) fn transpose_into<B: LinAlg>(dst: &mut B::Mat, src: &B::Mat) {
             set::<B>(dst, j, i, s[i]);
         }
     }
+}
+
+/// `y += a₁k₁ + a₂k₂ + a₃k₃ + a₄k₄`, the four terms added in that order (the RK4 update).
+pub(crate) fn axpy4<B: LinAlg>(y: &mut B::Mat, a: [f64; 4], k: [&B::Mat; 4]) {
+    B::axpy4(y, a, k)
 }
 
 /// Max |entry|, or NaN if any entry is non-finite.
