@@ -8,11 +8,13 @@ mod faer_backend;
 mod fixed_backend;
 mod nalgebra_backend;
 mod ops;
+mod structure;
 
 pub(crate) use faer_backend::Faer;
 pub(crate) use fixed_backend::Fixed;
 pub(crate) use nalgebra_backend::{NalgebraHeap, NalgebraStack, STACK_CAPACITY};
 pub(crate) use ops::*;
+pub(crate) use structure::{is_shift_top, is_zero_top};
 
 /// Column-major dense matrices with a product kernel.
 pub(crate) trait LinAlg {
@@ -37,6 +39,17 @@ pub(crate) trait LinAlg {
     fn axpy(y: &mut Self::Mat, alpha: f64, x: &Self::Mat) {
         ops::axpy_cols::<Self>(y, alpha, x)
     }
+    /// `y += a₁k₁ + a₂k₂ + a₃k₃ + a₄k₄`, each term added in turn (four [`LinAlg::axpy`]s;
+    /// a backend may fuse them into one pass with the same per-entry operations).
+    fn axpy4(y: &mut Self::Mat, a: [f64; 4], k: [&Self::Mat; 4]) {
+        for (ai, ki) in a.into_iter().zip(k) {
+            Self::axpy(y, ai, ki);
+        }
+    }
+    /// `dst = srcᵀ` (`dst` of the transposed shape).
+    fn transpose_into(dst: &mut Self::Mat, src: &Self::Mat) {
+        ops::transpose_into_elems::<Self>(dst, src)
+    }
     /// `a = (a + aᵀ)/2` (square `a`).
     fn symmetrize(a: &mut Self::Mat) {
         ops::symmetrize_elems::<Self>(a)
@@ -60,6 +73,23 @@ pub(crate) trait LinAlg {
     /// `out = diag(d) · a`, see [`ops::mul_diag_left`].
     fn mul_diag_left(out: &mut Self::Mat, d: &Self::Mat, a: &Self::Mat) {
         ops::mul_diag_left_cols::<Self>(out, d, a)
+    }
+    /// `c = a b` for `a` whose top rows are `[0 | I]` ([`is_shift_top`]; the caller checks):
+    /// see [`structure`].
+    fn mul_shift_top(c: &mut Self::Mat, a: &Self::Mat, b: &Self::Mat) {
+        structure::mul_shift_top_general::<Self>(c, a, b)
+    }
+    /// `c = a b` for square `a`, `b` whose product is symmetric (e.g. `(P E) P` with `P`, `E`
+    /// symmetric): the lower triangle formed, the upper mirrored where a backend can (see
+    /// [`structure`]). Returns whether `c` is exactly symmetric (mirrored).
+    fn mul_symmetric(c: &mut Self::Mat, a: &Self::Mat, b: &Self::Mat) -> bool {
+        structure::mul_symmetric_general::<Self>(c, a, b)
+    }
+    /// `y = L⁻ᵀL⁻¹ y` (in place, `l` the Cholesky factor of `H_ττ`), then `d = g y`, for `g`
+    /// with its top rows zero ([`is_zero_top`]; the caller checks) and `y = gᵀ` on entry: see
+    /// [`structure`].
+    fn gram_zero_top(d: &mut Self::Mat, l: &Self::Mat, g: &Self::Mat, y: &mut Self::Mat) {
+        structure::gram_zero_top_general::<Self>(d, l, g, y)
     }
     /// `dst = src` from packed column-major data of `dst`'s shape (leading dimension = rows).
     fn load_packed(dst: &mut Self::Mat, src: &[f64]) {
