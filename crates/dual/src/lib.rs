@@ -10,7 +10,8 @@
 //! Modules: `dual` (type, constructors, chain rule), `ops` (operators), `float`
 //! (`num_traits::Float`: elementary functions and their derivatives, with the conventions at
 //! non-differentiable points), `num` (other `num_traits`), `scalar` ([`Scalar`]),
-//! `derivatives` ([`derivative`], [`gradient`], [`jacobian`], [`hessian`]), `nalgebra_impl`
+//! `derivatives` ([`derivative`], [`gradient`], [`jacobian`], [`hessian`]), `taylor2`
+//! ([`Taylor2`]: value, gradient and packed symmetric Hessian, for one-pass Hessians), `nalgebra_impl`
 //! (feature `nalgebra`: simba's `ComplexField` and `RealField`, recursively, so nalgebra
 //! decompositions run on nested duals).
 //!
@@ -80,9 +81,11 @@ mod nalgebra_impl;
 mod num;
 mod ops;
 mod scalar;
+mod taylor2;
 
 pub use derivatives::{
     derivative, gradient, hessian, hyper_variables, jacobian, second_derivative, variables,
 };
 pub use dual::Dual;
 pub use scalar::Scalar;
+pub use taylor2::{Taylor2, tri};

@@ -1,6 +1,7 @@
 //! Preallocated dual-number workspaces and result buffers.
 
 use super::chain_pass::ChainBuffers;
+use super::chain_pass2::Chain2Buffers;
 use super::seed::{HYPER_WIDTH, Hyper, Tangent};
 use super::types::{CostateHessian, Linearization, SecondOrder, StateSpace};
 use crate::data::Data;
@@ -11,6 +12,8 @@ use dual::Dual;
 pub(crate) struct DerivativeBuffers {
     pub(crate) tangent: Data<Tangent>,
     pub(crate) chain: ChainBuffers,
+    /// The second-order chain pass ([`super::chain_pass2`]).
+    pub(crate) chain2: Chain2Buffers,
     pub(crate) hyper: Data<Hyper>,
     /// `Dual<f64, 6>` CRBA for `dM/dq` (6 directions per chunk: `q` only).
     pub(crate) q_tangent: Data<Dual<f64, HYPER_WIDTH>>,
@@ -31,6 +34,7 @@ impl DerivativeBuffers {
         DerivativeBuffers {
             tangent: Data::with_dof(n),
             chain: ChainBuffers::new(n),
+            chain2: Chain2Buffers::new(n),
             hyper: Data::with_dof(n),
             q_tangent: Data::with_dof(n),
             q_in: vec![Dual::constant(0.0); n],

@@ -8,6 +8,7 @@
 
 mod buffers;
 mod chain_pass;
+mod chain_pass2;
 mod costate;
 mod first;
 mod motor;

@@ -1,7 +1,12 @@
-//! Second order: `d2 tau / dq2`, `d2 tau / dq dqd`, `d2 tau / dqd2` by hyper-dual RNEA passes
-//! over `(q, qd)` (blocks of `Dual<Dual<f64, 6>, 6>`, upper triangle of the symmetric Hessian),
-//! and `dM / dq` by a `Dual<f64, 6>` CRBA pass over `q`.
+//! Second order: `d2 tau / dq2`, `d2 tau / dq dqd`, `d2 tau / dqd2` and `dM / dq`.
+//!
+//! The Hessian blocks of `tau` in `(q, qd)`: for up to six revolute z joints (every DH arm, the
+//! PUMA-560) one second-order chain pass on [`dual::Taylor2`] (`chain_pass2`); otherwise
+//! hyper-dual RNEA passes over `(q, qd)` (blocks of `Dual<Dual<f64, 6>, 6>`, upper triangle of
+//! the symmetric Hessian), also available as [`Workspace::second_order_nested`] for checks.
+//! `dM / dq` by a `Dual<f64, 6>` CRBA pass over `q` in both cases.
 
+use super::chain_pass2::{self, chain_rnea2};
 use super::seed::{HYPER_WIDTH, Hyper, chunks, seed1, seed2};
 use super::types::SecondOrder;
 use crate::algorithm::{crba_with, rnea_with};
@@ -25,6 +30,49 @@ impl Workspace {
         check_input("q", q, n)?;
         check_input("qd", qd, n)?;
         check_input("qdd", qdd, n)?;
+        if chain_pass2::applies(model) {
+            let d = &mut self.deriv;
+            chain_rnea2(model, &mut d.chain2, q, qd, qdd);
+            let so = &mut d.so;
+            // Direction 2 j is q_j, 2 j + 1 is qd_j.
+            for (i, t) in d.chain2.tau.iter().enumerate() {
+                for j in 0..n {
+                    for k in 0..n {
+                        so.d2tau_dq2.set(i, j, k, t.hessian(2 * j, 2 * k));
+                        so.d2tau_dq_dqd.set(i, j, k, t.hessian(2 * j, 2 * k + 1));
+                        so.d2tau_dqd2.set(i, j, k, t.hessian(2 * j + 1, 2 * k + 1));
+                    }
+                }
+            }
+            return self.finish_second_order(model, q);
+        }
+        self.hessian_blocks_nested(model, q, qd, qdd);
+        self.finish_second_order(model, q)
+    }
+
+    /// [`Workspace::second_order`] by the generic hyper-dual passes only (never the chain
+    /// pass): the reference the chain pass is tested against.
+    #[doc(hidden)]
+    pub fn second_order_nested(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+    ) -> Result<&SecondOrder, DynamicsError> {
+        self.check(model)?;
+        let n = self.n;
+        check_input("q", q, n)?;
+        check_input("qd", qd, n)?;
+        check_input("qdd", qdd, n)?;
+        self.hessian_blocks_nested(model, q, qd, qdd);
+        self.finish_second_order(model, q)
+    }
+
+    /// The three Hessian blocks of `tau` by `Dual<Dual<f64, 6>, 6>` RNEA passes over pairs of
+    /// chunks of `(q, qd)` (upper triangle of chunk pairs, the lower one by symmetry).
+    fn hessian_blocks_nested(&mut self, model: &Model, q: &[f64], qd: &[f64], qdd: &[f64]) {
+        let n = self.n;
         let d = &mut self.deriv;
         let [hq, hqd, hqdd] = &mut d.h_in;
         for i in 0..n {
@@ -58,6 +106,17 @@ impl Workspace {
                 }
             }
         }
+    }
+
+    /// `dM / dq` and the finiteness check of all four tensors.
+    fn finish_second_order(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+    ) -> Result<&SecondOrder, DynamicsError> {
+        let n = self.n;
+        let d = &mut self.deriv;
+        let so = &mut d.so;
         // dM_ij / dq_k from the CRBA on dual q: n directions, so chunks of the hyper-dual's
         // inner width (6) rather than the 12 of the first-order pass (half of them unused).
         let tq = &mut d.q_in;

@@ -1,0 +1,381 @@
+//! [`Taylor2`]: a symmetric second-order Taylor number, value, gradient and the upper triangle
+//! of the Hessian in `N` directions.
+//!
+//! A hyper-dual `Dual<Dual<f64, N>, N>` carries `(N + 1)^2` parts and computes both mixed
+//! derivatives `d2f/dx_j dx_k` and `d2f/dx_k dx_j` (equal, by symmetry), and the gradient twice.
+//! `Taylor2<N, H>` keeps each of them once: `1 + N + N (N + 1) / 2` parts (91 instead of 169 for
+//! `N = 12`). Its arithmetic is the truncated product of second-order Taylor polynomials:
+//!
+//! * product: `(ab)_j = a_j b + a b_j`, `(ab)_jk = a_jk b + a b_jk + a_j b_k + a_k b_j`;
+//! * unary `g(a)` (the chain rule, in [`Taylor2::chain`] only):
+//!   `g(a)_j = g'(a) a_j`, `g(a)_jk = g'(a) a_jk + g''(a) a_j a_k`.
+//!
+//! These are exactly the rules nested dual numbers apply (their `eps[k].eps[j]` part follows
+//! the same recursion), so the results equal those of `Dual<Dual<f64, N>, N>` up to the
+//! rounding order of the sums.
+//!
+//! Layout: the Hessian is packed by columns of its upper triangle,
+//! `(j, k)` with `j <= k` at index `k (k + 1) / 2 + j` ([`tri`]). The triangle of the first `M`
+//! directions is then the prefix of length `M (M + 1) / 2`, so narrowing to fewer directions
+//! ([`Taylor2::narrow`]) and zero-padding back ([`Taylor2::widen`]) are prefix copies.
+//!
+//! `H` must be `N (N + 1) / 2` (stable Rust cannot compute an array length from `N`); a wrong
+//! `H` fails to compile where the type is constructed.
+//!
+//! ```
+//! use dual::Taylor2;
+//! // f(x, y) = x^2 y + sin(y): f_xy = 2x, f_yy = -sin(y).
+//! let x = Taylor2::<2, 3>::variable(1.5, 0);
+//! let y = Taylor2::<2, 3>::variable(0.5, 1);
+//! let f = x * x * y + y.sin();
+//! assert_eq!(f.hessian(0, 1), 3.0);
+//! assert_eq!(f.hessian(1, 0), 3.0);
+//! assert!((f.hessian(1, 1) + 0.5f64.sin()).abs() < 1e-15);
+//! assert_eq!(f.grad[0], 1.5);
+//! ```
+//!
+//! Only the operations the dynamics passes need are implemented (the field operations, scaling
+//! by `f64`, and a few elementary functions); the full [`crate::Scalar`] set is `Dual`'s.
+
+// `*e = *e * x` keeps the operand order explicit in the in-place loops.
+#![allow(clippy::assign_op_pattern)]
+
+use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
+/// Index of the Hessian entry `(j, k)` (either order) in the packed upper triangle.
+#[inline(always)]
+pub const fn tri(j: usize, k: usize) -> usize {
+    if j <= k {
+        k * (k + 1) / 2 + j
+    } else {
+        j * (j + 1) / 2 + k
+    }
+}
+
+/// A second-order Taylor number in `N` directions: `re + grad . dx + dx^T Hess dx / 2`, with
+/// the symmetric Hessian stored once (`hess`, packed upper triangle, `H = N (N + 1) / 2`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Taylor2<const N: usize, const H: usize> {
+    /// The value.
+    pub re: f64,
+    /// `d f / d x_j`.
+    pub grad: [f64; N],
+    /// `d2 f / d x_j d x_k` for `j <= k`, at [`tri`]`(j, k)`.
+    pub hess: [f64; H],
+}
+
+impl<const N: usize, const H: usize> Taylor2<N, H> {
+    /// A constant: zero gradient and Hessian.
+    #[inline(always)]
+    pub fn constant(re: f64) -> Self {
+        // The packed length, checked at compile time for every `N, H` used.
+        const {
+            assert!(
+                H == N * (N + 1) / 2,
+                "Taylor2<N, H> needs H = N (N + 1) / 2"
+            )
+        };
+        Taylor2 {
+            re,
+            grad: [0.0; N],
+            hess: [0.0; H],
+        }
+    }
+
+    /// The input `x_i = re` seeded along direction `i` (gradient `e_i`, zero Hessian); an
+    /// out-of-range `i >= N` gives a constant.
+    #[inline(always)]
+    pub fn variable(re: f64, i: usize) -> Self {
+        let mut x = Self::constant(re);
+        if let Some(g) = x.grad.get_mut(i) {
+            *g = 1.0;
+        }
+        x
+    }
+
+    /// `d2 f / d x_j d x_k` (either order).
+    #[inline(always)]
+    pub fn hessian(&self, j: usize, k: usize) -> f64 {
+        self.hess[tri(j, k)]
+    }
+
+    /// The chain rule for a unary function `g`, given `f = g(re)`, `df = g'(re)`,
+    /// `d2f = g''(re)`: `g(x)_j = df x_j`, `g(x)_jk = df x_jk + d2f x_j x_k`.
+    ///
+    /// The single place where elementary functions apply their derivatives. Where `f` is NaN
+    /// (outside the domain) the derivative parts are NaN too, as for [`crate::Dual::chain`].
+    #[inline(always)]
+    pub fn chain(self, f: f64, df: f64, d2f: f64) -> Self {
+        let (df, d2f) = if f.is_nan() { (f, f) } else { (df, d2f) };
+        let mut hess = self.hess;
+        let mut idx = 0;
+        for k in 0..N {
+            let gk = d2f * self.grad[k];
+            for j in 0..=k {
+                hess[idx] = hess[idx] * df + gk * self.grad[j];
+                idx += 1;
+            }
+        }
+        let mut grad = self.grad;
+        for g in grad.iter_mut() {
+            *g = *g * df;
+        }
+        Taylor2 { re: f, grad, hess }
+    }
+
+    /// `self * c` for a constant `c` (`1 + N + H` products).
+    #[inline(always)]
+    pub fn mul_f64(mut self, c: f64) -> Self {
+        self.re *= c;
+        for g in self.grad.iter_mut() {
+            *g = *g * c;
+        }
+        for h in self.hess.iter_mut() {
+            *h = *h * c;
+        }
+        self
+    }
+
+    /// The product rule `(ab)_jk = a_jk b + a b_jk + a_j b_k + a_k b_j`.
+    #[inline(always)]
+    fn mul_t2(self, b: Self) -> Self {
+        let a = self;
+        let mut hess = [0.0; H];
+        let mut idx = 0;
+        for k in 0..N {
+            let (ak, bk) = (a.grad[k], b.grad[k]);
+            for j in 0..=k {
+                hess[idx] =
+                    a.hess[idx] * b.re + a.re * b.hess[idx] + (a.grad[j] * bk + ak * b.grad[j]);
+                idx += 1;
+            }
+        }
+        let mut grad = [0.0; N];
+        for j in 0..N {
+            grad[j] = a.grad[j] * b.re + a.re * b.grad[j];
+        }
+        Taylor2 {
+            re: a.re * b.re,
+            grad,
+            hess,
+        }
+    }
+
+    /// Part-wise `self + s * b` (the linear operations; `s = +-1`).
+    #[inline(always)]
+    fn axpy(mut self, s: f64, b: Self) -> Self {
+        self.re += s * b.re;
+        for (g, r) in self.grad.iter_mut().zip(b.grad) {
+            *g += s * r;
+        }
+        for (h, r) in self.hess.iter_mut().zip(b.hess) {
+            *h += s * r;
+        }
+        self
+    }
+
+    /// `1 / x`: `g' = -1/x^2`, `g'' = 2/x^3`.
+    #[inline]
+    pub fn recip(self) -> Self {
+        let r = 1.0 / self.re;
+        self.chain(r, -r * r, 2.0 * r * r * r)
+    }
+
+    /// `sin x`: `g' = cos x`, `g'' = -sin x`.
+    #[inline]
+    pub fn sin(self) -> Self {
+        let (s, c) = self.re.sin_cos();
+        self.chain(s, c, -s)
+    }
+
+    /// `cos x`: `g' = -sin x`, `g'' = -cos x`.
+    #[inline]
+    pub fn cos(self) -> Self {
+        let (s, c) = self.re.sin_cos();
+        self.chain(c, -s, -c)
+    }
+
+    /// `(sin x, cos x)` with one `sin_cos` of the value.
+    #[inline]
+    pub fn sin_cos(self) -> (Self, Self) {
+        let (s, c) = self.re.sin_cos();
+        (self.chain(s, c, -s), self.chain(c, -s, -c))
+    }
+
+    /// `exp x`: `g' = g'' = exp x`.
+    #[inline]
+    pub fn exp(self) -> Self {
+        let e = self.re.exp();
+        self.chain(e, e, e)
+    }
+
+    /// `ln x`: `g' = 1/x`, `g'' = -1/x^2` (NaN parts for `x < 0`, `-inf` value at 0).
+    #[inline]
+    pub fn ln(self) -> Self {
+        let r = 1.0 / self.re;
+        self.chain(self.re.ln(), r, -r * r)
+    }
+
+    /// `sqrt x`: `g' = 1/(2 sqrt x)`, `g'' = -1/(4 x sqrt x)` (infinite parts at 0).
+    #[inline]
+    pub fn sqrt(self) -> Self {
+        let s = self.re.sqrt();
+        let d = 0.5 / s;
+        self.chain(s, d, -0.5 * d / self.re)
+    }
+
+    /// `tanh x`: `g' = 1 - tanh^2 x`, `g'' = -2 tanh x (1 - tanh^2 x)`.
+    #[inline]
+    pub fn tanh(self) -> Self {
+        let t = self.re.tanh();
+        let d = 1.0 - t * t;
+        self.chain(t, d, -2.0 * t * d)
+    }
+
+    /// The first `M` directions (`HM = M (M + 1) / 2`, a prefix of the packed triangle).
+    /// Exact when the other directions' parts are zero, as in a chain whose body `i` depends
+    /// on the first `M` inputs only. Requires `M <= N`.
+    #[inline(always)]
+    pub fn narrow<const M: usize, const HM: usize>(&self) -> Taylor2<M, HM> {
+        let mut x = Taylor2::<M, HM>::constant(self.re);
+        x.grad.copy_from_slice(&self.grad[..M]);
+        x.hess.copy_from_slice(&self.hess[..HM]);
+        x
+    }
+
+    /// Zero-padded to `M >= N` directions (the new directions' parts are zero).
+    #[inline(always)]
+    pub fn widen<const M: usize, const HM: usize>(&self) -> Taylor2<M, HM> {
+        let mut x = Taylor2::<M, HM>::constant(self.re);
+        x.grad[..N].copy_from_slice(&self.grad);
+        x.hess[..H].copy_from_slice(&self.hess);
+        x
+    }
+}
+
+impl<const N: usize, const H: usize> Default for Taylor2<N, H> {
+    /// The constant zero.
+    #[inline]
+    fn default() -> Self {
+        Self::constant(0.0)
+    }
+}
+
+impl<const N: usize, const H: usize> From<f64> for Taylor2<N, H> {
+    /// A constant.
+    #[inline]
+    fn from(re: f64) -> Self {
+        Self::constant(re)
+    }
+}
+
+/// `Taylor2 op Taylor2` and its assign form from one method.
+macro_rules! impl_binary {
+    ($Op:ident, $op:ident, $OpAssign:ident, $op_assign:ident, |$a:ident, $b:ident| $body:expr) => {
+        impl<const N: usize, const H: usize> $Op for Taylor2<N, H> {
+            type Output = Self;
+            #[inline(always)]
+            fn $op(self, rhs: Self) -> Self {
+                let ($a, $b) = (self, rhs);
+                $body
+            }
+        }
+        impl<const N: usize, const H: usize> $OpAssign for Taylor2<N, H> {
+            #[inline(always)]
+            fn $op_assign(&mut self, rhs: Self) {
+                *self = $Op::$op(*self, rhs);
+            }
+        }
+    };
+}
+
+impl_binary!(Add, add, AddAssign, add_assign, |a, b| a.axpy(1.0, b));
+impl_binary!(Sub, sub, SubAssign, sub_assign, |a, b| a.axpy(-1.0, b));
+impl_binary!(Mul, mul, MulAssign, mul_assign, |a, b| a.mul_t2(b));
+impl_binary!(Div, div, DivAssign, div_assign, |a, b| a.mul_t2(b.recip()));
+
+/// `Taylor2 op f64` (a constant) and its assign form.
+macro_rules! impl_f64_rhs {
+    ($Op:ident, $op:ident, $OpAssign:ident, $op_assign:ident, |$a:ident, $c:ident| $body:expr) => {
+        impl<const N: usize, const H: usize> $Op<f64> for Taylor2<N, H> {
+            type Output = Self;
+            #[inline(always)]
+            fn $op(self, rhs: f64) -> Self {
+                let ($a, $c) = (self, rhs);
+                $body
+            }
+        }
+        impl<const N: usize, const H: usize> $OpAssign<f64> for Taylor2<N, H> {
+            #[inline(always)]
+            fn $op_assign(&mut self, rhs: f64) {
+                *self = $Op::$op(*self, rhs);
+            }
+        }
+    };
+}
+
+impl_f64_rhs!(Add, add, AddAssign, add_assign, |a, c| Taylor2 {
+    re: a.re + c,
+    ..a
+});
+impl_f64_rhs!(Sub, sub, SubAssign, sub_assign, |a, c| Taylor2 {
+    re: a.re - c,
+    ..a
+});
+impl_f64_rhs!(Mul, mul, MulAssign, mul_assign, |a, c| a.mul_f64(c));
+impl_f64_rhs!(Div, div, DivAssign, div_assign, |a, c| a.mul_f64(1.0 / c));
+
+/// `f64 op Taylor2`.
+macro_rules! impl_f64_lhs {
+    ($Op:ident, $op:ident, |$c:ident, $a:ident| $body:expr) => {
+        impl<const N: usize, const H: usize> $Op<Taylor2<N, H>> for f64 {
+            type Output = Taylor2<N, H>;
+            #[inline(always)]
+            fn $op(self, rhs: Taylor2<N, H>) -> Taylor2<N, H> {
+                let ($c, $a) = (self, rhs);
+                $body
+            }
+        }
+    };
+}
+
+impl_f64_lhs!(Add, add, |c, a| a + c);
+impl_f64_lhs!(Sub, sub, |c, a| (-a) + c);
+impl_f64_lhs!(Mul, mul, |c, a| a.mul_f64(c));
+impl_f64_lhs!(Div, div, |c, a| a.recip().mul_f64(c));
+
+impl<const N: usize, const H: usize> Neg for Taylor2<N, H> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        self.mul_f64(-1.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn packed_index_is_a_prefix_per_width() {
+        let mut seen = [false; 21];
+        for k in 0..6 {
+            for j in 0..=k {
+                let i = tri(j, k);
+                assert!(i < (k + 1) * (k + 2) / 2 && !seen[i]);
+                seen[i] = true;
+                assert_eq!(tri(k, j), i);
+            }
+        }
+        assert!(seen.iter().all(|&s| s));
+    }
+
+    #[test]
+    fn narrow_and_widen_round_trip() {
+        let x = Taylor2::<2, 3>::variable(0.3, 1).sin() * Taylor2::variable(2.0, 0);
+        let w: Taylor2<4, 10> = x.widen();
+        assert_eq!(w.narrow::<2, 3>(), x);
+        assert!(w.grad[2..].iter().all(|&g| g == 0.0));
+        assert!(w.hess[3..].iter().all(|&h| h == 0.0));
+    }
+}

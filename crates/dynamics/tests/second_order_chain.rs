@@ -1,0 +1,88 @@
+//! The second-order chain pass (`Workspace::second_order` on revolute z chains of up to six
+//! joints, one `Taylor2` pass) against the generic hyper-dual passes
+//! (`Workspace::second_order_nested`, `Dual<Dual<f64, 6>, 6>`): equal to rounding on random
+//! chains and states, smooth and exact Coulomb friction, tilted gravity, a random base.
+
+mod common;
+use common::*;
+use dynamics::Workspace;
+use dynamics::spatial::{Mat3, Transform, Vec3};
+use proptest::prelude::*;
+
+/// Largest `|a - b| / max(1, |b|)` over the four tensors.
+fn tensors_rel(a: &dynamics::SecondOrder, b: &dynamics::SecondOrder) -> f64 {
+    [
+        rel(a.d2tau_dq2.as_slice(), b.d2tau_dq2.as_slice()),
+        rel(a.d2tau_dq_dqd.as_slice(), b.d2tau_dq_dqd.as_slice()),
+        rel(a.d2tau_dqd2.as_slice(), b.d2tau_dqd2.as_slice()),
+        rel(a.dm_dq.as_slice(), b.dm_dq.as_slice()),
+    ]
+    .into_iter()
+    .fold(0.0, f64::max)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn chain_pass_matches_nested_duals(
+        (modified, links) in robot_gen(6),
+        smooth in prop::bool::ANY,
+        base in prop::array::uniform4(-1.0..1.0f64),
+        gravity in prop::array::uniform3(-10.0..10.0f64),
+        state in prop::array::uniform3(prop::array::uniform6(-2.5..2.5f64)),
+    ) {
+        let links: Vec<_> = links.into_iter().map(|mut l| { l.prismatic = false; l }).collect();
+        let n = links.len();
+        let base = Transform {
+            rotation: Mat3::rotation(&Vec3([0.0, 0.0, 1.0]), base[0])
+                * Mat3::rotation(&Vec3([1.0, 0.0, 0.0]), base[1]),
+            translation: Vec3([base[2], base[3], 0.5]),
+        };
+        let m = build(modified, &links, smooth, base, gravity);
+        let (q, qd, qdd) = (&state[0][..n], &state[1][..n], &state[2][..n]);
+        let mut ws = Workspace::new(&m);
+        let chain = ws.second_order(&m, q, qd, qdd).unwrap().clone();
+        let nested = ws.second_order_nested(&m, q, qd, qdd).unwrap().clone();
+        let err = tensors_rel(&chain, &nested);
+        prop_assert!(err < 1e-12, "relative difference {err:e}");
+    }
+}
+
+/// A model the chain pass does not apply to (a prismatic joint) goes the nested way: both
+/// entry points give bit-identical results.
+#[test]
+fn other_models_use_the_nested_passes() {
+    let link = LinkGen {
+        prismatic: true,
+        a: 0.1,
+        d: 0.2,
+        alpha: 0.3,
+        theta: 0.4,
+        mass: 1.0,
+        com: [0.1, 0.0, 0.05],
+        moments: [0.1, 0.2, 0.25],
+        axes: [0.1, 0.2, 0.3],
+        armature: 0.1,
+        viscous: 0.2,
+        coulomb: [0.1, -0.1],
+    };
+    let m = build(
+        false,
+        &[
+            link.clone(),
+            LinkGen {
+                prismatic: false,
+                ..link
+            },
+        ],
+        true,
+        Transform::identity(),
+        [0.0, 0.0, -9.81],
+    );
+    let mut ws = Workspace::new(&m);
+    let (q, qd, qdd) = ([0.3, -0.2], [0.5, 1.0], [0.1, -0.4]);
+    let a = ws.second_order(&m, &q, &qd, &qdd).unwrap().clone();
+    let b = ws.second_order_nested(&m, &q, &qd, &qdd).unwrap().clone();
+    assert_eq!(a, b);
+}
