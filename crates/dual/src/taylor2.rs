@@ -161,6 +161,65 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
         }
     }
 
+    /// `self += c x` in place for a constant `c` (no temporaries: on wide numbers the copies
+    /// of by-value operands cost more than the arithmetic).
+    #[inline(always)]
+    pub fn add_scaled(&mut self, c: f64, x: &Self) {
+        self.re += c * x.re;
+        for (g, r) in self.grad.iter_mut().zip(&x.grad) {
+            *g += c * r;
+        }
+        for (h, r) in self.hess.iter_mut().zip(&x.hess) {
+            *h += c * r;
+        }
+    }
+
+    /// `self += a b` in place (the product rule, accumulated).
+    #[inline(always)]
+    pub fn add_mul(&mut self, a: &Self, b: &Self) {
+        self.acc_mul::<false>(a, b);
+    }
+
+    /// `self -= a b` in place (the product rule, accumulated).
+    #[inline(always)]
+    pub fn sub_mul(&mut self, a: &Self, b: &Self) {
+        self.acc_mul::<true>(a, b);
+    }
+
+    /// `self +- a b`: `h_jk +-= a_jk b + a b_jk + a_j b_k + a_k b_j`, `g_j +-= a_j b + a b_j`.
+    #[inline(always)]
+    fn acc_mul<const NEG: bool>(&mut self, a: &Self, b: &Self) {
+        let acc = |x: &mut f64, y: f64| {
+            if NEG { *x -= y } else { *x += y }
+        };
+        let mut idx = 0;
+        for k in 0..N {
+            let (ak, bk) = (a.grad[k], b.grad[k]);
+            for j in 0..=k {
+                acc(
+                    &mut self.hess[idx],
+                    a.hess[idx] * b.re + a.re * b.hess[idx] + (a.grad[j] * bk + ak * b.grad[j]),
+                );
+                idx += 1;
+            }
+        }
+        for j in 0..N {
+            acc(&mut self.grad[j], a.grad[j] * b.re + a.re * b.grad[j]);
+        }
+        acc(&mut self.re, a.re * b.re);
+    }
+
+    /// Writes `self` zero-padded to `M >= N` directions into `out` ([`Taylor2::widen`] without
+    /// the temporary).
+    #[inline(always)]
+    pub fn widen_into<const M: usize, const HM: usize>(&self, out: &mut Taylor2<M, HM>) {
+        out.re = self.re;
+        out.grad[..N].copy_from_slice(&self.grad);
+        out.grad[N..].fill(0.0);
+        out.hess[..H].copy_from_slice(&self.hess);
+        out.hess[H..].fill(0.0);
+    }
+
     /// Part-wise `self + s * b` (the linear operations; `s = +-1`).
     #[inline(always)]
     fn axpy(mut self, s: f64, b: Self) -> Self {
@@ -343,6 +402,34 @@ impl_f64_lhs!(Add, add, |c, a| a + c);
 impl_f64_lhs!(Sub, sub, |c, a| (-a) + c);
 impl_f64_lhs!(Mul, mul, |c, a| a.mul_f64(c));
 impl_f64_lhs!(Div, div, |c, a| a.recip().mul_f64(c));
+
+impl<const N: usize, const H: usize> AddAssign<&Taylor2<N, H>> for Taylor2<N, H> {
+    /// In place, without copying the operand.
+    #[inline(always)]
+    fn add_assign(&mut self, rhs: &Self) {
+        self.re += rhs.re;
+        for (g, r) in self.grad.iter_mut().zip(&rhs.grad) {
+            *g += r;
+        }
+        for (h, r) in self.hess.iter_mut().zip(&rhs.hess) {
+            *h += r;
+        }
+    }
+}
+
+impl<const N: usize, const H: usize> SubAssign<&Taylor2<N, H>> for Taylor2<N, H> {
+    /// In place, without copying the operand.
+    #[inline(always)]
+    fn sub_assign(&mut self, rhs: &Self) {
+        self.re -= rhs.re;
+        for (g, r) in self.grad.iter_mut().zip(&rhs.grad) {
+            *g -= r;
+        }
+        for (h, r) in self.hess.iter_mut().zip(&rhs.hess) {
+            *h -= r;
+        }
+    }
+}
 
 impl<const N: usize, const H: usize> Neg for Taylor2<N, H> {
     type Output = Self;

@@ -77,25 +77,66 @@ impl OneHot2 {
         }
     }
 
-    /// The product rule with `f = self` along direction `K`: `(f x)_jl = f x_jl + f_j x_l +
-    /// f_l x_j + f_jl x` where only `f_K = d` and `f_KK = dd` are nonzero.
+    /// `-self`.
     #[inline(always)]
-    fn mul<const K: usize, const W: usize, const H: usize>(
+    fn neg(self) -> Self {
+        OneHot2 {
+            re: -self.re,
+            d: -self.d,
+            dd: -self.dd,
+        }
+    }
+
+    /// `f x + g y` for `f = self`, `g` functions of input `K` alone, by the product rule
+    /// `(f x)_jl = f x_jl + f_j x_l + f_l x_j + f_jl x`, where only `f_K = d` and `f_KK = dd`
+    /// are nonzero: a dense scaling plus one row and column of the Hessian.
+    #[inline(always)]
+    fn comb<const K: usize, const W: usize, const H: usize>(
         self,
         x: &Taylor2<W, H>,
+        g: OneHot2,
+        y: &Taylor2<W, H>,
     ) -> Taylor2<W, H> {
-        let mut y = x.mul_f64(self.re);
+        let f = self;
+        let mut o = Taylor2::constant(f.re * x.re + g.re * y.re);
+        for j in 0..W {
+            o.grad[j] = f.re * x.grad[j] + g.re * y.grad[j];
+        }
+        for i in 0..H {
+            o.hess[i] = f.re * x.hess[i] + g.re * y.hess[i];
+        }
         if K < W {
-            y.grad[K] += self.d * x.re;
+            o.grad[K] += f.d * x.re + g.d * y.re;
             for j in 0..K {
-                y.hess[tri(j, K)] += self.d * x.grad[j];
+                o.hess[tri(j, K)] += f.d * x.grad[j] + g.d * y.grad[j];
             }
-            y.hess[tri(K, K)] += 2.0 * self.d * x.grad[K] + self.dd * x.re;
+            o.hess[tri(K, K)] +=
+                2.0 * (f.d * x.grad[K] + g.d * y.grad[K]) + (f.dd * x.re + g.dd * y.re);
             for l in K + 1..W {
-                y.hess[tri(K, l)] += self.d * x.grad[l];
+                o.hess[tri(K, l)] += f.d * x.grad[l] + g.d * y.grad[l];
             }
         }
-        y
+        o
+    }
+
+    /// `out += self x` (same product rule as [`OneHot2::comb`], accumulated in place).
+    #[inline(always)]
+    fn add_mul_to<const K: usize, const W: usize, const H: usize>(
+        self,
+        x: &Taylor2<W, H>,
+        out: &mut Taylor2<W, H>,
+    ) {
+        out.add_scaled(self.re, x);
+        if K < W {
+            out.grad[K] += self.d * x.re;
+            for j in 0..K {
+                out.hess[tri(j, K)] += self.d * x.grad[j];
+            }
+            out.hess[tri(K, K)] += 2.0 * self.d * x.grad[K] + self.dd * x.re;
+            for l in K + 1..W {
+                out.hess[tri(K, l)] += self.d * x.grad[l];
+            }
+        }
     }
 }
 
@@ -130,11 +171,18 @@ impl Chain2Buffers {
 
 /// A body's constant placement `(R, p)` with the entries within `4 eps` of `0` and `+-1`
 /// snapped, as `ConstXf` does (DH twists give `cos(pi/2) = 6e-17`), so products by them are
-/// skipped or become copies.
+/// skipped or become copies; with the products `R^T [p]x` and `[p]x R` of the motion and force
+/// transforms (`v' = R^T v - R^T [p]x w`, `n' = R n + [p]x R f`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Placement {
+    /// `R`.
     r: [[f64; 3]; 3],
-    p: [f64; 3],
+    /// `R^T`.
+    rt: [[f64; 3]; 3],
+    /// `-R^T [p]x`.
+    neg_rt_px: [[f64; 3]; 3],
+    /// `[p]x R`.
+    px_r: [[f64; 3]; 3],
 }
 
 impl Placement {
@@ -162,134 +210,83 @@ impl Placement {
                 *x = 0.0;
             }
         }
-        Placement { r, p }
-    }
-}
-
-/// `sum_k c_k x_k` for constants `c_k`, skipping zeros and multiplying by no `+-1` (on a
-/// 91-part number a skipped product saves 91 multiplications; the branches are on constants).
-#[inline(always)]
-fn lin<const W: usize, const H: usize, const K: usize>(
-    c: [f64; K],
-    x: [&Taylor2<W, H>; K],
-) -> Taylor2<W, H> {
-    let mut acc = Taylor2::constant(0.0);
-    for (&c, x) in c.iter().zip(x) {
-        if c == 0.0 {
-            continue;
-        } else if c == 1.0 {
-            acc += *x;
-        } else if c == -1.0 {
-            acc -= *x;
-        } else {
-            acc += x.mul_f64(c);
+        let px = [[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]];
+        let mut rt = [[0.0; 3]; 3];
+        let (mut neg_rt_px, mut px_r) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
+        for i in 0..3 {
+            for j in 0..3 {
+                rt[i][j] = r[j][i];
+                for k in 0..3 {
+                    neg_rt_px[i][j] -= r[k][i] * px[k][j];
+                    px_r[i][j] += px[i][k] * r[k][j];
+                }
+            }
+        }
+        Placement {
+            r,
+            rt,
+            neg_rt_px,
+            px_r,
         }
     }
-    acc
 }
 
-/// `R v` (`tr = false`) or `R^T v` (`tr = true`) for a constant `R`.
+/// `out += c x` for a constant `c`, skipping zeros and multiplying by no `+-1` (on a 91-part
+/// number a skipped product saves 91 multiplications; the branches are on constants).
 #[inline(always)]
-fn rot3<const W: usize, const H: usize>(
-    r: &[[f64; 3]; 3],
-    tr: bool,
-    v: [&Taylor2<W, H>; 3],
-) -> [Taylor2<W, H>; 3] {
-    core::array::from_fn(|i| {
-        let row = if tr {
-            [r[0][i], r[1][i], r[2][i]]
-        } else {
-            r[i]
-        };
-        lin(row, v)
-    })
-}
-
-/// `p x w` for a constant `p`.
-#[inline(always)]
-fn cross_c<const W: usize, const H: usize>(
-    p: &[f64; 3],
-    w: [&Taylor2<W, H>; 3],
-) -> [Taylor2<W, H>; 3] {
-    [
-        lin([p[1], -p[2]], [w[2], w[1]]),
-        lin([p[2], -p[0]], [w[0], w[2]]),
-        lin([p[0], -p[1]], [w[1], w[0]]),
-    ]
-}
-
-/// `a x b`.
-#[inline(always)]
-fn cross<const W: usize, const H: usize>(
-    a: [&Taylor2<W, H>; 3],
-    b: [&Taylor2<W, H>; 3],
-) -> [Taylor2<W, H>; 3] {
-    [
-        *a[1] * *b[2] - *a[2] * *b[1],
-        *a[2] * *b[0] - *a[0] * *b[2],
-        *a[0] * *b[1] - *a[1] * *b[0],
-    ]
-}
-
-/// Motion from the parent frame: `w' = R^T w`, `v' = R^T (v - p x w)`.
-#[inline(always)]
-fn act_inv_motion<const W: usize, const H: usize>(x: &Placement, m: &Sv<W, H>) -> Sv<W, H> {
-    let w = [&m[0], &m[1], &m[2]];
-    let pw = cross_c(&x.p, w);
-    let u = [m[3] - pw[0], m[4] - pw[1], m[5] - pw[2]];
-    let [w0, w1, w2] = rot3(&x.r, true, w);
-    let [u0, u1, u2] = rot3(&x.r, true, [&u[0], &u[1], &u[2]]);
-    [w0, w1, w2, u0, u1, u2]
-}
-
-/// Force to the parent frame: `f' = R f`, `n' = R n + p x f'`.
-#[inline(always)]
-fn act_force<const W: usize, const H: usize>(x: &Placement, f: &Sv<W, H>) -> Sv<W, H> {
-    let l = rot3(&x.r, false, [&f[3], &f[4], &f[5]]);
-    let n = rot3(&x.r, false, [&f[0], &f[1], &f[2]]);
-    let pl = cross_c(&x.p, [&l[0], &l[1], &l[2]]);
-    let [l0, l1, l2] = l;
-    [n[0] + pl[0], n[1] + pl[1], n[2] + pl[2], l0, l1, l2]
-}
-
-/// `Rz^T v` (`tr`) or `Rz v` with `(s, c) = (sin q, cos q)` along direction `K`.
-#[inline(always)]
-fn rz<const K: usize, const W: usize, const H: usize>(
-    (s, c): (OneHot2, OneHot2),
-    tr: bool,
-    v: [&Taylor2<W, H>; 3],
-) -> [Taylor2<W, H>; 3] {
-    let (cx, cy) = (c.mul::<K, W, H>(v[0]), c.mul::<K, W, H>(v[1]));
-    let (sx, sy) = (s.mul::<K, W, H>(v[0]), s.mul::<K, W, H>(v[1]));
-    if tr {
-        [cx + sy, cy - sx, *v[2]]
+fn acc_c<const W: usize, const H: usize>(out: &mut Taylor2<W, H>, c: f64, x: &Taylor2<W, H>) {
+    if c == 0.0 {
+    } else if c == 1.0 {
+        *out += x;
+    } else if c == -1.0 {
+        *out -= x;
     } else {
-        [cx - sy, sx + cy, *v[2]]
+        out.add_scaled(c, x);
     }
 }
 
-/// `I v = (I_o w + h x u, m u - h x w)` for the body's constant inertia.
+/// `out += m x` for a constant 3x3 `m`.
+#[inline(always)]
+fn acc_mat<const W: usize, const H: usize>(
+    out: &mut [Taylor2<W, H>],
+    m: &[[f64; 3]; 3],
+    x: [&Taylor2<W, H>; 3],
+) {
+    for (o, row) in out.iter_mut().zip(m) {
+        for (&c, x) in row.iter().zip(x) {
+            acc_c(o, c, x);
+        }
+    }
+}
+
+/// Motion from the parent frame: `w' = R^T w`, `v' = R^T v - R^T [p]x w`.
+#[inline(always)]
+fn act_inv_motion<const W: usize, const H: usize>(x: &Placement, m: &Sv<W, H>) -> Sv<W, H> {
+    let mut o = [Taylor2::constant(0.0); 6];
+    let w = [&m[0], &m[1], &m[2]];
+    acc_mat(&mut o[..3], &x.rt, w);
+    acc_mat(&mut o[3..], &x.rt, [&m[3], &m[4], &m[5]]);
+    acc_mat(&mut o[3..], &x.neg_rt_px, w);
+    o
+}
+
+/// `I v = (I_o w + [h]x u, m u - [h]x w)` for the body's constant inertia.
 #[inline(always)]
 fn inertia_mul<const W: usize, const H: usize>(b: &Body, v: &Sv<W, H>) -> Sv<W, H> {
     let y = &b.inertia;
-    let io = &y.rot_origin.0;
     let h = &y.first_moment.0;
     let hx = [[0.0, -h[2], h[1]], [h[2], 0.0, -h[0]], [-h[1], h[0], 0.0]];
+    let neg_hx = hx.map(|r| r.map(|c| -c));
     let w = [&v[0], &v[1], &v[2]];
     let u = [&v[3], &v[4], &v[5]];
-    let ang = |r: usize| {
-        lin(
-            [io[r][0], io[r][1], io[r][2], hx[r][0], hx[r][1], hx[r][2]],
-            [w[0], w[1], w[2], u[0], u[1], u[2]],
-        )
-    };
-    let linr = |r: usize| {
-        lin(
-            [y.mass, -hx[r][0], -hx[r][1], -hx[r][2]],
-            [u[r], w[0], w[1], w[2]],
-        )
-    };
-    [ang(0), ang(1), ang(2), linr(0), linr(1), linr(2)]
+    let mut o = [Taylor2::constant(0.0); 6];
+    acc_mat(&mut o[..3], &y.rot_origin.0, w);
+    acc_mat(&mut o[..3], &hx, u);
+    acc_mat(&mut o[3..], &neg_hx, w);
+    for r in 0..3 {
+        acc_c(&mut o[3 + r], y.mass, u[r]);
+    }
+    o
 }
 
 /// `tau(q, qd, qdd)` with its gradient and Hessian in `(q, qd)` (interleaved directions, see
@@ -339,11 +336,28 @@ fn forward_body<const W: usize, const H: usize, const K: usize, const KD: usize>
     qdd: f64,
 ) {
     let b = &model.bodies[i];
-    let (vp, ap): (Sv<W, H>, Sv<W, H>) = match b.parent {
-        Some(p) => (
-            core::array::from_fn(|r| buf.v[p][r].narrow()),
-            core::array::from_fn(|r| buf.a[p][r].narrow()),
-        ),
+    let xf = &buf.xf[i];
+    let (vp, ap) = match b.parent {
+        Some(p) => {
+            let (v, a) = (&buf.v[p], &buf.a[p]);
+            let nv: Sv<W, H> = [
+                v[0].narrow(),
+                v[1].narrow(),
+                v[2].narrow(),
+                v[3].narrow(),
+                v[4].narrow(),
+                v[5].narrow(),
+            ];
+            let na: Sv<W, H> = [
+                a[0].narrow(),
+                a[1].narrow(),
+                a[2].narrow(),
+                a[3].narrow(),
+                a[4].narrow(),
+                a[5].narrow(),
+            ];
+            (act_inv_motion(xf, &nv), act_inv_motion(xf, &na))
+        }
         None => {
             // The base: at rest, accelerating by -g (gravity enters as a base acceleration).
             let g = model.gravity.0;
@@ -351,54 +365,61 @@ fn forward_body<const W: usize, const H: usize, const K: usize, const KD: usize>
             for k in 0..3 {
                 a0[3 + k] = Taylor2::constant(-g[k]);
             }
-            ([Taylor2::constant(0.0); 6], a0)
+            ([Taylor2::constant(0.0); 6], act_inv_motion(xf, &a0))
         }
     };
-    let xf = &buf.xf[i];
-    let rot = buf.rot[i];
-    let vp = act_inv_motion(xf, &vp);
-    let ap = act_inv_motion(xf, &ap);
-    let [w0, w1, mut w2] = rz::<K, W, H>(rot, true, [&vp[0], &vp[1], &vp[2]]);
-    let [u0, u1, u2] = rz::<K, W, H>(rot, true, [&vp[3], &vp[4], &vp[5]]);
-    // + z qd_i (direction K + 1).
-    w2 += qd;
-    w2.grad[KD] += 1.0;
-    let v = [w0, w1, w2, u0, u1, u2];
-    let [mut aw0, mut aw1, mut aw2] = rz::<K, W, H>(rot, true, [&ap[0], &ap[1], &ap[2]]);
-    let [mut au0, mut au1, au2] = rz::<K, W, H>(rot, true, [&ap[3], &ap[4], &ap[5]]);
-    aw2 += qdd;
-    // v x (z qd) = (w x z, u x z) qd, with w x z = (w_y, -w_x, 0).
-    let qdk = OneHot2::variable(qd);
-    aw0 += qdk.mul::<KD, W, H>(&v[1]);
-    aw1 -= qdk.mul::<KD, W, H>(&v[0]);
-    au0 += qdk.mul::<KD, W, H>(&v[4]);
-    au1 -= qdk.mul::<KD, W, H>(&v[3]);
-    let a = [aw0, aw1, aw2, au0, au1, au2];
-    // f = I a + v x* (I v), v x* f = (w x n + u x f, w x f).
-    let hv = inertia_mul(b, &v);
-    let ia = inertia_mul(b, &a);
-    let w = [&v[0], &v[1], &v[2]];
-    let u = [&v[3], &v[4], &v[5]];
-    let wn = cross(w, [&hv[0], &hv[1], &hv[2]]);
-    let uf = cross(u, [&hv[3], &hv[4], &hv[5]]);
-    let wf = cross(w, [&hv[3], &hv[4], &hv[5]]);
-    let f = [
-        ia[0] + wn[0] + uf[0],
-        ia[1] + wn[1] + uf[1],
-        ia[2] + wn[2] + uf[2],
-        ia[3] + wf[0],
-        ia[4] + wf[1],
-        ia[5] + wf[2],
+    let (s, c) = buf.rot[i];
+    let ns = s.neg();
+    // Rz^T x = (c x0 + s x1, c x1 - s x0, x2).
+    let mut v = [
+        c.comb::<K, W, H>(&vp[0], s, &vp[1]),
+        c.comb::<K, W, H>(&vp[1], ns, &vp[0]),
+        vp[2],
+        c.comb::<K, W, H>(&vp[3], s, &vp[4]),
+        c.comb::<K, W, H>(&vp[4], ns, &vp[3]),
+        vp[5],
     ];
+    // + z qd_i (direction KD).
+    v[2].re += qd;
+    v[2].grad[KD] += 1.0;
+    let mut a = [
+        c.comb::<K, W, H>(&ap[0], s, &ap[1]),
+        c.comb::<K, W, H>(&ap[1], ns, &ap[0]),
+        ap[2],
+        c.comb::<K, W, H>(&ap[3], s, &ap[4]),
+        c.comb::<K, W, H>(&ap[4], ns, &ap[3]),
+        ap[5],
+    ];
+    a[2].re += qdd;
+    // + v x (z qd) = (w x z, u x z) qd, with w x z = (w_y, -w_x, 0).
+    let qdk = OneHot2::variable(qd);
+    let nqdk = qdk.neg();
+    qdk.add_mul_to::<KD, W, H>(&v[1], &mut a[0]);
+    nqdk.add_mul_to::<KD, W, H>(&v[0], &mut a[1]);
+    qdk.add_mul_to::<KD, W, H>(&v[4], &mut a[3]);
+    nqdk.add_mul_to::<KD, W, H>(&v[3], &mut a[4]);
+    // f = I a + v x* (I v), v x* f = (w x n + u x f, w x f), accumulated in place.
+    let hv = inertia_mul(b, &v);
+    let mut f = inertia_mul(b, &a);
+    for r in 0..3 {
+        let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
+        // (x x y)_r = x_r1 y_r2 - x_r2 y_r1.
+        f[r].add_mul(&v[r1], &hv[r2]);
+        f[r].sub_mul(&v[r2], &hv[r1]);
+        f[r].add_mul(&v[3 + r1], &hv[3 + r2]);
+        f[r].sub_mul(&v[3 + r2], &hv[3 + r1]);
+        f[3 + r].add_mul(&v[r1], &hv[3 + r2]);
+        f[3 + r].sub_mul(&v[r2], &hv[3 + r1]);
+    }
     for r in 0..6 {
-        buf.v[i][r] = v[r].widen();
-        buf.a[i][r] = a[r].widen();
-        buf.f[i][r] = f[r].widen();
+        v[r].widen_into(&mut buf.v[i][r]);
+        a[r].widen_into(&mut buf.a[i][r]);
+        f[r].widen_into(&mut buf.f[i][r]);
     }
 }
 
 /// Backward pass of body `i` (full width, `q_i` along `K`, `qd_i` along `KD = K + 1`):
-/// `tau_i = z . n_i + motor`, `f_p += X Rz f_i`.
+/// `tau_i = z . n_i + motor`, `f_p += X Rz f_i` with `X f = (R n + [p]x R l, R l)`.
 #[inline(always)]
 fn backward_body<const K: usize, const KD: usize>(
     model: &Model,
@@ -408,8 +429,10 @@ fn backward_body<const K: usize, const KD: usize>(
     qdd: f64,
 ) {
     let b = &model.bodies[i];
-    let fi = buf.f[i];
-    let mut tau = fi[2];
+    let (f_done, f_rest) = buf.f.split_at_mut(i);
+    let fi = &f_rest[0];
+    let tau = &mut buf.tau[i];
+    *tau = fi[2];
     // The motor terms depend on qd_i alone: value, slope and curvature by a hyper-dual
     // evaluation of the generic law, entered along direction KD.
     let x = Dual::new(Dual::variable(qd, 0), [Dual::constant(1.0)]);
@@ -417,14 +440,19 @@ fn backward_body<const K: usize, const KD: usize>(
     tau.re += m.re.re;
     tau.grad[KD] += m.re.eps[0];
     tau.hess[tri(KD, KD)] += m.eps[0].eps[0];
-    buf.tau[i] = tau;
     if let Some(p) = b.parent {
-        let rot = buf.rot[i];
-        let [n0, n1, n2] = rz::<K, WIDTH, HFULL>(rot, false, [&fi[0], &fi[1], &fi[2]]);
-        let [l0, l1, l2] = rz::<K, WIDTH, HFULL>(rot, false, [&fi[3], &fi[4], &fi[5]]);
-        let fp = act_force(&buf.xf[i], &[n0, n1, n2, l0, l1, l2]);
-        for r in 0..6 {
-            buf.f[p][r] += fp[r];
-        }
+        let (s, c) = buf.rot[i];
+        let ns = s.neg();
+        // Rz x = (c x0 - s x1, s x0 + c x1, x2).
+        let n0 = c.comb::<K, WIDTH, HFULL>(&fi[0], ns, &fi[1]);
+        let n1 = s.comb::<K, WIDTH, HFULL>(&fi[0], c, &fi[1]);
+        let l0 = c.comb::<K, WIDTH, HFULL>(&fi[3], ns, &fi[4]);
+        let l1 = s.comb::<K, WIDTH, HFULL>(&fi[3], c, &fi[4]);
+        let xf = &buf.xf[i];
+        let fp = &mut f_done[p];
+        let (n, l) = ([&n0, &n1, &fi[2]], [&l0, &l1, &fi[5]]);
+        acc_mat(&mut fp[..3], &xf.r, n);
+        acc_mat(&mut fp[..3], &xf.px_r, l);
+        acc_mat(&mut fp[3..], &xf.r, l);
     }
 }
