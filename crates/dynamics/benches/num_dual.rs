@@ -13,9 +13,11 @@
 //!   step that minimises their error against the reference (scanned 1e-3..1e-9 before timing);
 //! - `rnea_f64`: one f64 inverse dynamics, the unit all of these are measured in.
 //!
-//! Group `puma_second_order`: the four `6 x 6 x 6` tensors by nested duals
-//! (`Workspace::second_order`) vs central differences of the dual first derivatives
-//! (24 `Workspace::linearize` calls), best step scanned against the reference tensors.
+//! Group `puma_second_order`: the four `6 x 6 x 6` tensors by one second-order chain pass on
+//! `dual::Taylor2` (`taylor2_chain`, what `Workspace::second_order` runs for the PUMA-560), by
+//! the nested `Dual<Dual<f64, 6>, 6>` passes (`nested_dual`, `Workspace::second_order_nested`)
+//! and by central differences of the dual first derivatives (24 `Workspace::linearize` calls),
+//! best step scanned against the reference tensors.
 //!
 //! Group `puma_costate_hessian`: `sum_i lambda_i d2 f_i / d(x, tau)^2` of the forward dynamics
 //! (eq. 8-9, 24) by nested duals (`Workspace::costate_hessian`) vs central differences of the
@@ -847,18 +849,25 @@ fn accuracy(rigid: &Model, pts: &[RefPoint]) -> (f64, f64, f64) {
     );
 
     let mut so = Second::default();
-    let mut e_nested = 0.0f64;
+    let (mut e_chain, mut e_nested) = (0.0f64, 0.0f64);
     let with_second: Vec<&RefPoint> = pts.iter().filter(|p| p.second.is_some()).collect();
     for p in &with_second {
+        let reference = p.second.as_ref().expect("tensors");
         second_of(
             ws.second_order(rigid, &p.q, &p.qd, &p.qdd)
                 .expect("second order"),
             &mut so,
         );
-        e_nested = e_nested.max(second_err(&so, p.second.as_ref().expect("tensors")));
+        e_chain = e_chain.max(second_err(&so, reference));
+        second_of(
+            ws.second_order_nested(rigid, &p.q, &p.qd, &p.qdd)
+                .expect("second order"),
+            &mut so,
+        );
+        e_nested = e_nested.max(second_err(&so, reference));
     }
     println!(
-        "[accuracy] second order, max rel. error over {} points: nested_dual {e_nested:.2e}",
+        "[accuracy] second order, max rel. error over {} points: taylor2_chain {e_chain:.2e}, nested_dual {e_nested:.2e}",
         with_second.len()
     );
     let mut best2 = (f64::INFINITY, 0.0);
@@ -1008,10 +1017,18 @@ fn benches(c: &mut Criterion) {
     g.finish();
 
     let mut g = c.benchmark_group("puma_second_order");
-    g.bench_function("nested_dual", |b| {
+    g.bench_function("taylor2_chain", |b| {
         b.iter(|| {
             let so = ws
                 .second_order(&rigid, black_box(&q), black_box(&qd), black_box(&qdd))
+                .expect("second order");
+            black_box(so);
+        })
+    });
+    g.bench_function("nested_dual", |b| {
+        b.iter(|| {
+            let so = ws
+                .second_order_nested(&rigid, black_box(&q), black_box(&qd), black_box(&qdd))
                 .expect("second order");
             black_box(so);
         })
