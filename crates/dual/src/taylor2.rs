@@ -192,14 +192,16 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
         let acc = |x: &mut f64, y: f64| {
             if NEG { *x -= y } else { *x += y }
         };
+        // Two sweeps: the scaling terms over the flat array (vectorizes), then the outer
+        // products column by column.
+        for ((h, x), y) in self.hess.iter_mut().zip(&a.hess).zip(&b.hess) {
+            acc(h, x * b.re + a.re * y);
+        }
         let mut idx = 0;
         for k in 0..N {
             let (ak, bk) = (a.grad[k], b.grad[k]);
             for j in 0..=k {
-                acc(
-                    &mut self.hess[idx],
-                    a.hess[idx] * b.re + a.re * b.hess[idx] + (a.grad[j] * bk + ak * b.grad[j]),
-                );
+                acc(&mut self.hess[idx], a.grad[j] * bk + ak * b.grad[j]);
                 idx += 1;
             }
         }
