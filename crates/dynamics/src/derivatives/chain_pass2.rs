@@ -87,39 +87,53 @@ impl OneHot2 {
         }
     }
 
-    /// `f x + g y` for `f = self`, `g` functions of input `K` alone, by the product rule
-    /// `(f x)_jl = f x_jl + f_j x_l + f_l x_j + f_jl x`, where only `f_K = d` and `f_KK = dd`
-    /// are nonzero: a dense scaling plus one row and column of the Hessian.
+    /// The plane rotation `(x, y) <- (c x + s y, c y - s x)` in place, `c = self`, `s` functions
+    /// of input `K` alone (`Rz^T` on the `x, y` components; `Rz` with `-s`). The product rule
+    /// `(f x)_jl = f x_jl + f_j x_l + f_l x_j + f_jl x` with only `f_K = d` and `f_KK = dd`
+    /// nonzero: a dense scaling plus the one-hot row and column of each Hessian are added first, from
+    /// the gradients before they are overwritten.
     #[inline(always)]
-    fn comb<const K: usize, const W: usize, const H: usize>(
+    fn rotate_pair<const K: usize, const W: usize, const H: usize>(
         self,
-        x: &Taylor2<W, H>,
-        g: OneHot2,
-        y: &Taylor2<W, H>,
-    ) -> Taylor2<W, H> {
-        let f = self;
-        let mut o = Taylor2::constant(f.re * x.re + g.re * y.re);
-        for j in 0..W {
-            o.grad[j] = f.re * x.grad[j] + g.re * y.grad[j];
-        }
-        for i in 0..H {
-            o.hess[i] = f.re * x.hess[i] + g.re * y.hess[i];
+        s: OneHot2,
+        x: &mut Taylor2<W, H>,
+        y: &mut Taylor2<W, H>,
+    ) {
+        let c = self;
+        for (hx, hy) in x.hess.iter_mut().zip(y.hess.iter_mut()) {
+            let (a, b) = (*hx, *hy);
+            *hx = c.re * a + s.re * b;
+            *hy = c.re * b - s.re * a;
         }
         if K < W {
-            o.grad[K] += f.d * x.re + g.d * y.re;
+            let (gx, gy) = (&x.grad, &y.grad);
+            let (hx, hy) = (&mut x.hess, &mut y.hess);
             for j in 0..K {
-                o.hess[tri(j, K)] += f.d * x.grad[j] + g.d * y.grad[j];
+                hx[tri(j, K)] += c.d * gx[j] + s.d * gy[j];
+                hy[tri(j, K)] += c.d * gy[j] - s.d * gx[j];
             }
-            o.hess[tri(K, K)] +=
-                2.0 * (f.d * x.grad[K] + g.d * y.grad[K]) + (f.dd * x.re + g.dd * y.re);
+            hx[tri(K, K)] += 2.0 * (c.d * gx[K] + s.d * gy[K]) + (c.dd * x.re + s.dd * y.re);
+            hy[tri(K, K)] += 2.0 * (c.d * gy[K] - s.d * gx[K]) + (c.dd * y.re - s.dd * x.re);
             for l in K + 1..W {
-                o.hess[tri(K, l)] += f.d * x.grad[l] + g.d * y.grad[l];
+                hx[tri(K, l)] += c.d * gx[l] + s.d * gy[l];
+                hy[tri(K, l)] += c.d * gy[l] - s.d * gx[l];
             }
         }
-        o
+        for (gx, gy) in x.grad.iter_mut().zip(y.grad.iter_mut()) {
+            let (a, b) = (*gx, *gy);
+            *gx = c.re * a + s.re * b;
+            *gy = c.re * b - s.re * a;
+        }
+        let (a, b) = (x.re, y.re);
+        if K < W {
+            x.grad[K] += c.d * a + s.d * b;
+            y.grad[K] += c.d * b - s.d * a;
+        }
+        x.re = c.re * a + s.re * b;
+        y.re = c.re * b - s.re * a;
     }
 
-    /// `out += self x` (same product rule as [`OneHot2::comb`], accumulated in place).
+    /// `out += self x` (the product rule of [`OneHot2::rotate_pair`], accumulated in place).
     #[inline(always)]
     fn add_mul_to<const K: usize, const W: usize, const H: usize>(
         self,
@@ -369,27 +383,20 @@ fn forward_body<const W: usize, const H: usize, const K: usize, const KD: usize>
         }
     };
     let (s, c) = buf.rot[i];
-    let ns = s.neg();
-    // Rz^T x = (c x0 + s x1, c x1 - s x0, x2).
-    let mut v = [
-        c.comb::<K, W, H>(&vp[0], s, &vp[1]),
-        c.comb::<K, W, H>(&vp[1], ns, &vp[0]),
-        vp[2],
-        c.comb::<K, W, H>(&vp[3], s, &vp[4]),
-        c.comb::<K, W, H>(&vp[4], ns, &vp[3]),
-        vp[5],
-    ];
+    // Rz^T x = (c x0 + s x1, c x1 - s x0, x2), in place.
+    let mut v = vp;
+    let (w01, rest) = v.split_at_mut(1);
+    c.rotate_pair::<K, W, H>(s, &mut w01[0], &mut rest[0]);
+    let (u01, rest) = v[3..].split_at_mut(1);
+    c.rotate_pair::<K, W, H>(s, &mut u01[0], &mut rest[0]);
     // + z qd_i (direction KD).
     v[2].re += qd;
     v[2].grad[KD] += 1.0;
-    let mut a = [
-        c.comb::<K, W, H>(&ap[0], s, &ap[1]),
-        c.comb::<K, W, H>(&ap[1], ns, &ap[0]),
-        ap[2],
-        c.comb::<K, W, H>(&ap[3], s, &ap[4]),
-        c.comb::<K, W, H>(&ap[4], ns, &ap[3]),
-        ap[5],
-    ];
+    let mut a = ap;
+    let (w01, rest) = a.split_at_mut(1);
+    c.rotate_pair::<K, W, H>(s, &mut w01[0], &mut rest[0]);
+    let (u01, rest) = a[3..].split_at_mut(1);
+    c.rotate_pair::<K, W, H>(s, &mut u01[0], &mut rest[0]);
     a[2].re += qdd;
     // + v x (z qd) = (w x z, u x z) qd, with w x z = (w_y, -w_x, 0).
     let qdk = OneHot2::variable(qd);
@@ -430,7 +437,7 @@ fn backward_body<const K: usize, const KD: usize>(
 ) {
     let b = &model.bodies[i];
     let (f_done, f_rest) = buf.f.split_at_mut(i);
-    let fi = &f_rest[0];
+    let fi = &mut f_rest[0];
     let tau = &mut buf.tau[i];
     *tau = fi[2];
     // The motor terms depend on qd_i alone: value, slope and curvature by a hyper-dual
@@ -442,15 +449,14 @@ fn backward_body<const K: usize, const KD: usize>(
     tau.hess[tri(KD, KD)] += m.eps[0].eps[0];
     if let Some(p) = b.parent {
         let (s, c) = buf.rot[i];
-        let ns = s.neg();
-        // Rz x = (c x0 - s x1, s x0 + c x1, x2).
-        let n0 = c.comb::<K, WIDTH, HFULL>(&fi[0], ns, &fi[1]);
-        let n1 = s.comb::<K, WIDTH, HFULL>(&fi[0], c, &fi[1]);
-        let l0 = c.comb::<K, WIDTH, HFULL>(&fi[3], ns, &fi[4]);
-        let l1 = s.comb::<K, WIDTH, HFULL>(&fi[3], c, &fi[4]);
+        // Rz x = (c x0 - s x1, s x0 + c x1, x2), in place (f_i is not read again).
+        let (n0, rest) = fi.split_at_mut(1);
+        c.rotate_pair::<K, WIDTH, HFULL>(s.neg(), &mut n0[0], &mut rest[0]);
+        let (l0, rest) = fi[3..].split_at_mut(1);
+        c.rotate_pair::<K, WIDTH, HFULL>(s.neg(), &mut l0[0], &mut rest[0]);
         let xf = &buf.xf[i];
         let fp = &mut f_done[p];
-        let (n, l) = ([&n0, &n1, &fi[2]], [&l0, &l1, &fi[5]]);
+        let (n, l) = ([&fi[0], &fi[1], &fi[2]], [&fi[3], &fi[4], &fi[5]]);
         acc_mat(&mut fp[..3], &xf.r, n);
         acc_mat(&mut fp[..3], &xf.px_r, l);
         acc_mat(&mut fp[3..], &xf.r, l);
