@@ -174,6 +174,42 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
         }
     }
 
+    /// `self += c x` with `x` on `M >= N` directions whose parts beyond the first `N` are zero
+    /// (its prefix is read in place: narrowing without the copy). `c = +-1` multiplies nothing.
+    #[inline(always)]
+    pub fn add_scaled_prefix<const M: usize, const HM: usize>(
+        &mut self,
+        c: f64,
+        x: &Taylor2<M, HM>,
+    ) {
+        let (xg, xh) = (&x.grad[..N], &x.hess[..H]);
+        if c == 1.0 {
+            self.re += x.re;
+            for (g, r) in self.grad.iter_mut().zip(xg) {
+                *g += r;
+            }
+            for (h, r) in self.hess.iter_mut().zip(xh) {
+                *h += r;
+            }
+        } else if c == -1.0 {
+            self.re -= x.re;
+            for (g, r) in self.grad.iter_mut().zip(xg) {
+                *g -= r;
+            }
+            for (h, r) in self.hess.iter_mut().zip(xh) {
+                *h -= r;
+            }
+        } else {
+            self.re += c * x.re;
+            for (g, r) in self.grad.iter_mut().zip(xg) {
+                *g += c * r;
+            }
+            for (h, r) in self.hess.iter_mut().zip(xh) {
+                *h += c * r;
+            }
+        }
+    }
+
     /// `self += a b` in place (the product rule, accumulated).
     #[inline(always)]
     pub fn add_mul(&mut self, a: &Self, b: &Self) {

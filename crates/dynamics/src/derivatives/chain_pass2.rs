@@ -246,25 +246,25 @@ impl Placement {
 }
 
 /// `out += c x` for a constant `c`, skipping zeros and multiplying by no `+-1` (on a 91-part
-/// number a skipped product saves 91 multiplications; the branches are on constants).
+/// number a skipped product saves 91 multiplications; the branches are on constants). `x` may
+/// be wider than `out` (a parent's zero-padded quantity: its prefix is read in place).
 #[inline(always)]
-fn acc_c<const W: usize, const H: usize>(out: &mut Taylor2<W, H>, c: f64, x: &Taylor2<W, H>) {
-    if c == 0.0 {
-    } else if c == 1.0 {
-        *out += x;
-    } else if c == -1.0 {
-        *out -= x;
-    } else {
-        out.add_scaled(c, x);
+fn acc_c<const W: usize, const H: usize, const M: usize, const HM: usize>(
+    out: &mut Taylor2<W, H>,
+    c: f64,
+    x: &Taylor2<M, HM>,
+) {
+    if c != 0.0 {
+        out.add_scaled_prefix(c, x);
     }
 }
 
 /// `out += m x` for a constant 3x3 `m`.
 #[inline(always)]
-fn acc_mat<const W: usize, const H: usize>(
+fn acc_mat<const W: usize, const H: usize, const M: usize, const HM: usize>(
     out: &mut [Taylor2<W, H>],
     m: &[[f64; 3]; 3],
-    x: [&Taylor2<W, H>; 3],
+    x: [&Taylor2<M, HM>; 3],
 ) {
     for (o, row) in out.iter_mut().zip(m) {
         for (&c, x) in row.iter().zip(x) {
@@ -273,9 +273,13 @@ fn acc_mat<const W: usize, const H: usize>(
     }
 }
 
-/// Motion from the parent frame: `w' = R^T w`, `v' = R^T v - R^T [p]x w`.
+/// Motion from the parent frame: `w' = R^T w`, `v' = R^T v - R^T [p]x w`, narrowed from the
+/// parent's width `M >= W`.
 #[inline(always)]
-fn act_inv_motion<const W: usize, const H: usize>(x: &Placement, m: &Sv<W, H>) -> Sv<W, H> {
+fn act_inv_motion<const W: usize, const H: usize, const M: usize, const HM: usize>(
+    x: &Placement,
+    m: &Sv<M, HM>,
+) -> Sv<W, H> {
     let mut o = [Taylor2::constant(0.0); 6];
     let w = [&m[0], &m[1], &m[2]];
     acc_mat(&mut o[..3], &x.rt, w);
@@ -352,30 +356,14 @@ fn forward_body<const W: usize, const H: usize, const K: usize, const KD: usize>
     let b = &model.bodies[i];
     let xf = &buf.xf[i];
     let (vp, ap) = match b.parent {
-        Some(p) => {
-            let (v, a) = (&buf.v[p], &buf.a[p]);
-            let nv: Sv<W, H> = [
-                v[0].narrow(),
-                v[1].narrow(),
-                v[2].narrow(),
-                v[3].narrow(),
-                v[4].narrow(),
-                v[5].narrow(),
-            ];
-            let na: Sv<W, H> = [
-                a[0].narrow(),
-                a[1].narrow(),
-                a[2].narrow(),
-                a[3].narrow(),
-                a[4].narrow(),
-                a[5].narrow(),
-            ];
-            (act_inv_motion(xf, &nv), act_inv_motion(xf, &na))
-        }
+        Some(p) => (
+            act_inv_motion::<W, H, WIDTH, HFULL>(xf, &buf.v[p]),
+            act_inv_motion::<W, H, WIDTH, HFULL>(xf, &buf.a[p]),
+        ),
         None => {
             // The base: at rest, accelerating by -g (gravity enters as a base acceleration).
             let g = model.gravity.0;
-            let mut a0 = [Taylor2::constant(0.0); 6];
+            let mut a0: Sv<W, H> = [Taylor2::constant(0.0); 6];
             for k in 0..3 {
                 a0[3 + k] = Taylor2::constant(-g[k]);
             }
