@@ -4,8 +4,9 @@
 //! every `tau_i` in `(q, qd)`: `d2 tau / dq2`, `d2 tau / dq dqd` and `d2 tau / dqd2`.
 //!
 //! Compared with the three `Dual<Dual<f64, 6>, 6>` RNEA passes of the generic path:
-//! * the symmetric Hessian is stored and computed once (91 parts instead of 3 x 49 for the
-//!   three blocks, and a product costs about `4 H` instead of `3 (N + 1)^2`... multiplications);
+//! * the symmetric Hessian is stored and computed once: 91 parts instead of 3 x 49 for the
+//!   three blocks, and a product costs `4 H + 2 N + 1 = 337` multiplications instead of
+//!   3 x 169 for three `Dual<Dual<f64, 6>, 6>` products;
 //! * body `i`'s forward pass depends on the joints `0..=i` only (parents come first), so it runs
 //!   on `Taylor2<2 (i + 1), ..>` (6, 15, 28, 45, 66, 91 parts), the triangle of its directions
 //!   being a prefix of the packed Hessian ([`Taylor2::narrow`]);

@@ -4,7 +4,9 @@
 //!
 //! Inputs are seeded in chunks of the dual width, so any number of joints works; for the PUMA-560
 //! (n = 6) the first-order pass over `(q, qd)` is a single `Dual<f64, 12>` RNEA, and the
-//! second-order passes use `Dual<Dual<f64, 6>, 6>` blocks with the Hessian's symmetry.
+//! second-order tensors come from one pass on the symmetric second-order Taylor number
+//! `dual::Taylor2<12, 78>` (`chain_pass2`; revolute z chains of up to six joints) or, for other
+//! models, from `Dual<Dual<f64, 6>, 6>` blocks with the Hessian's symmetry.
 
 mod buffers;
 mod chain_pass;
