@@ -1,0 +1,453 @@
+//! The second-order chain pass: `tau(q, qd, qdd)` of a tree of revolute z joints with up to six
+//! joints on the symmetric second-order Taylor number [`Taylor2`] in the 12 directions
+//! `(q_0, qd_0, q_1, qd_1, ...)` (interleaved per joint), so one pass gives the Hessians of
+//! every `tau_i` in `(q, qd)`: `d2 tau / dq2`, `d2 tau / dq dqd` and `d2 tau / dqd2`.
+//!
+//! Compared with the three `Dual<Dual<f64, 6>, 6>` RNEA passes of the generic path:
+//! * the symmetric Hessian is stored and computed once: 91 parts instead of 3 x 49 for the
+//!   three blocks, and a product costs `4 H + 2 N + 1 = 337` multiplications instead of
+//!   3 x 169 for three `Dual<Dual<f64, 6>, 6>` products;
+//! * body `i`'s forward pass depends on the joints `0..=i` only (parents come first), so it runs
+//!   on `Taylor2<2 (i + 1), ..>` (6, 15, 28, 45, 66, 91 parts), the triangle of its directions
+//!   being a prefix of the packed Hessian ([`Taylor2::narrow`]);
+//! * `cos q_i`, `sin q_i` and `qd_i` are [`OneHot2`] numbers (one gradient and one Hessian
+//!   entry), so joint rotations and `v x S qd_i` are cheap products.
+//!
+//! The backward pass accumulates subtree forces and runs on the full width. Motor terms
+//! (armature, friction) depend on `qd_i` alone and come from the generic `motor_torque` on a
+//! hyper-dual `Dual<Dual<f64, 1>, 1>`. The recursion is that of [`crate::algorithm::rnea`]
+//! (`v = Rz^T X^-1 v_p + z qd`, `a = Rz^T X^-1 a_p + z qdd + v x z qd`, `f = I a + v x* I v`,
+//! `tau = z . n + motor`, `f_p += X Rz f`); every derivative is that of the arithmetic rules of
+//! `Taylor2`, i.e. forward-mode automatic differentiation, nothing written by hand.
+
+use super::chain_pass::{self, CHUNK_JOINTS};
+use super::motor::motor_torque;
+use crate::model::{Body, Model};
+use dual::{Dual, Taylor2, tri};
+
+/// Directions of the pass: `q_i -> 2 i`, `qd_i -> 2 i + 1`.
+pub(crate) const WIDTH: usize = 2 * CHUNK_JOINTS;
+/// The full-width number of the backward pass.
+pub(crate) type Full = Taylor2<WIDTH, HFULL>;
+/// The packed Hessian length of [`Full`].
+const HFULL: usize = WIDTH * (WIDTH + 1) / 2;
+
+/// A spatial vector `(angular; linear)` of width `W`.
+type Sv<const W: usize, const H: usize> = [Taylor2<W, H>; 6];
+
+/// Whether [`chain_rnea2`] applies: revolute z joints ([`chain_pass::applies`]) and at most six.
+pub(crate) fn applies(model: &Model) -> bool {
+    chain_pass::applies(model) && model.bodies.len() <= CHUNK_JOINTS
+}
+
+/// `re + d dx_k + dd dx_k^2 / 2`: a function of the single input `x_k` (the direction `k` is a
+/// compile-time parameter of the products).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct OneHot2 {
+    re: f64,
+    d: f64,
+    dd: f64,
+}
+
+impl OneHot2 {
+    /// `(sin x, cos x)` of the seeded input `x`: `(s, c, -s)` and `(c, -s, -c)`.
+    #[inline(always)]
+    fn sin_cos(x: f64) -> (Self, Self) {
+        let (s, c) = x.sin_cos();
+        (
+            OneHot2 {
+                re: s,
+                d: c,
+                dd: -s,
+            },
+            OneHot2 {
+                re: c,
+                d: -s,
+                dd: -c,
+            },
+        )
+    }
+
+    /// The seeded input `x` itself.
+    #[inline(always)]
+    fn variable(x: f64) -> Self {
+        OneHot2 {
+            re: x,
+            d: 1.0,
+            dd: 0.0,
+        }
+    }
+
+    /// `-self`.
+    #[inline(always)]
+    fn neg(self) -> Self {
+        OneHot2 {
+            re: -self.re,
+            d: -self.d,
+            dd: -self.dd,
+        }
+    }
+
+    /// The plane rotation `(x, y) <- (c x + s y, c y - s x)` in place, `c = self`, `s` functions
+    /// of input `K` alone (`Rz^T` on the `x, y` components; `Rz` with `-s`). The product rule
+    /// `(f x)_jl = f x_jl + f_j x_l + f_l x_j + f_jl x` with only `f_K = d` and `f_KK = dd`
+    /// nonzero: a dense scaling plus the one-hot row and column of each Hessian are added first, from
+    /// the gradients before they are overwritten.
+    #[inline(always)]
+    fn rotate_pair<const K: usize, const W: usize, const H: usize>(
+        self,
+        s: OneHot2,
+        x: &mut Taylor2<W, H>,
+        y: &mut Taylor2<W, H>,
+    ) {
+        let c = self;
+        for (hx, hy) in x.hess.iter_mut().zip(y.hess.iter_mut()) {
+            let (a, b) = (*hx, *hy);
+            *hx = c.re * a + s.re * b;
+            *hy = c.re * b - s.re * a;
+        }
+        if K < W {
+            let (gx, gy) = (&x.grad, &y.grad);
+            let (hx, hy) = (&mut x.hess, &mut y.hess);
+            for j in 0..K {
+                hx[tri(j, K)] += c.d * gx[j] + s.d * gy[j];
+                hy[tri(j, K)] += c.d * gy[j] - s.d * gx[j];
+            }
+            hx[tri(K, K)] += 2.0 * (c.d * gx[K] + s.d * gy[K]) + (c.dd * x.re + s.dd * y.re);
+            hy[tri(K, K)] += 2.0 * (c.d * gy[K] - s.d * gx[K]) + (c.dd * y.re - s.dd * x.re);
+            for l in K + 1..W {
+                hx[tri(K, l)] += c.d * gx[l] + s.d * gy[l];
+                hy[tri(K, l)] += c.d * gy[l] - s.d * gx[l];
+            }
+        }
+        for (gx, gy) in x.grad.iter_mut().zip(y.grad.iter_mut()) {
+            let (a, b) = (*gx, *gy);
+            *gx = c.re * a + s.re * b;
+            *gy = c.re * b - s.re * a;
+        }
+        let (a, b) = (x.re, y.re);
+        if K < W {
+            x.grad[K] += c.d * a + s.d * b;
+            y.grad[K] += c.d * b - s.d * a;
+        }
+        x.re = c.re * a + s.re * b;
+        y.re = c.re * b - s.re * a;
+    }
+
+    /// `out += self x` (the product rule of [`OneHot2::rotate_pair`], accumulated in place).
+    #[inline(always)]
+    fn add_mul_to<const K: usize, const W: usize, const H: usize>(
+        self,
+        x: &Taylor2<W, H>,
+        out: &mut Taylor2<W, H>,
+    ) {
+        out.add_scaled(self.re, x);
+        if K < W {
+            out.grad[K] += self.d * x.re;
+            for j in 0..K {
+                out.hess[tri(j, K)] += self.d * x.grad[j];
+            }
+            out.hess[tri(K, K)] += 2.0 * self.d * x.grad[K] + self.dd * x.re;
+            for l in K + 1..W {
+                out.hess[tri(K, l)] += self.d * x.grad[l];
+            }
+        }
+    }
+}
+
+/// Per-pass state: forward-pass quantities zero-padded to the full width.
+#[derive(Clone, Debug)]
+pub(crate) struct Chain2Buffers {
+    v: Vec<Sv<WIDTH, HFULL>>,
+    a: Vec<Sv<WIDTH, HFULL>>,
+    f: Vec<Sv<WIDTH, HFULL>>,
+    /// `(sin q_i, cos q_i)`.
+    rot: Vec<(OneHot2, OneHot2)>,
+    /// The snapped placements (see [`Placement`]).
+    xf: Vec<Placement>,
+    /// `tau` of the last pass.
+    pub(crate) tau: Vec<Full>,
+}
+
+impl Chain2Buffers {
+    pub(crate) fn new(n: usize) -> Self {
+        let z = [Full::constant(0.0); 6];
+        let (s, c) = OneHot2::sin_cos(0.0);
+        Chain2Buffers {
+            v: vec![z; n],
+            a: vec![z; n],
+            f: vec![z; n],
+            rot: vec![(s, c); n],
+            xf: vec![Placement::default(); n],
+            tau: vec![Full::constant(0.0); n],
+        }
+    }
+}
+
+/// A body's constant placement `(R, p)` with the entries within `4 eps` of `0` and `+-1`
+/// snapped, as `ConstXf` does (DH twists give `cos(pi/2) = 6e-17`), so products by them are
+/// skipped or become copies; with the products `R^T [p]x` and `[p]x R` of the motion and force
+/// transforms (`v' = R^T v - R^T [p]x w`, `n' = R n + [p]x R f`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Placement {
+    /// `R`.
+    r: [[f64; 3]; 3],
+    /// `R^T`.
+    rt: [[f64; 3]; 3],
+    /// `-R^T [p]x`.
+    neg_rt_px: [[f64; 3]; 3],
+    /// `[p]x R`.
+    px_r: [[f64; 3]; 3],
+}
+
+impl Placement {
+    fn new(b: &Body) -> Self {
+        let snap = |x: f64| {
+            const TOL: f64 = 4.0 * f64::EPSILON;
+            if x.abs() <= TOL {
+                0.0
+            } else if (x.abs() - 1.0).abs() <= TOL {
+                x.signum()
+            } else {
+                x
+            }
+        };
+        let t = &b.placement;
+        let mut r = [[0.0; 3]; 3];
+        for (row, src) in r.iter_mut().zip(&t.rotation.0) {
+            for (x, &y) in row.iter_mut().zip(src) {
+                *x = snap(y);
+            }
+        }
+        let mut p = t.translation.0;
+        for x in &mut p {
+            if x.abs() <= f64::MIN_POSITIVE {
+                *x = 0.0;
+            }
+        }
+        let px = [[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]];
+        let mut rt = [[0.0; 3]; 3];
+        let (mut neg_rt_px, mut px_r) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
+        for i in 0..3 {
+            for j in 0..3 {
+                rt[i][j] = r[j][i];
+                for k in 0..3 {
+                    neg_rt_px[i][j] -= r[k][i] * px[k][j];
+                    px_r[i][j] += px[i][k] * r[k][j];
+                }
+            }
+        }
+        Placement {
+            r,
+            rt,
+            neg_rt_px,
+            px_r,
+        }
+    }
+}
+
+/// `out += c x` for a constant `c`, skipping zeros and multiplying by no `+-1` (on a 91-part
+/// number a skipped product saves 91 multiplications; the branches are on constants). `x` may
+/// be wider than `out` (a parent's zero-padded quantity: its prefix is read in place).
+#[inline(always)]
+fn acc_c<const W: usize, const H: usize, const M: usize, const HM: usize>(
+    out: &mut Taylor2<W, H>,
+    c: f64,
+    x: &Taylor2<M, HM>,
+) {
+    if c != 0.0 {
+        out.add_scaled_prefix(c, x);
+    }
+}
+
+/// `out += m x` for a constant 3x3 `m`.
+#[inline(always)]
+fn acc_mat<const W: usize, const H: usize, const M: usize, const HM: usize>(
+    out: &mut [Taylor2<W, H>],
+    m: &[[f64; 3]; 3],
+    x: [&Taylor2<M, HM>; 3],
+) {
+    for (o, row) in out.iter_mut().zip(m) {
+        for (&c, x) in row.iter().zip(x) {
+            acc_c(o, c, x);
+        }
+    }
+}
+
+/// Motion from the parent frame: `w' = R^T w`, `v' = R^T v - R^T [p]x w`, narrowed from the
+/// parent's width `M >= W`.
+#[inline(always)]
+fn act_inv_motion<const W: usize, const H: usize, const M: usize, const HM: usize>(
+    x: &Placement,
+    m: &Sv<M, HM>,
+) -> Sv<W, H> {
+    let mut o = [Taylor2::constant(0.0); 6];
+    let w = [&m[0], &m[1], &m[2]];
+    acc_mat(&mut o[..3], &x.rt, w);
+    acc_mat(&mut o[3..], &x.rt, [&m[3], &m[4], &m[5]]);
+    acc_mat(&mut o[3..], &x.neg_rt_px, w);
+    o
+}
+
+/// `I v = (I_o w + [h]x u, m u - [h]x w)` for the body's constant inertia.
+#[inline(always)]
+fn inertia_mul<const W: usize, const H: usize>(b: &Body, v: &Sv<W, H>) -> Sv<W, H> {
+    let y = &b.inertia;
+    let h = &y.first_moment.0;
+    let hx = [[0.0, -h[2], h[1]], [h[2], 0.0, -h[0]], [-h[1], h[0], 0.0]];
+    let neg_hx = hx.map(|r| r.map(|c| -c));
+    let w = [&v[0], &v[1], &v[2]];
+    let u = [&v[3], &v[4], &v[5]];
+    let mut o = [Taylor2::constant(0.0); 6];
+    acc_mat(&mut o[..3], &y.rot_origin.0, w);
+    acc_mat(&mut o[..3], &hx, u);
+    acc_mat(&mut o[3..], &neg_hx, w);
+    for r in 0..3 {
+        acc_c(&mut o[3 + r], y.mass, u[r]);
+    }
+    o
+}
+
+/// `tau(q, qd, qdd)` with its gradient and Hessian in `(q, qd)` (interleaved directions, see
+/// the module doc) into `buf.tau`, armature and friction included. Requires [`applies`].
+pub(crate) fn chain_rnea2(
+    model: &Model,
+    buf: &mut Chain2Buffers,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) {
+    for (i, b) in model.bodies.iter().enumerate() {
+        buf.xf[i] = Placement::new(b);
+        buf.rot[i] = OneHot2::sin_cos(q[i]);
+    }
+    for i in 0..model.bodies.len() {
+        // Body i's width 2 (i + 1), `q_i` along 2 i: compile-time constants of the body code.
+        match i {
+            0 => forward_body::<2, 3, 0, 1>(model, buf, i, qd[i], qdd[i]),
+            1 => forward_body::<4, 10, 2, 3>(model, buf, i, qd[i], qdd[i]),
+            2 => forward_body::<6, 21, 4, 5>(model, buf, i, qd[i], qdd[i]),
+            3 => forward_body::<8, 36, 6, 7>(model, buf, i, qd[i], qdd[i]),
+            4 => forward_body::<10, 55, 8, 9>(model, buf, i, qd[i], qdd[i]),
+            _ => forward_body::<12, 78, 10, 11>(model, buf, i, qd[i], qdd[i]),
+        }
+    }
+    for i in (0..model.bodies.len()).rev() {
+        match i {
+            0 => backward_body::<0, 1>(model, buf, i, qd[i], qdd[i]),
+            1 => backward_body::<2, 3>(model, buf, i, qd[i], qdd[i]),
+            2 => backward_body::<4, 5>(model, buf, i, qd[i], qdd[i]),
+            3 => backward_body::<6, 7>(model, buf, i, qd[i], qdd[i]),
+            4 => backward_body::<8, 9>(model, buf, i, qd[i], qdd[i]),
+            _ => backward_body::<10, 11>(model, buf, i, qd[i], qdd[i]),
+        }
+    }
+}
+
+/// Forward pass of body `i` on width `W` (`H = W (W + 1) / 2`), `q_i` along `K = W - 2`,
+/// `qd_i` along `KD = K + 1`.
+#[inline(always)]
+fn forward_body<const W: usize, const H: usize, const K: usize, const KD: usize>(
+    model: &Model,
+    buf: &mut Chain2Buffers,
+    i: usize,
+    qd: f64,
+    qdd: f64,
+) {
+    let b = &model.bodies[i];
+    let xf = &buf.xf[i];
+    let (vp, ap) = match b.parent {
+        Some(p) => (
+            act_inv_motion::<W, H, WIDTH, HFULL>(xf, &buf.v[p]),
+            act_inv_motion::<W, H, WIDTH, HFULL>(xf, &buf.a[p]),
+        ),
+        None => {
+            // The base: at rest, accelerating by -g (gravity enters as a base acceleration).
+            let g = model.gravity.0;
+            let mut a0: Sv<W, H> = [Taylor2::constant(0.0); 6];
+            for k in 0..3 {
+                a0[3 + k] = Taylor2::constant(-g[k]);
+            }
+            ([Taylor2::constant(0.0); 6], act_inv_motion(xf, &a0))
+        }
+    };
+    let (s, c) = buf.rot[i];
+    // Rz^T x = (c x0 + s x1, c x1 - s x0, x2), in place.
+    let mut v = vp;
+    let (w01, rest) = v.split_at_mut(1);
+    c.rotate_pair::<K, W, H>(s, &mut w01[0], &mut rest[0]);
+    let (u01, rest) = v[3..].split_at_mut(1);
+    c.rotate_pair::<K, W, H>(s, &mut u01[0], &mut rest[0]);
+    // + z qd_i (direction KD).
+    v[2].re += qd;
+    v[2].grad[KD] += 1.0;
+    let mut a = ap;
+    let (w01, rest) = a.split_at_mut(1);
+    c.rotate_pair::<K, W, H>(s, &mut w01[0], &mut rest[0]);
+    let (u01, rest) = a[3..].split_at_mut(1);
+    c.rotate_pair::<K, W, H>(s, &mut u01[0], &mut rest[0]);
+    a[2].re += qdd;
+    // + v x (z qd) = (w x z, u x z) qd, with w x z = (w_y, -w_x, 0).
+    let qdk = OneHot2::variable(qd);
+    let nqdk = qdk.neg();
+    qdk.add_mul_to::<KD, W, H>(&v[1], &mut a[0]);
+    nqdk.add_mul_to::<KD, W, H>(&v[0], &mut a[1]);
+    qdk.add_mul_to::<KD, W, H>(&v[4], &mut a[3]);
+    nqdk.add_mul_to::<KD, W, H>(&v[3], &mut a[4]);
+    // f = I a + v x* (I v), v x* f = (w x n + u x f, w x f), accumulated in place.
+    let hv = inertia_mul(b, &v);
+    let mut f = inertia_mul(b, &a);
+    for r in 0..3 {
+        let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
+        // (x x y)_r = x_r1 y_r2 - x_r2 y_r1.
+        f[r].add_mul(&v[r1], &hv[r2]);
+        f[r].sub_mul(&v[r2], &hv[r1]);
+        f[r].add_mul(&v[3 + r1], &hv[3 + r2]);
+        f[r].sub_mul(&v[3 + r2], &hv[3 + r1]);
+        f[3 + r].add_mul(&v[r1], &hv[3 + r2]);
+        f[3 + r].sub_mul(&v[r2], &hv[3 + r1]);
+    }
+    for r in 0..6 {
+        v[r].widen_into(&mut buf.v[i][r]);
+        a[r].widen_into(&mut buf.a[i][r]);
+        f[r].widen_into(&mut buf.f[i][r]);
+    }
+}
+
+/// Backward pass of body `i` (full width, `q_i` along `K`, `qd_i` along `KD = K + 1`):
+/// `tau_i = z . n_i + motor`, `f_p += X Rz f_i` with `X f = (R n + [p]x R l, R l)`.
+#[inline(always)]
+fn backward_body<const K: usize, const KD: usize>(
+    model: &Model,
+    buf: &mut Chain2Buffers,
+    i: usize,
+    qd: f64,
+    qdd: f64,
+) {
+    let b = &model.bodies[i];
+    let (f_done, f_rest) = buf.f.split_at_mut(i);
+    let fi = &mut f_rest[0];
+    let tau = &mut buf.tau[i];
+    *tau = fi[2];
+    // The motor terms depend on qd_i alone: value, slope and curvature by a hyper-dual
+    // evaluation of the generic law, entered along direction KD.
+    let x = Dual::new(Dual::variable(qd, 0), [Dual::constant(1.0)]);
+    let m: Dual<Dual<f64, 1>, 1> = motor_torque(model, &b.actuator, x, qdd);
+    tau.re += m.re.re;
+    tau.grad[KD] += m.re.eps[0];
+    tau.hess[tri(KD, KD)] += m.eps[0].eps[0];
+    if let Some(p) = b.parent {
+        let (s, c) = buf.rot[i];
+        // Rz x = (c x0 - s x1, s x0 + c x1, x2), in place (f_i is not read again).
+        let (n0, rest) = fi.split_at_mut(1);
+        c.rotate_pair::<K, WIDTH, HFULL>(s.neg(), &mut n0[0], &mut rest[0]);
+        let (l0, rest) = fi[3..].split_at_mut(1);
+        c.rotate_pair::<K, WIDTH, HFULL>(s.neg(), &mut l0[0], &mut rest[0]);
+        let xf = &buf.xf[i];
+        let fp = &mut f_done[p];
+        let (n, l) = ([&fi[0], &fi[1], &fi[2]], [&fi[3], &fi[4], &fi[5]]);
+        acc_mat(&mut fp[..3], &xf.r, n);
+        acc_mat(&mut fp[..3], &xf.px_r, l);
+        acc_mat(&mut fp[3..], &xf.r, l);
+    }
+}
