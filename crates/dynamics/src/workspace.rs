@@ -2,6 +2,7 @@
 //! algorithms and their dual-number derivatives need, and output matrices, so repeated calls
 //! do not allocate. Matrices are `nalgebra::DMatrix<f64>` with row = output, column = input.
 
+use crate::algorithm::output_screen::{all_finite, check_len, first_non_finite};
 use crate::algorithm::{self, cholesky_in_place, cholesky_solve_in_place};
 use crate::data::Data;
 use crate::error::DynamicsError;
@@ -63,7 +64,17 @@ impl Workspace {
         qdd: &[f64],
     ) -> Result<&[f64], DynamicsError> {
         self.check(model)?;
-        algorithm::rnea(model, &mut self.data, q, qd, qdd)
+        let n = self.n;
+        check_len("q", q, n)?;
+        check_len("qd", qd, n)?;
+        check_len("qdd", qdd, n)?;
+        // Finiteness is screened on the torques, not the inputs (see `output_screen`): every
+        // non-finite input reaches its own joint's torque in the f64 kernel.
+        algorithm::rnea_f64(model, &mut self.data, q, Some(qd), Some(qdd), true, true);
+        if !all_finite(&self.data.tau) {
+            first_non_finite(&[("q", q), ("qd", qd), ("qdd", qdd)])?;
+        }
+        Ok(&self.data.tau)
     }
 
     /// Gravity torques `g(q)`.

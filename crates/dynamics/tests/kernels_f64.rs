@@ -206,3 +206,70 @@ fn aba_reports_a_singular_mass_matrix() {
         Err(dynamics::DynamicsError::NonFiniteInput { what: "q", .. })
     ));
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// `Workspace::inverse_dynamics` screens finiteness on the torques and scans the inputs only
+    /// then; it must report exactly what the input checks of `algorithm::rnea` report, for a
+    /// NaN or an infinity at any position (one or two of them) of any input, also when bodies
+    /// are massless and inertia-free (so nothing is lost through `0 * x` products either).
+    #[test]
+    fn inverse_dynamics_reports_every_non_finite_input(
+        (gens, smooth, q, qd, x) in cases(),
+        ghosts in prop::collection::vec(prop::bool::weighted(0.3), 7),
+        second in prop::option::of((0usize..3, 0usize..7, 0usize..3)),
+    ) {
+        let m = if ghosts.iter().any(|&g| g) {
+            ghost_model(&gens, &ghosts, smooth)
+        } else {
+            model(&gens, smooth)
+        };
+        let n = m.dof();
+        let mut ws = Workspace::new(&m);
+        let mut data = Data::<f64>::new(&m);
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for which in 0..3 {
+                for i in 0..n {
+                    let mut inputs = [q.clone(), qd.clone(), x.clone()];
+                    inputs[which][i] = bad;
+                    if let Some((w2, i2, b2)) = second {
+                        inputs[w2][i2 % n] = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][b2];
+                    }
+                    let want = algorithm::rnea(&m, &mut data, &inputs[0], &inputs[1], &inputs[2])
+                        .unwrap_err();
+                    let got = ws
+                        .inverse_dynamics(&m, &inputs[0], &inputs[1], &inputs[2])
+                        .unwrap_err();
+                    prop_assert_eq!(got, want);
+                }
+            }
+        }
+        // Finite inputs still give the torques.
+        prop_assert!(ws.inverse_dynamics(&m, &q, &qd, &x).is_ok());
+    }
+}
+
+/// [`model`] with the bodies flagged in `ghosts` massless and inertia-free.
+fn ghost_model(gens: &[Gen], ghosts: &[bool], smooth: bool) -> Model {
+    let full = model(gens, smooth);
+    let mut b = ModelBuilder::new().gravity([0.3, -1.0, -9.81]);
+    if smooth {
+        b = b.coulomb_mode(CoulombMode::Smooth { eps: 0.5 });
+    }
+    for (i, (g, body)) in gens.iter().zip(full.bodies()).enumerate() {
+        let mut s = BodySpec::new(format!("b{i}"));
+        s.parent = body.parent.map(|p| format!("b{p}"));
+        s.kind = body.kind;
+        s.axis = body.axis.0;
+        s.placement = body.placement;
+        if !ghosts[i] {
+            s.mass = g.mass;
+            s.com = body.inertia.com().0;
+            s.inertia = body.inertia.rot_com().0;
+        }
+        s.actuator = body.actuator;
+        b = b.body(s);
+    }
+    b.build().expect("tree with massless bodies is valid")
+}
