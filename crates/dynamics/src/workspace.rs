@@ -112,12 +112,17 @@ impl Workspace {
         q: &[f64],
     ) -> Result<&DMatrix<f64>, DynamicsError> {
         self.check(model)?;
-        let n = self.n;
-        let m = algorithm::crba(model, &mut self.data, q)?;
-        // M is symmetric (both triangles are written), so its row-major buffer is also the
-        // column-major storage of the DMatrix.
-        debug_assert_eq!(m.len(), n * n);
-        self.mass.as_mut_slice().copy_from_slice(m);
+        check_len("q", q, self.n)?;
+        // An input screen here, not an output one: `M` does not depend on the root joint's
+        // angle, so a non-finite `q[0]` would not show in it.
+        if !all_finite(q) {
+            first_non_finite(&[("q", q)])?;
+        }
+        let d = &mut self.data;
+        algorithm::update_local(model, d, q);
+        // Both triangles are written, so the row-major kernel output is also the DMatrix's
+        // column-major storage: written in place, no copy.
+        algorithm::crba_into(model, &d.local, &mut d.ycrb, self.mass.as_mut_slice(), true);
         Ok(&self.mass)
     }
 

@@ -7,19 +7,39 @@
 //! up the chain `F = pXj* F`, `M_ji = M_ij = S_j . F`.
 
 use super::joint::JointXf;
+use super::local::LocalXf;
 use super::subspace_f64::{Subspace, dot, inertia_times};
 use crate::data::Data;
 use crate::model::Model;
+use crate::spatial::Inertia;
 
 /// Fills `data.mass` (row-major, both triangles) from the placements in `data.local`;
 /// `armature` adds the reflected rotor inertias.
 pub(crate) fn crba_local(model: &Model, data: &mut Data<f64>, armature: bool) {
+    let Data {
+        local, ycrb, mass, ..
+    } = data;
+    crba_into(model, local, ycrb, mass, armature);
+}
+
+/// [`crba_local`] writing `M` into `mass` (`n x n`, both triangles, so row- and column-major
+/// alike): the workspace's output matrix takes it without a copy. Every entry is written
+/// (the entries of joints on different branches are zeroed during the walk), so the
+/// buffer needs no clearing first.
+pub(crate) fn crba_into(
+    model: &Model,
+    local: &[LocalXf],
+    ycrb: &mut [Inertia<f64>],
+    mass: &mut [f64],
+    armature: bool,
+) {
     let n = model.dof();
     let bodies = &model.bodies[..n];
-    let local = &data.local[..n];
+    let local = &local[..n];
     let kinds = &model.subspace[..n];
-    let ycrb = &mut data.ycrb[..n];
-    let mass = &mut data.mass[..n * n];
+    let xf = &model.xf[..n];
+    let ycrb = &mut ycrb[..n];
+    let mass = &mut mass[..n * n];
     for (y, b) in ycrb.iter_mut().zip(bodies) {
         *y = b.inertia;
     }
@@ -32,7 +52,8 @@ pub(crate) fn crba_local(model: &Model, data: &mut Data<f64>, armature: bool) {
             mii += bi.actuator.armature;
         }
         mass[i * n + i] = mii;
-        // Entries of joints not on i's path to the root stay zero (trees).
+        // Up the path to the root: `M_ji` for the ancestors j; the joints k in between two
+        // consecutive ancestors (and below the last) are on other branches: `M_ik = 0`.
         let mut j = i;
         while let Some(p) = bodies[j].parent {
             let m = if bodies[p].parent.is_none() && kinds[p] == Subspace::RevZ {
@@ -47,11 +68,11 @@ pub(crate) fn crba_local(model: &Model, data: &mut Data<f64>, armature: bool) {
             mass[j * n + i] = m;
         }
         if let Some(p) = bi.parent {
-            let yi = if kinds[i] == Subspace::RevZ && model.xf[i].is_permutation() {
+            let yi = if kinds[i] == Subspace::RevZ && xf[i].is_permutation() {
                 // Rz I Rz^T by the double-angle formula (11 products), then the constant
                 // signed permutation (none): cheaper than the dense E I E^T (45).
                 let [c, s] = local[i].cs;
-                model.xf[i].act_inertia(&JointXf::RevZ { c, s }.act_inertia(&ycrb[i]))
+                xf[i].act_inertia_f64(&JointXf::RevZ { c, s }.act_inertia(&ycrb[i]))
             } else {
                 local[i].act_inertia(&ycrb[i])
             };

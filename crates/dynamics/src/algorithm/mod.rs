@@ -34,9 +34,10 @@ pub use rnea::{coriolis, gravity_torques, nonlinear_effects, rnea};
 
 pub(crate) use articulated::ArtInertia;
 pub(crate) use crba::crba_with;
+pub(crate) use crba_f64::crba_into;
 pub(crate) use forward::forward_unchecked;
 pub(crate) use joint::JointXf;
 pub(crate) use local::LocalXf;
 pub(crate) use rnea::{coulomb_torque, rnea_with};
-pub(crate) use rnea_f64::rnea_f64;
+pub(crate) use rnea_f64::{rnea_f64, update_local};
 pub(crate) use subspace_f64::Subspace;

@@ -26,6 +26,50 @@ pub(crate) struct ConstXf {
     /// The dense rotation, for scalars where skipping products does not pay.
     dense: Mat3<f64>,
     p: [f64; 3],
+    /// For a signed permutation: which of the six column patterns (`0..6`, see
+    /// [`perm_pattern`]), so the f64 inertia transform gathers with constant indices; `6` for
+    /// a general rotation.
+    pattern: u8,
+    /// The row signs `R[a][col[a]]` (`+-1`), and their products for the entries `01, 02, 12`.
+    sign: [f64; 3],
+    sign_off: [f64; 3],
+}
+
+/// The column patterns `col` of the six permutations of `0, 1, 2`, in the order of
+/// [`ConstXf::act_inertia_f64`]'s dispatch.
+const PATTERNS: [[usize; 3]; 6] = [
+    [0, 1, 2],
+    [0, 2, 1],
+    [1, 0, 2],
+    [1, 2, 0],
+    [2, 0, 1],
+    [2, 1, 0],
+];
+
+/// The index of `col` in [`PATTERNS`].
+fn perm_pattern(col: &[usize; 3]) -> u8 {
+    PATTERNS.iter().position(|c| c == col).unwrap_or(6) as u8
+}
+
+/// `R I R^T` and `R h` for the signed permutation `R[a][col[a]] = sign[a]` with the constant
+/// pattern `col = [A, B, C]`: every entry is one gathered entry of `I` times a sign (exact),
+/// `(R I R^T)[a][b] = sign[a] sign[b] I[col[a]][col[b]]`.
+#[inline(always)]
+fn perm_congruence<const A: usize, const B: usize, const C: usize>(
+    sign: &[f64; 3],
+    sign_off: &[f64; 3],
+    y: &Inertia<f64>,
+) -> ([f64; 3], [[f64; 3]; 3]) {
+    let i = &y.rot_origin.0;
+    let h = &y.first_moment.0;
+    let c = [sign[0] * h[A], sign[1] * h[B], sign[2] * h[C]];
+    let (xy, xz, yz) = (
+        sign_off[0] * i[A][B],
+        sign_off[1] * i[A][C],
+        sign_off[2] * i[B][C],
+    );
+    let r = [[i[A][A], xy, xz], [xy, i[B][B], yz], [xz, yz, i[C][C]]];
+    (c, r)
 }
 
 #[inline(always)]
@@ -158,10 +202,20 @@ impl ConstXf {
                 *x = 0.0;
             }
         }
+        let rot = ConstRot::new(&t.rotation);
+        let (pattern, sign) = match rot {
+            ConstRot::Perm { col, neg } => {
+                (perm_pattern(&col), neg.map(|n| if n { -1.0 } else { 1.0 }))
+            }
+            ConstRot::General(_) => (6, [1.0; 3]),
+        };
         ConstXf {
-            rot: ConstRot::new(&t.rotation),
+            rot,
             dense: t.rotation,
             p,
+            pattern,
+            sign,
+            sign_off: [sign[0] * sign[1], sign[0] * sign[2], sign[1] * sign[2]],
         }
     }
 
@@ -232,6 +286,45 @@ impl ConstXf {
                 c.0[2] + mulc(p[2], m),
             ]),
             rot_origin: rot,
+        }
+    }
+
+    /// [`act_inertia`](Self::act_inertia) for `f64` and a signed-permutation rotation
+    /// ([`is_permutation`](Self::is_permutation)): the congruence by constant-index gathers
+    /// (one dispatch on the pattern instead of nine indexed loads and sign branches), then the
+    /// parallel-axis terms. Falls back to the general form for other rotations.
+    #[inline(always)]
+    pub(crate) fn act_inertia_f64(&self, y: &Inertia<f64>) -> Inertia<f64> {
+        let (sg, so) = (&self.sign, &self.sign_off);
+        let (c, mut r) = match self.pattern {
+            0 => perm_congruence::<0, 1, 2>(sg, so, y),
+            1 => perm_congruence::<0, 2, 1>(sg, so, y),
+            2 => perm_congruence::<1, 0, 2>(sg, so, y),
+            3 => perm_congruence::<1, 2, 0>(sg, so, y),
+            4 => perm_congruence::<2, 0, 1>(sg, so, y),
+            5 => perm_congruence::<2, 1, 0>(sg, so, y),
+            _ => return self.act_inertia(y),
+        };
+        let p = &self.p;
+        let m = y.mass;
+        // `I' = R I R^T + (2 c.p + m |p|^2) 1 - (p c^T + c p^T) - m p p^T`, `h' = c + m p`.
+        let mp = [m * p[0], m * p[1], m * p[2]];
+        let diag = 2.0 * (c[0] * p[0] + c[1] * p[1] + c[2] * p[2])
+            + (mp[0] * p[0] + mp[1] * p[1] + mp[2] * p[2]);
+        for a in 0..3 {
+            for b in a..3 {
+                let mut e = r[a][b] - (p[a] * c[b] + c[a] * p[b] + mp[a] * p[b]);
+                if a == b {
+                    e += diag;
+                }
+                r[a][b] = e;
+                r[b][a] = e;
+            }
+        }
+        Inertia {
+            mass: m,
+            first_moment: Vec3([c[0] + mp[0], c[1] + mp[1], c[2] + mp[2]]),
+            rot_origin: Mat3(r),
         }
     }
 }
