@@ -33,22 +33,29 @@ const C5: f64 = 2.087_572_321_298_174_827_90e-09;
 const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 
 /// `(sin x, cos x)`.
+// `!(|x| <= max)` on purpose: one comparison that is also true for NaN.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 #[inline(always)]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
-    // NaN and large angles: the standard library.
-    if x.is_nan() || x.abs() > REDUCE_MAX {
+    // NaN and large angles: the standard library (one comparison: false for NaN).
+    if !(x.abs() <= REDUCE_MAX) {
         return x.sin_cos();
     }
     // Round to nearest by adding and removing 1.5 * 2^52 (`f64::round` is a libm call on
-    // the baseline x86-64 target, which lacks `roundsd`).
+    // the baseline x86-64 target, which lacks `roundsd`). The shifted sum lies in
+    // [2^52, 2^53), where the ulp is 1, so its mantissa field is `2^51 + k` and its low bits
+    // are `k mod 4` (2^51 is a multiple of 4): the quadrant without a saturating
+    // float-to-integer conversion.
     const SHIFT: f64 = 6_755_399_441_055_744.0;
-    let k = (x * core::f64::consts::FRAC_2_PI + SHIFT) - SHIFT;
+    let shifted = x * core::f64::consts::FRAC_2_PI + SHIFT;
+    let quadrant = shifted.to_bits() & 3;
+    let k = shifted - SHIFT;
     let r = (x - k * PIO2_1) - k * PIO2_2 - k * PIO2_2T;
     let z = r * r;
     let s = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
     let c = 1.0 - 0.5 * z + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
     // x = k pi/2 + r: rotate (sin r, cos r) by k quarter turns.
-    match (k as i64) & 3 {
+    match quadrant {
         0 => (s, c),
         1 => (c, -s),
         2 => (-s, -c),
