@@ -189,7 +189,8 @@ proptest! {
         let lin = ws.linearize(&m, &q, &qd, &qdd).unwrap().clone();
         let (tau, b, c) = generic_dual_bc(&m, &q, &qd, &qdd);
         prop_assert!(rel(&lin.tau, &tau) < 1e-13);
-        prop_assert!(rel(lin.b.as_slice(), &b) < 1e-13, "B {:?} vs {:?}", lin.b.as_slice(), b);
-        prop_assert!(rel(lin.c.as_slice(), &c) < 1e-13, "C {:?} vs {:?}", lin.c.as_slice(), c);
+        // Norm-wise: two exact AD passes that sum in different orders over up to 11 bodies.
+        prop_assert!(rel_normwise(lin.b.as_slice(), &b) < 1e-13, "B {:?} vs {:?}", lin.b.as_slice(), b);
+        prop_assert!(rel_normwise(lin.c.as_slice(), &c) < 1e-13, "C {:?} vs {:?}", lin.c.as_slice(), c);
     }
 }

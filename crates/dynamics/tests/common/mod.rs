@@ -139,6 +139,17 @@ pub fn rel(a: &[f64], b: &[f64]) -> f64 {
     worst
 }
 
+/// Largest `|a - b|` over `max(1, max |b|)`: the norm-wise error, for matrices whose entries are
+/// sums with cancellation (a small entry of a large matrix carries the round-off of its terms).
+pub fn rel_normwise(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(1.0f64, |m, y| m.max(y.abs()));
+    let worst = a
+        .iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    worst / scale
+}
+
 /// Row-major copy of a matrix.
 pub fn flat(m: &nalgebra::DMatrix<f64>) -> Vec<f64> {
     let mut v = Vec::with_capacity(m.len());
