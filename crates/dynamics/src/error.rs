@@ -146,6 +146,21 @@ pub enum DynamicsError {
     },
 }
 
+/// The joint-space state of one call, `q`, `qd` and a third vector (`qdd` or `tau`, named by
+/// `third_name`), each of length `n` with finite real parts: the checks every public algorithm
+/// starts with.
+pub(crate) fn check_state<S: dual::Scalar>(
+    n: usize,
+    q: &[S],
+    qd: &[S],
+    third_name: &'static str,
+    third: &[S],
+) -> Result<(), DynamicsError> {
+    check_input("q", q, n)?;
+    check_input("qd", qd, n)?;
+    check_input(third_name, third, n)
+}
+
 /// Checks a slice length and finiteness of real parts.
 pub(crate) fn check_input<S: dual::Scalar>(
     what: &'static str,

@@ -10,7 +10,7 @@ use super::crba_f64::crba_local;
 use super::rnea::rnea_with;
 use super::rnea_f64::{rnea_local, update_local};
 use crate::data::Data;
-use crate::error::{DynamicsError, check_input};
+use crate::error::{DynamicsError, check_state};
 use crate::model::Model;
 use crate::scalar::Real;
 use crate::scalar::re;
@@ -67,9 +67,7 @@ fn check_forward_inputs<S: Real>(
 ) -> Result<(), DynamicsError> {
     data.check(model)?;
     let n = model.dof();
-    check_input("q", q, n)?;
-    check_input("qd", qd, n)?;
-    check_input("tau", tau, n)
+    check_state(n, q, qd, "tau", tau)
 }
 
 /// Forward dynamics into `data.qdd` (and, on the CRBA route, `M` into `data.mass` and its

@@ -10,7 +10,7 @@ use super::joint::JointXf;
 use super::kinematics::{cross_joint_motion, joint_motion, subspace_dot};
 use super::rnea_f64::rnea_f64;
 use crate::data::Data;
-use crate::error::{DynamicsError, check_input};
+use crate::error::{DynamicsError, check_input, check_state};
 use crate::model::{CoulombMode, Model};
 use crate::scalar::Real;
 use crate::scalar::{cst, re};
@@ -135,9 +135,7 @@ pub fn rnea<'a, S: Real>(
 ) -> Result<&'a [S], DynamicsError> {
     data.check(model)?;
     let n = model.dof();
-    check_input("q", q, n)?;
-    check_input("qd", qd, n)?;
-    check_input("qdd", qdd, n)?;
+    check_state(n, q, qd, "qdd", qdd)?;
     rnea_with(model, data, q, Some(qd), Some(qdd), true, true);
     Ok(&data.tau)
 }

@@ -6,7 +6,7 @@
 use super::seed::{HYPER_WIDTH, Hyper, chunks, seed2};
 use super::types::CostateHessian;
 use crate::algorithm::forward_unchecked;
-use crate::error::{DynamicsError, check_input};
+use crate::error::{DynamicsError, check_input, check_state};
 use crate::model::Model;
 use crate::scalar::cst;
 use crate::workspace::Workspace;
@@ -24,9 +24,7 @@ impl Workspace {
     ) -> Result<&CostateHessian, DynamicsError> {
         self.check(model)?;
         let n = self.n;
-        check_input("q", q, n)?;
-        check_input("qd", qd, n)?;
-        check_input("tau", tau, n)?;
+        check_state(n, q, qd, "tau", tau)?;
         check_input("lambda", lambda, 2 * n)?;
         let m = 3 * n;
         let d = &mut self.deriv;

@@ -8,7 +8,7 @@ use super::types::{Linearization, StateSpace};
 use crate::algorithm::{
     cholesky_in_place, cholesky_solve_in_place, crba_with, forward_unchecked, rnea_with,
 };
-use crate::error::{DynamicsError, check_input};
+use crate::error::{DynamicsError, check_state};
 use crate::model::Model;
 use crate::workspace::Workspace;
 
@@ -39,9 +39,7 @@ impl Workspace {
     ) -> Result<&Linearization, DynamicsError> {
         self.check(model)?;
         let n = self.n;
-        check_input("q", q, n)?;
-        check_input("qd", qd, n)?;
-        check_input("qdd", qdd, n)?;
+        check_state(n, q, qd, "qdd", qdd)?;
         self.linearize_unchecked(model, q, qd, qdd)?;
         Ok(&self.deriv.lin)
     }
@@ -126,9 +124,7 @@ impl Workspace {
     ) -> Result<&StateSpace, DynamicsError> {
         self.check(model)?;
         let n = self.n;
-        check_input("q", q, n)?;
-        check_input("qd", qd, n)?;
-        check_input("tau", tau, n)?;
+        check_state(n, q, qd, "tau", tau)?;
         forward_unchecked(model, &mut self.data, q, qd, tau)?;
         let mut qdd = std::mem::take(&mut self.deriv.ss.qdd);
         qdd.copy_from_slice(&self.data.qdd);

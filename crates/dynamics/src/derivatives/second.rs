@@ -10,7 +10,7 @@ use super::chain_pass2::{self, chain_rnea2};
 use super::seed::{HYPER_WIDTH, Hyper, chunks, seed1, seed2};
 use super::types::SecondOrder;
 use crate::algorithm::{crba_with, rnea_with};
-use crate::error::{DynamicsError, check_input};
+use crate::error::{DynamicsError, check_state};
 use crate::model::Model;
 use crate::workspace::Workspace;
 use dual::Dual;
@@ -27,9 +27,7 @@ impl Workspace {
     ) -> Result<&SecondOrder, DynamicsError> {
         self.check(model)?;
         let n = self.n;
-        check_input("q", q, n)?;
-        check_input("qd", qd, n)?;
-        check_input("qdd", qdd, n)?;
+        check_state(n, q, qd, "qdd", qdd)?;
         if chain_pass2::applies(model) {
             let d = &mut self.deriv;
             chain_rnea2(model, &mut d.chain2, q, qd, qdd);
@@ -62,9 +60,7 @@ impl Workspace {
     ) -> Result<&SecondOrder, DynamicsError> {
         self.check(model)?;
         let n = self.n;
-        check_input("q", q, n)?;
-        check_input("qd", qd, n)?;
-        check_input("qdd", qdd, n)?;
+        check_state(n, q, qd, "qdd", qdd)?;
         self.hessian_blocks_nested(model, q, qd, qdd);
         self.finish_second_order(model, q)
     }
