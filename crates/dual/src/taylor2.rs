@@ -247,6 +247,50 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
         acc(&mut self.re, a.re * b.re);
     }
 
+    /// `self = c x` in place, `x` on `M >= N` directions read through its prefix (the first
+    /// `N` directions; exact when its other parts are zero, see [`Taylor2::narrow`]):
+    /// `re = c x.re`, `grad_j = c x_j`, `hess_jk = c x_jk`. Overwrites every part, so `self`
+    /// needs no zeroing first; `c = +-1` multiplies nothing.
+    #[inline(always)]
+    pub fn set_scaled_prefix<const M: usize, const HM: usize>(
+        &mut self,
+        c: f64,
+        x: &Taylor2<M, HM>,
+    ) {
+        let (xg, xh) = (&x.grad[..N], &x.hess[..H]);
+        if c == 1.0 {
+            self.re = x.re;
+            self.grad.copy_from_slice(xg);
+            self.hess.copy_from_slice(xh);
+        } else {
+            self.re = c * x.re;
+            for (g, r) in self.grad.iter_mut().zip(xg) {
+                *g = c * r;
+            }
+            for (h, r) in self.hess.iter_mut().zip(xh) {
+                *h = c * r;
+            }
+        }
+    }
+
+    /// `self = re` (a constant: zero gradient and Hessian) in place, without a temporary.
+    #[inline(always)]
+    pub fn set_constant(&mut self, re: f64) {
+        self.re = re;
+        self.grad.fill(0.0);
+        self.hess.fill(0.0);
+    }
+
+    /// Writes `self` into the first `N` of `M >= N` directions of `out` and leaves `out`'s
+    /// other parts as they are: [`Taylor2::widen_into`] without the zero fill, equal to it when
+    /// those parts are already zero (a buffer whose tail is zeroed once and never written).
+    #[inline(always)]
+    pub fn copy_into_prefix<const M: usize, const HM: usize>(&self, out: &mut Taylor2<M, HM>) {
+        out.re = self.re;
+        out.grad[..N].copy_from_slice(&self.grad);
+        out.hess[..H].copy_from_slice(&self.hess);
+    }
+
     /// Writes `self` zero-padded to `M >= N` directions into `out` ([`Taylor2::widen`] without
     /// the temporary).
     #[inline(always)]
@@ -334,19 +378,35 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
     /// on the first `M` inputs only. Requires `M <= N`.
     #[inline(always)]
     pub fn narrow<const M: usize, const HM: usize>(&self) -> Taylor2<M, HM> {
-        let mut x = Taylor2::<M, HM>::constant(self.re);
-        x.grad.copy_from_slice(&self.grad[..M]);
-        x.hess.copy_from_slice(&self.hess[..HM]);
-        x
+        const {
+            assert!(
+                HM == M * (M + 1) / 2,
+                "Taylor2<M, HM> needs HM = M (M + 1) / 2"
+            )
+        };
+        // Each part written once (no zero fill first).
+        Taylor2 {
+            re: self.re,
+            grad: core::array::from_fn(|j| self.grad[j]),
+            hess: core::array::from_fn(|j| self.hess[j]),
+        }
     }
 
     /// Zero-padded to `M >= N` directions (the new directions' parts are zero).
     #[inline(always)]
     pub fn widen<const M: usize, const HM: usize>(&self) -> Taylor2<M, HM> {
-        let mut x = Taylor2::<M, HM>::constant(self.re);
-        x.grad[..N].copy_from_slice(&self.grad);
-        x.hess[..H].copy_from_slice(&self.hess);
-        x
+        const {
+            assert!(
+                HM == M * (M + 1) / 2,
+                "Taylor2<M, HM> needs HM = M (M + 1) / 2"
+            )
+        };
+        // The prefix copied, only the tail beyond it zeroed (each part written once).
+        Taylor2 {
+            re: self.re,
+            grad: core::array::from_fn(|j| if j < N { self.grad[j] } else { 0.0 }),
+            hess: core::array::from_fn(|j| if j < H { self.hess[j] } else { 0.0 }),
+        }
     }
 }
 
@@ -502,5 +562,24 @@ mod tests {
         assert_eq!(w.narrow::<2, 3>(), x);
         assert!(w.grad[2..].iter().all(|&g| g == 0.0));
         assert!(w.hess[3..].iter().all(|&h| h == 0.0));
+    }
+
+    #[test]
+    fn in_place_writes_match_the_by_value_forms() {
+        let x = Taylor2::<2, 3>::variable(0.3, 1).sin() * Taylor2::variable(2.0, 0);
+        let w: Taylor2<4, 10> = x.widen();
+        // Overwrites whatever was there.
+        let mut y = Taylor2::<2, 3>::variable(7.0, 0).exp();
+        y.set_scaled_prefix(1.0, &w);
+        assert_eq!(y, x);
+        y.set_scaled_prefix(-2.5, &w);
+        assert_eq!(y, x * -2.5);
+        y.set_constant(4.0);
+        assert_eq!(y, Taylor2::constant(4.0));
+        // Prefix copy into a zero-tailed buffer = widen.
+        let mut z = Taylor2::<4, 10>::constant(0.0);
+        Taylor2::<2, 3>::variable(9.0, 0).copy_into_prefix(&mut z);
+        x.copy_into_prefix(&mut z);
+        assert_eq!(z, w);
     }
 }

@@ -155,12 +155,56 @@ impl OneHot2 {
     }
 }
 
+/// One body's forward-pass quantities on its own width `W`, kept between passes: every part is
+/// overwritten before it is read, so no zeroed temporaries (a 91-part number is 728 bytes; the
+/// zero fills and by-value copies were a quarter of the pass).
+#[derive(Clone, Debug)]
+struct Scratch<const W: usize, const H: usize> {
+    /// `v` (after the joint rotation and `z qd`).
+    v: Sv<W, H>,
+    /// `a`.
+    a: Sv<W, H>,
+    /// `I v`.
+    hv: Sv<W, H>,
+    /// `f = I a + v x* I v`.
+    f: Sv<W, H>,
+}
+
+impl<const W: usize, const H: usize> Scratch<W, H> {
+    fn new() -> Self {
+        let z = [Taylor2::constant(0.0); 6];
+        Scratch {
+            v: z,
+            a: z,
+            hv: z,
+            f: z,
+        }
+    }
+}
+
+/// A [`Scratch`] per body width `2 (i + 1)`.
+#[derive(Clone, Debug)]
+struct Scratches {
+    s2: Scratch<2, 3>,
+    s4: Scratch<4, 10>,
+    s6: Scratch<6, 21>,
+    s8: Scratch<8, 36>,
+    s10: Scratch<10, 55>,
+    s12: Scratch<12, 78>,
+}
+
 /// Per-pass state: forward-pass quantities zero-padded to the full width.
+///
+/// The tails of `v[i]` and `a[i]` beyond body `i`'s width are zeroed here once and never
+/// written (the forward pass writes the prefix only); `f[i]`'s tail receives the children's
+/// forces in the backward pass, so the forward pass re-zeroes it.
 #[derive(Clone, Debug)]
 pub(crate) struct Chain2Buffers {
     v: Vec<Sv<WIDTH, HFULL>>,
     a: Vec<Sv<WIDTH, HFULL>>,
     f: Vec<Sv<WIDTH, HFULL>>,
+    /// Width-specific forward scratch (boxed: 48 kB).
+    scratch: Box<Scratches>,
     /// `(sin q_i, cos q_i)`.
     rot: Vec<(OneHot2, OneHot2)>,
     /// The snapped placements (see [`Placement`]).
@@ -177,6 +221,14 @@ impl Chain2Buffers {
             v: vec![z; n],
             a: vec![z; n],
             f: vec![z; n],
+            scratch: Box::new(Scratches {
+                s2: Scratch::new(),
+                s4: Scratch::new(),
+                s6: Scratch::new(),
+                s8: Scratch::new(),
+                s10: Scratch::new(),
+                s12: Scratch::new(),
+            }),
             rot: vec![(s, c); n],
             xf: vec![Placement::default(); n],
             tau: vec![Full::constant(0.0); n],
@@ -274,38 +326,69 @@ fn acc_mat<const W: usize, const H: usize, const M: usize, const HM: usize>(
     }
 }
 
-/// Motion from the parent frame: `w' = R^T w`, `v' = R^T v - R^T [p]x w`, narrowed from the
-/// parent's width `M >= W`.
+/// `out = sum_c row_c x_c` for constants `row`, skipping zeros like [`acc_c`]; overwrites
+/// `out` (the first nonzero term is a scaled copy), so `out` needs no zeroing first. `x_c` may
+/// be wider than `out` (read through its prefix).
+#[inline(always)]
+fn set_lin<const W: usize, const H: usize, const M: usize, const HM: usize, const C: usize>(
+    out: &mut Taylor2<W, H>,
+    row: [f64; C],
+    x: [&Taylor2<M, HM>; C],
+) {
+    let mut set = false;
+    for (c, x) in row.into_iter().zip(x) {
+        if c != 0.0 {
+            if set {
+                out.add_scaled_prefix(c, x);
+            } else {
+                out.set_scaled_prefix(c, x);
+                set = true;
+            }
+        }
+    }
+    if !set {
+        out.set_constant(0.0);
+    }
+}
+
+/// `[m_r0, m_r1, m_r2, n_r0, n_r1, n_r2]`: row `r` of the block row `[m n]`.
+#[inline(always)]
+fn row2(m: &[[f64; 3]; 3], n: &[[f64; 3]; 3], r: usize) -> [f64; 6] {
+    [m[r][0], m[r][1], m[r][2], n[r][0], n[r][1], n[r][2]]
+}
+
+/// Motion from the parent frame into `o`: `w' = R^T w`, `v' = R^T v - R^T [p]x w`, narrowed
+/// from the parent's width `M >= W`.
 #[inline(always)]
 fn act_inv_motion<const W: usize, const H: usize, const M: usize, const HM: usize>(
     x: &Placement,
     m: &Sv<M, HM>,
-) -> Sv<W, H> {
-    let mut o = [Taylor2::constant(0.0); 6];
+    o: &mut Sv<W, H>,
+) {
     let w = [&m[0], &m[1], &m[2]];
-    acc_mat(&mut o[..3], &x.rt, w);
-    acc_mat(&mut o[3..], &x.rt, [&m[3], &m[4], &m[5]]);
-    acc_mat(&mut o[3..], &x.neg_rt_px, w);
-    o
+    let uw = [&m[3], &m[4], &m[5], &m[0], &m[1], &m[2]];
+    for r in 0..3 {
+        set_lin(&mut o[r], x.rt[r], w);
+        set_lin(&mut o[3 + r], row2(&x.rt, &x.neg_rt_px, r), uw);
+    }
 }
 
-/// `I v = (I_o w + [h]x u, m u - [h]x w)` for the body's constant inertia.
+/// `o = I v = (I_o w + [h]x u, m u - [h]x w)` for the body's constant inertia.
 #[inline(always)]
-fn inertia_mul<const W: usize, const H: usize>(b: &Body, v: &Sv<W, H>) -> Sv<W, H> {
+fn inertia_mul<const W: usize, const H: usize>(b: &Body, v: &Sv<W, H>, o: &mut Sv<W, H>) {
     let y = &b.inertia;
     let h = &y.first_moment.0;
     let hx = [[0.0, -h[2], h[1]], [h[2], 0.0, -h[0]], [-h[1], h[0], 0.0]];
     let neg_hx = hx.map(|r| r.map(|c| -c));
-    let w = [&v[0], &v[1], &v[2]];
-    let u = [&v[3], &v[4], &v[5]];
-    let mut o = [Taylor2::constant(0.0); 6];
-    acc_mat(&mut o[..3], &y.rot_origin.0, w);
-    acc_mat(&mut o[..3], &hx, u);
-    acc_mat(&mut o[3..], &neg_hx, w);
+    let mut m_one = [[0.0; 3]; 3];
     for r in 0..3 {
-        acc_c(&mut o[3 + r], y.mass, u[r]);
+        m_one[r][r] = y.mass;
     }
-    o
+    let wu = [&v[0], &v[1], &v[2], &v[3], &v[4], &v[5]];
+    for r in 0..3 {
+        set_lin(&mut o[r], row2(&y.rot_origin.0, &hx, r), wu);
+        set_lin(&mut o[3 + r], row2(&neg_hx, &m_one, r), wu);
+    }
 }
 
 /// `tau(q, qd, qdd)` with its gradient and Hessian in `(q, qd)` (interleaved directions, see
@@ -322,14 +405,34 @@ pub(crate) fn chain_rnea2(
         buf.rot[i] = OneHot2::sin_cos(q[i]);
     }
     for i in 0..model.bodies.len() {
+        let Chain2Buffers {
+            v,
+            a,
+            f,
+            scratch,
+            rot,
+            xf,
+            ..
+        } = &mut *buf;
+        let o = Forward {
+            model,
+            i,
+            qd: qd[i],
+            qdd: qdd[i],
+            xf: &xf[i],
+            rot: rot[i],
+            v,
+            a,
+            f: &mut f[i],
+        };
         // Body i's width 2 (i + 1), `q_i` along 2 i: compile-time constants of the body code.
         match i {
-            0 => forward_body::<2, 3, 0, 1>(model, buf, i, qd[i], qdd[i]),
-            1 => forward_body::<4, 10, 2, 3>(model, buf, i, qd[i], qdd[i]),
-            2 => forward_body::<6, 21, 4, 5>(model, buf, i, qd[i], qdd[i]),
-            3 => forward_body::<8, 36, 6, 7>(model, buf, i, qd[i], qdd[i]),
-            4 => forward_body::<10, 55, 8, 9>(model, buf, i, qd[i], qdd[i]),
-            _ => forward_body::<12, 78, 10, 11>(model, buf, i, qd[i], qdd[i]),
+            0 => forward_body::<2, 3, 0, 1>(o, &mut scratch.s2),
+            1 => forward_body::<4, 10, 2, 3>(o, &mut scratch.s4),
+            2 => forward_body::<6, 21, 4, 5>(o, &mut scratch.s6),
+            3 => forward_body::<8, 36, 6, 7>(o, &mut scratch.s8),
+            4 => forward_body::<10, 55, 8, 9>(o, &mut scratch.s10),
+            _ => forward_body::<12, 78, 10, 11>(o, &mut scratch.s12),
         }
     }
     for i in (0..model.bodies.len()).rev() {
@@ -344,48 +447,79 @@ pub(crate) fn chain_rnea2(
     }
 }
 
-/// Forward pass of body `i` on width `W` (`H = W (W + 1) / 2`), `q_i` along `K = W - 2`,
-/// `qd_i` along `KD = K + 1`.
-#[inline(always)]
-fn forward_body<const W: usize, const H: usize, const K: usize, const KD: usize>(
-    model: &Model,
-    buf: &mut Chain2Buffers,
+/// Body `i`'s inputs and full-width outputs in the forward pass.
+struct Forward<'a> {
+    model: &'a Model,
     i: usize,
     qd: f64,
     qdd: f64,
+    xf: &'a Placement,
+    rot: (OneHot2, OneHot2),
+    /// Every body's `v` (the parent's is read, body `i`'s prefix written).
+    v: &'a mut [Sv<WIDTH, HFULL>],
+    /// Every body's `a` (likewise).
+    a: &'a mut [Sv<WIDTH, HFULL>],
+    /// Body `i`'s `f`, written zero-padded.
+    f: &'a mut Sv<WIDTH, HFULL>,
+}
+
+/// Forward pass of body `i` on width `W` (`H = W (W + 1) / 2`), `q_i` along `K = W - 2`,
+/// `qd_i` along `KD = K + 1`, in the scratch `s` of that width.
+#[inline(always)]
+fn forward_body<const W: usize, const H: usize, const K: usize, const KD: usize>(
+    o: Forward<'_>,
+    s: &mut Scratch<W, H>,
 ) {
+    let Forward {
+        model,
+        i,
+        qd,
+        qdd,
+        xf,
+        rot: (sn, c),
+        v: vs,
+        a: accs,
+        f: f_out,
+    } = o;
     let b = &model.bodies[i];
-    let xf = &buf.xf[i];
-    let (vp, ap) = match b.parent {
-        Some(p) => (
-            act_inv_motion::<W, H, WIDTH, HFULL>(xf, &buf.v[p]),
-            act_inv_motion::<W, H, WIDTH, HFULL>(xf, &buf.a[p]),
-        ),
-        None => {
-            // The base: at rest, accelerating by -g (gravity enters as a base acceleration).
-            let g = model.gravity.0;
-            let mut a0: Sv<W, H> = [Taylor2::constant(0.0); 6];
-            for k in 0..3 {
-                a0[3 + k] = Taylor2::constant(-g[k]);
-            }
-            ([Taylor2::constant(0.0); 6], act_inv_motion(xf, &a0))
+    let Scratch { v, a, hv, f } = s;
+    let (v_done, v_rest) = vs.split_at_mut(i);
+    let (a_done, a_rest) = accs.split_at_mut(i);
+    match b.parent {
+        Some(p) => {
+            act_inv_motion(xf, &v_done[p], v);
+            act_inv_motion(xf, &a_done[p], a);
         }
-    };
-    let (s, c) = buf.rot[i];
+        None => {
+            // The base: at rest, accelerating by -g (gravity enters as a base acceleration),
+            // so v = 0, w' = 0 and v' = R^T (-g).
+            let g = model.gravity.0;
+            for r in 0..3 {
+                v[r].set_constant(0.0);
+                v[3 + r].set_constant(0.0);
+                a[r].set_constant(0.0);
+                let mut ar = 0.0;
+                for k in 0..3 {
+                    if xf.rt[r][k] != 0.0 {
+                        ar += xf.rt[r][k] * -g[k];
+                    }
+                }
+                a[3 + r].set_constant(ar);
+            }
+        }
+    }
     // Rz^T x = (c x0 + s x1, c x1 - s x0, x2), in place.
-    let mut v = vp;
     let (w01, rest) = v.split_at_mut(1);
-    c.rotate_pair::<K, W, H>(s, &mut w01[0], &mut rest[0]);
+    c.rotate_pair::<K, W, H>(sn, &mut w01[0], &mut rest[0]);
     let (u01, rest) = v[3..].split_at_mut(1);
-    c.rotate_pair::<K, W, H>(s, &mut u01[0], &mut rest[0]);
+    c.rotate_pair::<K, W, H>(sn, &mut u01[0], &mut rest[0]);
     // + z qd_i (direction KD).
     v[2].re += qd;
     v[2].grad[KD] += 1.0;
-    let mut a = ap;
     let (w01, rest) = a.split_at_mut(1);
-    c.rotate_pair::<K, W, H>(s, &mut w01[0], &mut rest[0]);
+    c.rotate_pair::<K, W, H>(sn, &mut w01[0], &mut rest[0]);
     let (u01, rest) = a[3..].split_at_mut(1);
-    c.rotate_pair::<K, W, H>(s, &mut u01[0], &mut rest[0]);
+    c.rotate_pair::<K, W, H>(sn, &mut u01[0], &mut rest[0]);
     a[2].re += qdd;
     // + v x (z qd) = (w x z, u x z) qd, with w x z = (w_y, -w_x, 0).
     let qdk = OneHot2::variable(qd);
@@ -395,8 +529,8 @@ fn forward_body<const W: usize, const H: usize, const K: usize, const KD: usize>
     qdk.add_mul_to::<KD, W, H>(&v[4], &mut a[3]);
     nqdk.add_mul_to::<KD, W, H>(&v[3], &mut a[4]);
     // f = I a + v x* (I v), v x* f = (w x n + u x f, w x f), accumulated in place.
-    let hv = inertia_mul(b, &v);
-    let mut f = inertia_mul(b, &a);
+    inertia_mul(b, v, hv);
+    inertia_mul(b, a, f);
     for r in 0..3 {
         let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
         // (x x y)_r = x_r1 y_r2 - x_r2 y_r1.
@@ -407,10 +541,11 @@ fn forward_body<const W: usize, const H: usize, const K: usize, const KD: usize>
         f[3 + r].add_mul(&v[r1], &hv[3 + r2]);
         f[3 + r].sub_mul(&v[r2], &hv[3 + r1]);
     }
+    // v and a: prefix only (their tails stay zero, see `Chain2Buffers`); f: zero-padded.
     for r in 0..6 {
-        v[r].widen_into(&mut buf.v[i][r]);
-        a[r].widen_into(&mut buf.a[i][r]);
-        f[r].widen_into(&mut buf.f[i][r]);
+        v[r].copy_into_prefix(&mut v_rest[0][r]);
+        a[r].copy_into_prefix(&mut a_rest[0][r]);
+        f[r].widen_into(&mut f_out[r]);
     }
 }
 
