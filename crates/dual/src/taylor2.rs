@@ -247,6 +247,62 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
         acc(&mut self.re, a.re * b.re);
     }
 
+    /// `self += sum_p a_p b_p - sum_p c_p d_p` in place: the product rule of each term
+    /// (`(ab)_j = a_j b + a b_j`, `(ab)_jk = a_jk b + a b_jk + a_j b_k + a_k b_j`), summed
+    /// per part and accumulated once, so `self` is loaded and stored once for all `2 P` products
+    /// (a cross-product component `x_1 y_2 - x_2 y_1` is one call).
+    #[inline(always)]
+    pub fn add_mul_diff<const P: usize>(
+        &mut self,
+        plus: [(&Self, &Self); P],
+        minus: [(&Self, &Self); P],
+    ) {
+        // The scaling terms over the flat array (vectorizes), then the outer products column
+        // by column, as in `add_mul`.
+        for i in 0..H {
+            let mut s = 0.0;
+            for (a, b) in plus {
+                s += a.hess[i] * b.re + a.re * b.hess[i];
+            }
+            for (c, d) in minus {
+                s -= c.hess[i] * d.re + c.re * d.hess[i];
+            }
+            self.hess[i] += s;
+        }
+        let mut idx = 0;
+        for k in 0..N {
+            for j in 0..=k {
+                let mut s = 0.0;
+                for (a, b) in plus {
+                    s += a.grad[j] * b.grad[k] + a.grad[k] * b.grad[j];
+                }
+                for (c, d) in minus {
+                    s -= c.grad[j] * d.grad[k] + c.grad[k] * d.grad[j];
+                }
+                self.hess[idx] += s;
+                idx += 1;
+            }
+        }
+        for j in 0..N {
+            let mut s = 0.0;
+            for (a, b) in plus {
+                s += a.grad[j] * b.re + a.re * b.grad[j];
+            }
+            for (c, d) in minus {
+                s -= c.grad[j] * d.re + c.re * d.grad[j];
+            }
+            self.grad[j] += s;
+        }
+        let mut s = 0.0;
+        for (a, b) in plus {
+            s += a.re * b.re;
+        }
+        for (c, d) in minus {
+            s -= c.re * d.re;
+        }
+        self.re += s;
+    }
+
     /// `self = c x` in place, `x` on `M >= N` directions read through its prefix (the first
     /// `N` directions; exact when its other parts are zero, see [`Taylor2::narrow`]):
     /// `re = c x.re`, `grad_j = c x_j`, `hess_jk = c x_jk`. Overwrites every part, so `self`
@@ -581,5 +637,19 @@ mod tests {
         Taylor2::<2, 3>::variable(9.0, 0).copy_into_prefix(&mut z);
         x.copy_into_prefix(&mut z);
         assert_eq!(z, w);
+    }
+
+    #[test]
+    fn add_mul_diff_is_the_sum_of_products() {
+        let x = Taylor2::<3, 6>::variable(0.3, 0).sin() * Taylor2::variable(2.0, 2);
+        let y = Taylor2::<3, 6>::variable(-1.1, 1).exp() + x;
+        let z = Taylor2::<3, 6>::variable(0.7, 2).cos() * y;
+        let mut f = z;
+        f.add_mul_diff([(&x, &y), (&z, &x)], [(&y, &z), (&x, &x)]);
+        let g = z + x * y + z * x - y * z - x * x;
+        assert!((f.re - g.re).abs() < 1e-14);
+        for (a, b) in f.grad.iter().zip(&g.grad).chain(f.hess.iter().zip(&g.hess)) {
+            assert!((a - b).abs() < 1e-14, "{a} vs {b}");
+        }
     }
 }

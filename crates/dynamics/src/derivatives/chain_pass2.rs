@@ -534,12 +534,12 @@ fn forward_body<const W: usize, const H: usize, const K: usize, const KD: usize>
     for r in 0..3 {
         let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
         // (x x y)_r = x_r1 y_r2 - x_r2 y_r1.
-        f[r].add_mul(&v[r1], &hv[r2]);
-        f[r].sub_mul(&v[r2], &hv[r1]);
-        f[r].add_mul(&v[3 + r1], &hv[3 + r2]);
-        f[r].sub_mul(&v[3 + r2], &hv[3 + r1]);
-        f[3 + r].add_mul(&v[r1], &hv[3 + r2]);
-        f[3 + r].sub_mul(&v[r2], &hv[3 + r1]);
+        // Each component's products fused (one sweep over f's parts per component).
+        f[r].add_mul_diff(
+            [(&v[r1], &hv[r2]), (&v[3 + r1], &hv[3 + r2])],
+            [(&v[r2], &hv[r1]), (&v[3 + r2], &hv[3 + r1])],
+        );
+        f[3 + r].add_mul_diff([(&v[r1], &hv[3 + r2])], [(&v[r2], &hv[3 + r1])]);
     }
     // v and a: prefix only (their tails stay zero, see `Chain2Buffers`); f: zero-padded.
     for r in 0..6 {
