@@ -303,6 +303,37 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
         self.re += s;
     }
 
+    /// `self = sum_p c_p x_p` (`ADD = false`) or `self += sum_p c_p x_p` (`ADD = true`) in
+    /// place for constants `c_p`, the `x_p` on `M >= N` directions read through their prefix
+    /// (see [`Taylor2::narrow`]): one sweep over the parts for all `P` terms, so `self` is
+    /// stored once (and, to overwrite, needs no zeroing first).
+    #[inline(always)]
+    pub fn lin_comb_prefix<const ADD: bool, const P: usize, const M: usize, const HM: usize>(
+        &mut self,
+        c: [f64; P],
+        x: [&Taylor2<M, HM>; P],
+    ) {
+        let mut re = 0.0;
+        for p in 0..P {
+            re += c[p] * x[p].re;
+        }
+        self.re = if ADD { self.re + re } else { re };
+        for j in 0..N {
+            let mut s = 0.0;
+            for p in 0..P {
+                s += c[p] * x[p].grad[j];
+            }
+            self.grad[j] = if ADD { self.grad[j] + s } else { s };
+        }
+        for i in 0..H {
+            let mut s = 0.0;
+            for p in 0..P {
+                s += c[p] * x[p].hess[i];
+            }
+            self.hess[i] = if ADD { self.hess[i] + s } else { s };
+        }
+    }
+
     /// `self = c x` in place, `x` on `M >= N` directions read through its prefix (the first
     /// `N` directions; exact when its other parts are zero, see [`Taylor2::narrow`]):
     /// `re = c x.re`, `grad_j = c x_j`, `hess_jk = c x_jk`. Overwrites every part, so `self`
@@ -637,6 +668,22 @@ mod tests {
         Taylor2::<2, 3>::variable(9.0, 0).copy_into_prefix(&mut z);
         x.copy_into_prefix(&mut z);
         assert_eq!(z, w);
+    }
+
+    #[test]
+    fn lin_comb_prefix_sets_or_adds() {
+        let x = Taylor2::<2, 3>::variable(0.3, 1).sin() * Taylor2::variable(2.0, 0);
+        let y = Taylor2::<2, 3>::variable(-0.4, 0).exp();
+        let (wx, wy): (Taylor2<4, 10>, Taylor2<4, 10>) = (x.widen(), y.widen());
+        let mut o = Taylor2::<2, 3>::variable(5.0, 1);
+        o.lin_comb_prefix::<false, 2, 4, 10>([2.0, -3.0], [&wx, &wy]);
+        let e = x * 2.0 - y * 3.0;
+        assert!((o.re - e.re).abs() < 1e-15);
+        o.lin_comb_prefix::<true, 1, 4, 10>([0.5], [&wx]);
+        let e = e + x * 0.5;
+        for (a, b) in o.grad.iter().zip(&e.grad).chain(o.hess.iter().zip(&e.hess)) {
+            assert!((a - b).abs() < 1e-14, "{a} vs {b}");
+        }
     }
 
     #[test]

@@ -298,56 +298,48 @@ impl Placement {
     }
 }
 
-/// `out += c x` for a constant `c`, skipping zeros and multiplying by no `+-1` (on a 91-part
-/// number a skipped product saves 91 multiplications; the branches are on constants). `x` may
-/// be wider than `out` (a parent's zero-padded quantity: its prefix is read in place).
+/// `out = sum_c row_c x_c` (`ADD = false`) or `out += sum_c row_c x_c` (`ADD = true`) for
+/// constants `row`, skipping zeros (on a 91-part number a skipped product saves 91
+/// multiplications; DH placements are mostly signed permutations): the nonzero terms are
+/// gathered and summed in one sweep over the parts ([`Taylor2::lin_comb_prefix`], dispatched on their count), so
+/// `out` is stored once and needs no zeroing first. `x_c` may be wider than `out` (read
+/// through its prefix).
 #[inline(always)]
-fn acc_c<const W: usize, const H: usize, const M: usize, const HM: usize>(
+fn set_lin<const ADD: bool, const W: usize, const H: usize, const M: usize, const HM: usize>(
     out: &mut Taylor2<W, H>,
-    c: f64,
-    x: &Taylor2<M, HM>,
+    row: [f64; 6],
+    x: [&Taylor2<M, HM>; 6],
 ) {
-    if c != 0.0 {
-        out.add_scaled_prefix(c, x);
-    }
-}
-
-/// `out += m x` for a constant 3x3 `m`.
-#[inline(always)]
-fn acc_mat<const W: usize, const H: usize, const M: usize, const HM: usize>(
-    out: &mut [Taylor2<W, H>],
-    m: &[[f64; 3]; 3],
-    x: [&Taylor2<M, HM>; 3],
-) {
-    for (o, row) in out.iter_mut().zip(m) {
-        for (&c, x) in row.iter().zip(x) {
-            acc_c(o, c, x);
+    let (mut c, mut xs) = ([0.0; 6], [x[0]; 6]);
+    let mut n = 0;
+    for (&r, xr) in row.iter().zip(x) {
+        if r != 0.0 {
+            c[n] = r;
+            xs[n] = xr;
+            n += 1;
         }
     }
-}
-
-/// `out = sum_c row_c x_c` for constants `row`, skipping zeros like [`acc_c`]; overwrites
-/// `out` (the first nonzero term is a scaled copy), so `out` needs no zeroing first. `x_c` may
-/// be wider than `out` (read through its prefix).
-#[inline(always)]
-fn set_lin<const W: usize, const H: usize, const M: usize, const HM: usize, const C: usize>(
-    out: &mut Taylor2<W, H>,
-    row: [f64; C],
-    x: [&Taylor2<M, HM>; C],
-) {
-    let mut set = false;
-    for (c, x) in row.into_iter().zip(x) {
-        if c != 0.0 {
-            if set {
-                out.add_scaled_prefix(c, x);
-            } else {
-                out.set_scaled_prefix(c, x);
-                set = true;
+    /// The first `P` gathered terms.
+    macro_rules! terms {
+        ($p:literal) => {
+            out.lin_comb_prefix::<ADD, $p, M, HM>(
+                core::array::from_fn(|k| c[k]),
+                core::array::from_fn(|k| xs[k]),
+            )
+        };
+    }
+    match n {
+        0 => {
+            if !ADD {
+                out.set_constant(0.0);
             }
         }
-    }
-    if !set {
-        out.set_constant(0.0);
+        1 => terms!(1),
+        2 => terms!(2),
+        3 => terms!(3),
+        4 => terms!(4),
+        5 => terms!(5),
+        _ => terms!(6),
     }
 }
 
@@ -365,11 +357,11 @@ fn act_inv_motion<const W: usize, const H: usize, const M: usize, const HM: usiz
     m: &Sv<M, HM>,
     o: &mut Sv<W, H>,
 ) {
-    let w = [&m[0], &m[1], &m[2]];
     let uw = [&m[3], &m[4], &m[5], &m[0], &m[1], &m[2]];
+    let zero = [[0.0; 3]; 3];
     for r in 0..3 {
-        set_lin(&mut o[r], x.rt[r], w);
-        set_lin(&mut o[3 + r], row2(&x.rt, &x.neg_rt_px, r), uw);
+        set_lin::<false, W, H, M, HM>(&mut o[r], row2(&zero, &x.rt, r), uw);
+        set_lin::<false, W, H, M, HM>(&mut o[3 + r], row2(&x.rt, &x.neg_rt_px, r), uw);
     }
 }
 
@@ -386,8 +378,8 @@ fn inertia_mul<const W: usize, const H: usize>(b: &Body, v: &Sv<W, H>, o: &mut S
     }
     let wu = [&v[0], &v[1], &v[2], &v[3], &v[4], &v[5]];
     for r in 0..3 {
-        set_lin(&mut o[r], row2(&y.rot_origin.0, &hx, r), wu);
-        set_lin(&mut o[3 + r], row2(&neg_hx, &m_one, r), wu);
+        set_lin::<false, W, H, W, H>(&mut o[r], row2(&y.rot_origin.0, &hx, r), wu);
+        set_lin::<false, W, H, W, H>(&mut o[3 + r], row2(&neg_hx, &m_one, r), wu);
     }
 }
 
@@ -580,9 +572,12 @@ fn backward_body<const K: usize, const KD: usize>(
         c.rotate_pair::<K, WIDTH, HFULL>(s.neg(), &mut l0[0], &mut rest[0]);
         let xf = &buf.xf[i];
         let fp = &mut f_done[p];
-        let (n, l) = ([&fi[0], &fi[1], &fi[2]], [&fi[3], &fi[4], &fi[5]]);
-        acc_mat(&mut fp[..3], &xf.r, n);
-        acc_mat(&mut fp[..3], &xf.px_r, l);
-        acc_mat(&mut fp[3..], &xf.r, l);
+        // n_p += R n + [p]x R l, l_p += R l, each row in one sweep.
+        let nl = [&fi[0], &fi[1], &fi[2], &fi[3], &fi[4], &fi[5]];
+        let zero = [[0.0; 3]; 3];
+        for r in 0..3 {
+            set_lin::<true, WIDTH, HFULL, WIDTH, HFULL>(&mut fp[r], row2(&xf.r, &xf.px_r, r), nl);
+            set_lin::<true, WIDTH, HFULL, WIDTH, HFULL>(&mut fp[3 + r], row2(&zero, &xf.r, r), nl);
+        }
     }
 }
