@@ -247,6 +247,137 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
         acc(&mut self.re, a.re * b.re);
     }
 
+    /// `self += sum_p a_p b_p - sum_p c_p d_p` in place: the product rule of each term
+    /// (`(ab)_j = a_j b + a b_j`, `(ab)_jk = a_jk b + a b_jk + a_j b_k + a_k b_j`), summed
+    /// per part and accumulated once, so `self` is loaded and stored once for all `2 P` products
+    /// (a cross-product component `x_1 y_2 - x_2 y_1` is one call).
+    #[inline(always)]
+    pub fn add_mul_diff<const P: usize>(
+        &mut self,
+        plus: [(&Self, &Self); P],
+        minus: [(&Self, &Self); P],
+    ) {
+        // The scaling terms over the flat array (vectorizes), then the outer products column
+        // by column, as in `add_mul`.
+        for i in 0..H {
+            let mut s = 0.0;
+            for (a, b) in plus {
+                s += a.hess[i] * b.re + a.re * b.hess[i];
+            }
+            for (c, d) in minus {
+                s -= c.hess[i] * d.re + c.re * d.hess[i];
+            }
+            self.hess[i] += s;
+        }
+        let mut idx = 0;
+        for k in 0..N {
+            for j in 0..=k {
+                let mut s = 0.0;
+                for (a, b) in plus {
+                    s += a.grad[j] * b.grad[k] + a.grad[k] * b.grad[j];
+                }
+                for (c, d) in minus {
+                    s -= c.grad[j] * d.grad[k] + c.grad[k] * d.grad[j];
+                }
+                self.hess[idx] += s;
+                idx += 1;
+            }
+        }
+        for j in 0..N {
+            let mut s = 0.0;
+            for (a, b) in plus {
+                s += a.grad[j] * b.re + a.re * b.grad[j];
+            }
+            for (c, d) in minus {
+                s -= c.grad[j] * d.re + c.re * d.grad[j];
+            }
+            self.grad[j] += s;
+        }
+        let mut s = 0.0;
+        for (a, b) in plus {
+            s += a.re * b.re;
+        }
+        for (c, d) in minus {
+            s -= c.re * d.re;
+        }
+        self.re += s;
+    }
+
+    /// `self = sum_p c_p x_p` (`ADD = false`) or `self += sum_p c_p x_p` (`ADD = true`) in
+    /// place for constants `c_p`, the `x_p` on `M >= N` directions read through their prefix
+    /// (see [`Taylor2::narrow`]): one sweep over the parts for all `P` terms, so `self` is
+    /// stored once (and, to overwrite, needs no zeroing first).
+    #[inline(always)]
+    pub fn lin_comb_prefix<const ADD: bool, const P: usize, const M: usize, const HM: usize>(
+        &mut self,
+        c: [f64; P],
+        x: [&Taylor2<M, HM>; P],
+    ) {
+        let mut re = 0.0;
+        for p in 0..P {
+            re += c[p] * x[p].re;
+        }
+        self.re = if ADD { self.re + re } else { re };
+        for j in 0..N {
+            let mut s = 0.0;
+            for p in 0..P {
+                s += c[p] * x[p].grad[j];
+            }
+            self.grad[j] = if ADD { self.grad[j] + s } else { s };
+        }
+        for i in 0..H {
+            let mut s = 0.0;
+            for p in 0..P {
+                s += c[p] * x[p].hess[i];
+            }
+            self.hess[i] = if ADD { self.hess[i] + s } else { s };
+        }
+    }
+
+    /// `self = c x` in place, `x` on `M >= N` directions read through its prefix (the first
+    /// `N` directions; exact when its other parts are zero, see [`Taylor2::narrow`]):
+    /// `re = c x.re`, `grad_j = c x_j`, `hess_jk = c x_jk`. Overwrites every part, so `self`
+    /// needs no zeroing first; `c = +-1` multiplies nothing.
+    #[inline(always)]
+    pub fn set_scaled_prefix<const M: usize, const HM: usize>(
+        &mut self,
+        c: f64,
+        x: &Taylor2<M, HM>,
+    ) {
+        let (xg, xh) = (&x.grad[..N], &x.hess[..H]);
+        if c == 1.0 {
+            self.re = x.re;
+            self.grad.copy_from_slice(xg);
+            self.hess.copy_from_slice(xh);
+        } else {
+            self.re = c * x.re;
+            for (g, r) in self.grad.iter_mut().zip(xg) {
+                *g = c * r;
+            }
+            for (h, r) in self.hess.iter_mut().zip(xh) {
+                *h = c * r;
+            }
+        }
+    }
+
+    /// `self = re` (a constant: zero gradient and Hessian) in place, without a temporary.
+    #[inline(always)]
+    pub fn set_constant(&mut self, re: f64) {
+        self.re = re;
+        self.grad.fill(0.0);
+        self.hess.fill(0.0);
+    }
+
+    /// Writes `self` into the first `N` of `M >= N` directions of `out` and leaves `out`'s
+    /// other parts as they are: [`Taylor2::widen_into`] without the zero fill, equal to it when
+    /// those parts are already zero (a buffer whose tail is zeroed once and never written).
+    #[inline(always)]
+    pub fn copy_into_prefix<const M: usize, const HM: usize>(&self, out: &mut Taylor2<M, HM>) {
+        out.re = self.re;
+        out.grad[..N].copy_from_slice(&self.grad);
+        out.hess[..H].copy_from_slice(&self.hess);
+    }
+
     /// Writes `self` zero-padded to `M >= N` directions into `out` ([`Taylor2::widen`] without
     /// the temporary).
     #[inline(always)]
@@ -334,19 +465,35 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
     /// on the first `M` inputs only. Requires `M <= N`.
     #[inline(always)]
     pub fn narrow<const M: usize, const HM: usize>(&self) -> Taylor2<M, HM> {
-        let mut x = Taylor2::<M, HM>::constant(self.re);
-        x.grad.copy_from_slice(&self.grad[..M]);
-        x.hess.copy_from_slice(&self.hess[..HM]);
-        x
+        const {
+            assert!(
+                HM == M * (M + 1) / 2,
+                "Taylor2<M, HM> needs HM = M (M + 1) / 2"
+            )
+        };
+        // Each part written once (no zero fill first).
+        Taylor2 {
+            re: self.re,
+            grad: core::array::from_fn(|j| self.grad[j]),
+            hess: core::array::from_fn(|j| self.hess[j]),
+        }
     }
 
     /// Zero-padded to `M >= N` directions (the new directions' parts are zero).
     #[inline(always)]
     pub fn widen<const M: usize, const HM: usize>(&self) -> Taylor2<M, HM> {
-        let mut x = Taylor2::<M, HM>::constant(self.re);
-        x.grad[..N].copy_from_slice(&self.grad);
-        x.hess[..H].copy_from_slice(&self.hess);
-        x
+        const {
+            assert!(
+                HM == M * (M + 1) / 2,
+                "Taylor2<M, HM> needs HM = M (M + 1) / 2"
+            )
+        };
+        // The prefix copied, only the tail beyond it zeroed (each part written once).
+        Taylor2 {
+            re: self.re,
+            grad: core::array::from_fn(|j| if j < N { self.grad[j] } else { 0.0 }),
+            hess: core::array::from_fn(|j| if j < H { self.hess[j] } else { 0.0 }),
+        }
     }
 }
 
@@ -502,5 +649,54 @@ mod tests {
         assert_eq!(w.narrow::<2, 3>(), x);
         assert!(w.grad[2..].iter().all(|&g| g == 0.0));
         assert!(w.hess[3..].iter().all(|&h| h == 0.0));
+    }
+
+    #[test]
+    fn in_place_writes_match_the_by_value_forms() {
+        let x = Taylor2::<2, 3>::variable(0.3, 1).sin() * Taylor2::variable(2.0, 0);
+        let w: Taylor2<4, 10> = x.widen();
+        // Overwrites whatever was there.
+        let mut y = Taylor2::<2, 3>::variable(7.0, 0).exp();
+        y.set_scaled_prefix(1.0, &w);
+        assert_eq!(y, x);
+        y.set_scaled_prefix(-2.5, &w);
+        assert_eq!(y, x * -2.5);
+        y.set_constant(4.0);
+        assert_eq!(y, Taylor2::constant(4.0));
+        // Prefix copy into a zero-tailed buffer = widen.
+        let mut z = Taylor2::<4, 10>::constant(0.0);
+        Taylor2::<2, 3>::variable(9.0, 0).copy_into_prefix(&mut z);
+        x.copy_into_prefix(&mut z);
+        assert_eq!(z, w);
+    }
+
+    #[test]
+    fn lin_comb_prefix_sets_or_adds() {
+        let x = Taylor2::<2, 3>::variable(0.3, 1).sin() * Taylor2::variable(2.0, 0);
+        let y = Taylor2::<2, 3>::variable(-0.4, 0).exp();
+        let (wx, wy): (Taylor2<4, 10>, Taylor2<4, 10>) = (x.widen(), y.widen());
+        let mut o = Taylor2::<2, 3>::variable(5.0, 1);
+        o.lin_comb_prefix::<false, 2, 4, 10>([2.0, -3.0], [&wx, &wy]);
+        let e = x * 2.0 - y * 3.0;
+        assert!((o.re - e.re).abs() < 1e-15);
+        o.lin_comb_prefix::<true, 1, 4, 10>([0.5], [&wx]);
+        let e = e + x * 0.5;
+        for (a, b) in o.grad.iter().zip(&e.grad).chain(o.hess.iter().zip(&e.hess)) {
+            assert!((a - b).abs() < 1e-14, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn add_mul_diff_is_the_sum_of_products() {
+        let x = Taylor2::<3, 6>::variable(0.3, 0).sin() * Taylor2::variable(2.0, 2);
+        let y = Taylor2::<3, 6>::variable(-1.1, 1).exp() + x;
+        let z = Taylor2::<3, 6>::variable(0.7, 2).cos() * y;
+        let mut f = z;
+        f.add_mul_diff([(&x, &y), (&z, &x)], [(&y, &z), (&x, &x)]);
+        let g = z + x * y + z * x - y * z - x * x;
+        assert!((f.re - g.re).abs() < 1e-14);
+        for (a, b) in f.grad.iter().zip(&g.grad).chain(f.hess.iter().zip(&g.hess)) {
+            assert!((a - b).abs() < 1e-14, "{a} vs {b}");
+        }
     }
 }
