@@ -32,13 +32,24 @@ impl Workspace {
             let d = &mut self.deriv;
             chain_rnea2(model, &mut d.chain2, q, qd, qdd);
             let so = &mut d.so;
-            // Direction 2 j is q_j, 2 j + 1 is qd_j.
+            // Direction 2 j is q_j, 2 j + 1 is qd_j; whole rows `T[i][j][..]` at a time.
+            let (dq2, dq_dqd, dqd2) = (
+                so.d2tau_dq2.as_mut_slice(),
+                so.d2tau_dq_dqd.as_mut_slice(),
+                so.d2tau_dqd2.as_mut_slice(),
+            );
             for (i, t) in d.chain2.tau.iter().enumerate() {
                 for j in 0..n {
+                    let row = (i * n + j) * n..(i * n + j + 1) * n;
+                    let (r_qq, r_qv, r_vv) = (
+                        &mut dq2[row.clone()],
+                        &mut dq_dqd[row.clone()],
+                        &mut dqd2[row],
+                    );
                     for k in 0..n {
-                        so.d2tau_dq2.set(i, j, k, t.hessian(2 * j, 2 * k));
-                        so.d2tau_dq_dqd.set(i, j, k, t.hessian(2 * j, 2 * k + 1));
-                        so.d2tau_dqd2.set(i, j, k, t.hessian(2 * j + 1, 2 * k + 1));
+                        r_qq[k] = t.hessian(2 * j, 2 * k);
+                        r_qv[k] = t.hessian(2 * j, 2 * k + 1);
+                        r_vv[k] = t.hessian(2 * j + 1, 2 * k + 1);
                     }
                 }
             }

@@ -46,6 +46,11 @@ impl Tensor3 {
         &self.data
     }
 
+    /// Row-major data, for filling whole rows `T[i][j][..]` at once.
+    pub(crate) fn as_mut_slice(&mut self) -> &mut [f64] {
+        &mut self.data
+    }
+
     /// The slice `T[i]` as a `d1 x d2` matrix (allocates).
     pub fn matrix(&self, i: usize) -> nalgebra::DMatrix<f64> {
         nalgebra::DMatrix::from_fn(self.shape[1], self.shape[2], |j, k| self.get(i, j, k))
