@@ -64,6 +64,40 @@ pub fn cholesky_solve_in_place<S: Real>(l: &[S], n: usize, b: &mut [S]) {
     }
 }
 
+/// Solves `L Lᵀ X = B` in place for the row-major `n x w` block `x` (`w = x.len() / n`, many
+/// right-hand sides at once), with the row-major lower factor `l` from [`cholesky_in_place`]:
+/// forward `x_i = (b_i - Σ_{k<i} l_ik x_k) / l_ii`, then backward
+/// `x_i = (y_i - Σ_{k>i} l_ki x_k) / l_ii`, each a whole row at a time (the inner loop runs
+/// along the `w` right-hand sides and vectorizes). Per entry the same operations in the same
+/// order as [`cholesky_solve_in_place`] on each column, so the same bits.
+pub fn cholesky_solve_rows_in_place(l: &[f64], n: usize, x: &mut [f64]) {
+    let w = x.len() / n.max(1);
+    for i in 0..n {
+        let (done, rest) = x.split_at_mut(i * w);
+        let xi = &mut rest[..w];
+        for k in 0..i {
+            let lik = l[i * n + k];
+            for (a, &b) in xi.iter_mut().zip(&done[k * w..(k + 1) * w]) {
+                *a -= lik * b;
+            }
+        }
+        let d = l[i * n + i];
+        xi.iter_mut().for_each(|a| *a /= d);
+    }
+    for i in (0..n).rev() {
+        let (head, tail) = x.split_at_mut((i + 1) * w);
+        let xi = &mut head[i * w..];
+        for k in i + 1..n {
+            let lki = l[k * n + i];
+            for (a, &b) in xi.iter_mut().zip(&tail[(k - i - 1) * w..(k - i) * w]) {
+                *a -= lki * b;
+            }
+        }
+        let d = l[i * n + i];
+        xi.iter_mut().for_each(|a| *a /= d);
+    }
+}
+
 /// [`cholesky_in_place`] for `f64` on row slices (the same operations in the same order, so
 /// the same factor; no per-entry bounds checks). `a.len()` must be `n * n` (checked by the
 /// callers, which own the buffers).
@@ -144,5 +178,39 @@ fn solve_rows_dyn(l: &[f64], n: usize, b: &mut [f64]) {
             s -= l[k * n + i] * b[k];
         }
         b[i] = s / l[i * n + i];
+    }
+}
+
+#[cfg(test)]
+mod row_solve_tests {
+    use super::*;
+
+    /// The blocked row solve is the column solve, bit for bit.
+    #[test]
+    fn row_solve_matches_the_column_solve() {
+        let n = 4;
+        let a: Vec<f64> = (0..n * n)
+            .map(|k| {
+                let (i, j) = (k / n, k % n);
+                if i == j {
+                    5.0 + i as f64
+                } else {
+                    1.0 / (1.0 + (i + j) as f64)
+                }
+            })
+            .collect();
+        let mut l = a.clone();
+        cholesky_in_place(&mut l, n).unwrap();
+        let w = 3;
+        let b: Vec<f64> = (0..n * w).map(|k| (k as f64 * 0.37).sin()).collect();
+        let mut x = b.clone();
+        cholesky_solve_rows_in_place(&l, n, &mut x);
+        for j in 0..w {
+            let mut col: Vec<f64> = (0..n).map(|i| b[i * w + j]).collect();
+            cholesky_solve_in_place(&l, n, &mut col);
+            for i in 0..n {
+                assert_eq!(x[i * w + j].to_bits(), col[i].to_bits(), "({i}, {j})");
+            }
+        }
     }
 }

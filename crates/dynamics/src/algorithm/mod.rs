@@ -25,7 +25,7 @@ mod rnea_f64;
 mod sincos;
 mod subspace_f64;
 
-pub use cholesky::{cholesky_in_place, cholesky_solve_in_place};
+pub use cholesky::{cholesky_in_place, cholesky_solve_in_place, cholesky_solve_rows_in_place};
 pub use crba::crba;
 pub use energy::{kinetic_energy, potential_energy};
 pub use forward::{aba, forward_dynamics, forward_dynamics_crba};

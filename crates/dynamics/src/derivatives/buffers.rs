@@ -23,6 +23,8 @@ pub(crate) struct DerivativeBuffers {
     pub(crate) hess: Vec<f64>,
     pub(crate) lin: Linearization,
     pub(crate) ss: StateSpace,
+    /// Row-major `n x 3n` right-hand sides / solutions `[-C | -B | I]` of the state-space solve.
+    pub(crate) ss_rhs: Vec<f64>,
     pub(crate) so: SecondOrder,
     pub(crate) ch: CostateHessian,
 }
@@ -43,6 +45,7 @@ impl DerivativeBuffers {
             hess: vec![0.0; 9 * n * n],
             lin: Linearization::zeros(n),
             ss: StateSpace::zeros(n),
+            ss_rhs: vec![0.0; 3 * n * n],
             so: SecondOrder::zeros(n),
             ch: CostateHessian::zeros(n),
         }

@@ -6,7 +6,7 @@ use super::chain_pass::{self, CHUNK_JOINTS, chain_rnea, q_direction};
 use super::seed::{FIRST_WIDTH, Tangent, chunks, seed1};
 use super::types::{Linearization, StateSpace};
 use crate::algorithm::{
-    cholesky_in_place, cholesky_solve_in_place, crba_with, forward_unchecked, rnea_with,
+    cholesky_in_place, cholesky_solve_rows_in_place, crba_with, forward_unchecked, rnea_with,
 };
 use crate::error::{DynamicsError, check_state};
 use crate::model::Model;
@@ -131,38 +131,72 @@ impl Workspace {
         let r = self.linearize_unchecked(model, q, qd, &qdd);
         self.deriv.ss.qdd = qdd;
         r?;
-        // Factor A = M once; solve for the columns of -A^-1 C, -A^-1 B and A^-1.
+        self.finish_state_space()
+    }
+
+    /// Eq. (12)-(13) at `(q, qd, qdd)` where the acceleration is already known (a nominal
+    /// trajectory's knot, where `tau0 = ID(q0, qd0, qdd0)`): [`Workspace::state_space`] at
+    /// `tau = ID(q, qd, qdd)` without the forward dynamics that would recover `qdd` (up to the
+    /// round-off of that solve, which `state_space` feeds back into `B`, `C`).
+    /// `StateSpace::qdd` is `qdd`. Errors if `M` is not positive definite.
+    pub fn state_space_at_acceleration(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+    ) -> Result<&StateSpace, DynamicsError> {
+        self.check(model)?;
+        check_state(self.n, q, qd, "qdd", qdd)?;
+        self.linearize_unchecked(model, q, qd, qdd)?;
+        self.deriv.ss.qdd.copy_from_slice(qdd);
+        self.finish_state_space()
+    }
+
+    /// `F`, `G` from the linearization in the buffers (`A = M` also in `data.mass`): `A = L Lᵀ`
+    /// factored once, `[-A⁻¹C | -A⁻¹B | A⁻¹]` as one blocked solve of the `3n` right-hand sides
+    /// `[-C | -B | I]`.
+    fn finish_state_space(&mut self) -> Result<&StateSpace, DynamicsError> {
+        let n = self.n;
+        let w = 3 * n;
         self.data.chol.copy_from_slice(&self.data.mass);
         cholesky_in_place(&mut self.data.chol, n)?;
         let d = &mut self.deriv;
+        // Row i of [-C | -B | I]: column-major C, B read along their column strides.
+        let (c, b) = (d.lin.c.as_slice(), d.lin.b.as_slice());
+        for (i, row) in d.ss_rhs.chunks_exact_mut(w).enumerate() {
+            let (rc, rest) = row.split_at_mut(n);
+            let (rb, ri) = rest.split_at_mut(n);
+            for (j, ((xc, xb), xi)) in rc.iter_mut().zip(rb).zip(ri).enumerate() {
+                *xc = -c[j * n + i];
+                *xb = -b[j * n + i];
+                *xi = if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        cholesky_solve_rows_in_place(&self.data.chol, n, &mut d.ss_rhs);
+        // Column-major F (2n x 2n) and G (2n x n): rows n.. of column j are column j of the
+        // solution block.
+        let nx = 2 * n;
+        let x = &d.ss_rhs;
         let ss = &mut d.ss;
-        ss.f.fill(0.0);
-        ss.g.fill(0.0);
-        for i in 0..n {
-            ss.f[(i, n + i)] = 1.0;
-        }
-        for j in 0..3 * n {
-            for i in 0..n {
-                self.col[i] = if j < n {
-                    -d.lin.c[(i, j)]
-                } else if j < 2 * n {
-                    -d.lin.b[(i, j - n)]
-                } else if i == j - 2 * n {
-                    1.0
-                } else {
-                    0.0
-                };
+        let f = ss.f.as_mut_slice();
+        f.fill(0.0);
+        for (j, col) in f.chunks_exact_mut(nx).enumerate() {
+            if j >= n {
+                col[j - n] = 1.0;
             }
-            cholesky_solve_in_place(&self.data.chol, n, &mut self.col);
-            for i in 0..n {
-                if j < 2 * n {
-                    ss.f[(n + i, j)] = self.col[i];
-                } else {
-                    ss.g[(n + i, j - 2 * n)] = self.col[i];
-                }
+            for (i, v) in col[n..].iter_mut().enumerate() {
+                *v = x[i * w + j];
             }
         }
-        if !(ss.f.iter().all(|x| x.is_finite()) && ss.g.iter().all(|x| x.is_finite())) {
+        for (j, col) in ss.g.as_mut_slice().chunks_exact_mut(nx).enumerate() {
+            col[..n].fill(0.0);
+            for (i, v) in col[n..].iter_mut().enumerate() {
+                *v = x[i * w + 2 * n + j];
+            }
+        }
+        // F, G are finite when the solution block is (the rest are the constants 0 and 1).
+        if !x.iter().all(|v| v.is_finite()) {
             return Err(DynamicsError::NonFiniteOutput {
                 what: "state_space",
             });
