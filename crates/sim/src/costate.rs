@@ -4,8 +4,9 @@
 //!
 //! Along the nominal of a tracking cost (`L = 1/2 dx^T Q dx + 1/2 dtau^T R dtau`,
 //! `phi = 1/2 dx^T H dx` around the desired trajectory, which *is* the nominal) `L_x = 0`,
-//! `phi_x = 0` and the nominal satisfies psi, so nu = 0 and lambda = 0 exactly; the
-//! integration is still carried out so that other costs work unchanged.
+//! `phi_x = 0` and the nominal satisfies psi, so nu = 0 and lambda = 0 exactly: `sim::gains`
+//! then skips the integration (it would return those zeros); data that are not all zero are
+//! integrated here.
 
 use nalgebra::{DMatrix, DVector};
 
