@@ -4,7 +4,8 @@
 //!
 //! - `continuous`, `discrete`: `sim::gains::gain_schedule`, the function the program runs
 //!   (2001 knot linearizations, cubic interpolation of the stage matrices between knots, the
-//!   sweep with `sim::gains::sweep_substeps` RK4 steps per interval: 2 continuous, 1 discrete);
+//!   sweep with `sim::gains::sweep_options`: continuous 1 RK4 step per interval, graded to 64 in
+//!   the last, discrete one ZOH step per period);
 //! - `continuous_2threads`, `discrete_2threads`: the same with the knot linearizations on two
 //!   threads (`sim::gains::gain_schedule_threads`);
 //! - `knot_linearizations_gains_{1,2}threads`: the knot linearizations as `gain_schedule` does

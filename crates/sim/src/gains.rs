@@ -16,9 +16,9 @@
 //! ([`StageSource::CubicKnots`]) they come from the exact stages at the knots (the same
 //! linearizations the costate needs) by cubic Lagrange interpolation, error
 //! `(3/128) h^4 max|F''''|` at mid-interval, the order of RK4 itself; [`StageSource::Exact`]
-//! linearizes at every RK4 node instead (about 9x the linearizations; kept as the reference,
+//! linearizes at every RK4 node instead (one linearization per node; kept as the reference,
 //! tests compare the two). The sweep takes [`sweep_substeps`] RK4 steps per knot interval, with
-//! the sweep crate's graded refinement near tf.
+//! the graded refinement [`sweep_terminal_refinement`] near tf.
 //!
 //! Terminal data (eq. 34-35): `S_f = phi_xx = H` (phi's weight; `(psi_x^T nu)_x = 0` for the
 //! linear constraint psi = x(tf) - xf), `psi_x = I` with the constraint, none without.
@@ -222,23 +222,37 @@ pub enum StageSource {
 }
 
 /// RK4 steps per knot interval of the gain sweeps, before the continuous sweep's graded
-/// refinement near tf. Measured on the built-in scenario (tests/sweep_accuracy.rs, max relative
-/// K1 change per knot away from tf when the step is halved): continuous 2 -> 4 steps 1.4e-10
-/// (1 -> 2 would be about 16x that, above the 1e-9 criterion of issue 4), so 2; the ZOH
-/// discretization of the discrete sweep integrates only the linear Phi, Gamma and the cost
-/// over one period, 1 -> 2 steps changes K1 by about 1e-10, so 1.
+/// refinement near tf ([`sweep_terminal_refinement`]). Continuous: 1. The integration error of
+/// the gains is concentrated in the last knot intervals before tf, where they grow like
+/// `1/(tf - t)`; away from them one step per 1 ms interval is accurate to about 1e-12. Measured
+/// on the built-in scenario (max relative K1 difference per knot, t <= tf - 50 ms, against 8
+/// steps per interval): 1 step with the sweep crate's default grading (8) 2.4e-9, above issue
+/// 4's 1e-9 criterion, all of it within 0.2 s of tf; 1 step with grading 64: 2.7e-10, and 2
+/// steps with grading 8 (the previous default): 1.5e-10, with 2273 instead of 4032 RK4 steps.
+/// Discrete: the ZOH discretization integrates only the linear Phi, Gamma and the cost over one
+/// period; 1 -> 2 steps changes K1 by about 1e-10, so 1.
 pub fn sweep_substeps(method: SweepMethod) -> usize {
     match method {
-        SweepMethod::Continuous => 2,
+        SweepMethod::Continuous => 1,
         SweepMethod::Discrete => 1,
     }
 }
 
+/// Terminal grading of the continuous gain sweep ([`SweepOptions::terminal_refinement`]): the
+/// j-th knot interval before tf takes `ceil(64 / j)` times [`sweep_substeps`] RK4 steps (64
+/// steps in the last interval, 2 in the 32nd, 1 from the 64th on), so the step shrinks with
+/// `tf - t` where the gains vary on that scale (see [`sweep_substeps`] for the measurement).
+/// The discrete sweep has no terminal grading.
+pub const fn sweep_terminal_refinement() -> usize {
+    64
+}
+
 /// The sweep options of [`gain_schedule`]: the sweep crate's defaults with
-/// [`sweep_substeps`]`(method)`.
+/// [`sweep_substeps`]`(method)` and [`sweep_terminal_refinement`].
 pub fn sweep_options(method: SweepMethod) -> SweepOptions {
     SweepOptions {
         substeps: sweep_substeps(method),
+        terminal_refinement: sweep_terminal_refinement(),
         ..SweepOptions::default()
     }
 }
