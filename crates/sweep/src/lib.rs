@@ -5,7 +5,8 @@
 //! `δτ = -K1 δx - K2 δψ` (paper eq. 27-40), off-line.
 //!
 //! # Overview
-//! * Inputs: a [`StageModel`] (closure via [`FnModel`], or knots via [`Tabulated`]) giving
+//! * Inputs: a [`StageModel`] (closure via [`FnModel`], or knots via [`Tabulated`], built
+//!   beforehand or streamed from a [`KnotSource`] while the sweep runs) giving
 //!   [`Stage`] `{f, g, hxx, hxu, huu}` at any `t`, and [`Terminal`] `{s_f, psi_x}`.
 //! * [`sweep_continuous`]: eq. (29)-(40), RK4 backward, gains at every knot of the grid.
 //!   Full-state constraints (`p = n`) use the inverse formulation by default
@@ -44,13 +45,15 @@ mod linalg;
 mod model;
 mod options;
 mod schedule;
+mod tabulated;
 mod zoh;
 
 pub use continuous::RiccatiTrace;
 pub use error::{BoxError, SweepError};
-pub use model::{FnModel, Interpolation, Stage, StageModel, Tabulated, Terminal};
+pub use model::{FnModel, Stage, StageModel, Terminal};
 pub use options::{Backend, FAER_CROSSOVER, Formulation, SweepOptions};
 pub use schedule::GainSchedule;
+pub use tabulated::{ConstantBlocks, Interpolation, KnotSource, Tabulated};
 
 /// Runs `$run` with the type alias `$B` set to the compile-time-sized backend
 /// [`linalg::Fixed`] when `(n, m)` is one of the compiled sizes (`n = 2m`, `m = 1..=6`: arms of
