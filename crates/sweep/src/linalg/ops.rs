@@ -112,17 +112,22 @@ pub(crate) fn axpy4<B: LinAlg>(y: &mut B::Mat, a: [f64; 4], k: [&B::Mat; 4]) {
 
 /// Max |entry|, or NaN if any entry is non-finite.
 pub(crate) fn max_abs<B: LinAlg>(a: &B::Mat) -> f64 {
+    // For f64 without its sign bit the bit patterns order as the magnitudes, and every
+    // non-finite value (inf, NaN) lies at or above the exponent mask: one branch-free integer
+    // max over the entries (this runs after every RK4 step).
+    const SIGN: u64 = 1 << 63;
+    const EXP: u64 = 0x7ff0_0000_0000_0000;
     let (_, c) = B::shape(a);
-    let mut m: f64 = 0.0;
-    for j in 0..c {
-        for &v in B::col(a, j) {
-            if !v.is_finite() {
-                return f64::NAN;
-            }
-            m = m.max(v.abs());
-        }
+    let top = (0..c).fold(0_u64, |acc, j| {
+        B::col(a, j)
+            .iter()
+            .fold(acc, |acc, v| acc.max(v.to_bits() & !SIGN))
+    });
+    if top >= EXP {
+        f64::NAN
+    } else {
+        f64::from_bits(top)
     }
-    m
 }
 
 /// `dst = src` from an nalgebra matrix of the same shape.
@@ -290,6 +295,35 @@ pub(crate) fn mul_diag_left_cols<B: LinAlg + ?Sized>(out: &mut B::Mat, d: &B::Ma
         let col = B::col_mut(out, j);
         for (i, (o, &v)) in col.iter_mut().zip(B::col(a, j)).enumerate() {
             *o = B::col(d, i)[i] * v;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linalg::Faer;
+
+    #[test]
+    fn max_abs_is_the_largest_magnitude_or_nan_for_any_non_finite_entry() {
+        let tiny = f64::from_bits(1); // the smallest subnormal
+        let cases: [(&[f64], f64); 6] = [
+            (&[0.0, -0.0, 0.0, -0.0], 0.0),
+            (&[1.5, -2.5, 0.25, -0.0], 2.5),
+            (&[tiny, -tiny, 0.0, 0.0], tiny),
+            (&[-f64::MAX, 1.0, 2.0, 3.0], f64::MAX),
+            (&[1.0, f64::INFINITY, 2.0, 3.0], f64::NAN),
+            (&[1.0, 2.0, f64::NAN, -f64::INFINITY], f64::NAN),
+        ];
+        for (vals, expected) in cases {
+            let mut a = Faer::zeros(2, 2);
+            load::<Faer>(&mut a, &DMatrix::from_column_slice(2, 2, vals));
+            let got = max_abs::<Faer>(&a);
+            if expected.is_nan() {
+                assert!(got.is_nan(), "{vals:?}: {got}");
+            } else {
+                assert_eq!(got.to_bits(), expected.to_bits(), "{vals:?}");
+            }
         }
     }
 }
