@@ -28,7 +28,9 @@ use std::time::Instant;
 
 use dynamics::{Model, Workspace};
 use nalgebra::{DMatrix, DVector};
-use sweep::{FnModel, GainSchedule, Interpolation, Stage, SweepOptions, Tabulated, Terminal};
+use sweep::{
+    ConstantBlocks, FnModel, GainSchedule, Interpolation, Stage, SweepOptions, Tabulated, Terminal,
+};
 
 use crate::controller::FeedbackGains;
 use crate::costate::costate_backward;
@@ -309,18 +311,24 @@ pub fn gain_schedule_from(
 }
 
 /// `F`, `G` at every knot of `nominal` (the other stage blocks zero), the knots split over
-/// `threads` threads: the first part of [`gain_schedule`], public for benchmarks.
+/// `threads` threads, all before any sweep: what [`gain_schedule`] does where the costate is
+/// not zero (its equation needs F at every knot first); for a tracking cost it hands the knots
+/// to the sweep as it reads them instead (module `knots`). Public for benchmarks.
 pub fn knot_linearizations(model: &Model, nominal: &Nominal, threads: usize) -> Result<Vec<Stage>> {
     knots::knot_stages(model, nominal, threads)
 }
 
-/// Threads for the knot linearizations of [`gain_schedule`] (they are independent per knot;
-/// the gains do not depend on the thread count).
+/// Threads for the knot linearizations of [`gain_schedule`]: the sweep's own, plus helpers
+/// (they are independent per knot; the gains do not depend on the thread count, bit for bit).
 pub const DEFAULT_LINEARIZATION_THREADS: usize = 1;
 
-/// [`gain_schedule_from`] with the knot linearizations split over `threads` threads (at least
-/// one; `std::thread::scope`, one dynamics workspace per thread). The schedule is the same for
-/// every thread count.
+/// [`gain_schedule_from`] with the knot linearizations on `threads` threads (at least one;
+/// `std::thread::scope`, one dynamics workspace per thread). For a tracking cost (zero costate,
+/// constant `H` blocks) the sweep starts at once and reads the knots from tf down as they are
+/// computed: `threads - 1` helpers work ahead of it in that order, and the sweep's thread
+/// computes any knot no helper has claimed yet. Otherwise every knot is linearized first (the
+/// costate equation needs them all), split over the threads. The schedule is the same for every
+/// thread count, bit for bit.
 pub fn gain_schedule_threads(
     model: &Model,
     scenario: &Scenario,
@@ -329,6 +337,24 @@ pub fn gain_schedule_threads(
     opts: &SweepOptions,
     source: StageSource,
     threads: usize,
+) -> Result<GainSchedule> {
+    schedule(
+        model, scenario, nominal, method, opts, source, threads, true,
+    )
+}
+
+/// [`gain_schedule_threads`]; `stream_knots`: hand the knots to the sweep as it reads them
+/// (where the costate is zero), else compute them all first (same gains, bit for bit).
+#[allow(clippy::too_many_arguments)]
+fn schedule(
+    model: &Model,
+    scenario: &Scenario,
+    nominal: &Nominal,
+    method: SweepMethod,
+    opts: &SweepOptions,
+    source: StageSource,
+    threads: usize,
+    stream_knots: bool,
 ) -> Result<GainSchedule> {
     let n = nominal.n;
     let nx = 2 * n;
@@ -350,21 +376,15 @@ pub fn gain_schedule_threads(
         tau: vec![0.0; n],
         lam: vec![0.0; nx],
     };
-    // F, G at the knots from the nominal's (q0, qd0, qdd0) (module `knots`).
-    let mut knots = knots::knot_stages(model, nominal, threads)?;
     // Eq. (19): L_x = Q (x0 - x_d) = 0 (the desired trajectory is the nominal),
     // lambda(tf) = phi_x + psi_x^T nu = H (x0(tf) - xf) + nu = 0 with nu = 0 on the nominal.
     let lx = vec![DVector::zeros(nx); grid.len()];
     let lambda_f = DVector::zeros(nx);
-    ev.lambda =
-        if lambda_f.iter().all(|v| *v == 0.0) && lx.iter().all(|v| v.iter().all(|x| *x == 0.0)) {
-            // The linear homogeneous costate equation with zero terminal value: lambda = 0
-            // exactly (what the integration would return), without the 2000 RK4 steps.
-            vec![DVector::zeros(nx); grid.len()]
-        } else {
-            let f_knots: Vec<DMatrix<f64>> = knots.iter().map(|st| st.f.clone()).collect();
-            costate_backward(&grid, &f_knots, &lx, &lambda_f)
-        };
+    // The linear homogeneous costate equation with zero terminal value: lambda = 0 exactly
+    // (what the integration would return), without the 2000 RK4 steps. Then the Hamiltonian
+    // blocks are the constant weights, H_xx = Q, H_xtau = 0, H_tautau = R.
+    let costate_zero =
+        lambda_f.iter().all(|v| *v == 0.0) && lx.iter().all(|v| v.iter().all(|x| *x == 0.0));
 
     let terminal = if scenario.cost.terminal_constraint {
         Terminal::full_state(phi)
@@ -375,23 +395,65 @@ pub fn gain_schedule_threads(
         SweepMethod::Continuous => sweep::sweep_continuous(sm, &terminal, &grid, opts),
         SweepMethod::Discrete => sweep::sweep_discrete(sm, &terminal, &grid, opts),
     };
-    let swept = match source {
-        StageSource::Exact => {
-            let mut sm = FnModel::new(nx, n, |t: f64, out: &mut Stage| {
-                ev.stage(t, out).map_err(|e| Box::new(e) as sweep::BoxError)
-            });
-            sweep_on(&mut sm)
-        }
-        StageSource::CubicKnots => {
-            for (st, &t) in knots.iter_mut().zip(&grid) {
-                ev.hamiltonian(t, st, true)?;
+    let swept = if stream_knots && costate_zero && source == StageSource::CubicKnots {
+        // F, G at the knots from the nominal's (q0, qd0, qdd0) (module `knots`), computed
+        // while the sweep runs: it reads them from tf down, `threads - 1` helpers work ahead.
+        let queue = knots::KnotQueue::new(model, nominal);
+        let constant = ConstantBlocks {
+            hxx: Some(ev.q_w.clone()),
+            hxu: Some(DMatrix::zeros(nx, n)),
+            huu: Some(ev.r_w.clone()),
+            ..ConstantBlocks::default()
+        };
+        std::thread::scope(|s| {
+            for _ in 1..threads.max(1) {
+                s.spawn(|| queue.help());
             }
-            let mut tab = Tabulated::with_interpolation(grid.clone(), knots, Interpolation::Cubic)
-                .map_err(|e| SimError::Sweep(e.to_string()))?;
-            sweep_on(&mut tab)
+            let reader = queue.reader();
+            let result =
+                Tabulated::streamed(grid.clone(), &reader, nx, n, Interpolation::Cubic, constant)
+                    .map_err(|e| SimError::Sweep(e.to_string()))
+                    .and_then(|mut tab| {
+                        sweep_on(&mut tab).map_err(|e| {
+                            // A failed knot linearization is reported as the batch path reports it.
+                            reader
+                                .failed_knot()
+                                .and_then(|k| queue.error(k))
+                                .unwrap_or_else(|| SimError::Sweep(e.to_string()))
+                        })
+                    });
+            queue.finish();
+            result
+        })
+    } else {
+        // F, G at every knot first (the costate equation needs them all).
+        let mut knots = knots::knot_stages(model, nominal, threads)?;
+        ev.lambda = if costate_zero {
+            vec![DVector::zeros(nx); grid.len()]
+        } else {
+            let f_knots: Vec<DMatrix<f64>> = knots.iter().map(|st| st.f.clone()).collect();
+            costate_backward(&grid, &f_knots, &lx, &lambda_f)
+        };
+        match source {
+            StageSource::Exact => {
+                let mut sm = FnModel::new(nx, n, |t: f64, out: &mut Stage| {
+                    ev.stage(t, out).map_err(|e| Box::new(e) as sweep::BoxError)
+                });
+                sweep_on(&mut sm)
+            }
+            StageSource::CubicKnots => {
+                for (st, &t) in knots.iter_mut().zip(&grid) {
+                    ev.hamiltonian(t, st, true)?;
+                }
+                let mut tab =
+                    Tabulated::with_interpolation(grid.clone(), knots, Interpolation::Cubic)
+                        .map_err(|e| SimError::Sweep(e.to_string()))?;
+                sweep_on(&mut tab)
+            }
         }
-    };
-    let mut sched = swept.map_err(|e| SimError::Sweep(e.to_string()))?;
+        .map_err(|e| SimError::Sweep(e.to_string()))
+    }?;
+    let mut sched = swept;
     let x0 = (0..=nominal.intervals)
         .map(|k| {
             DVector::from_iterator(
@@ -425,4 +487,79 @@ pub fn optimal_gains(
         gains: Arc::new(ScheduleGains::new(sched)),
         wall_time: start.elapsed().as_secs_f64(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robots::ModelRobot;
+    use crate::study::prepare;
+
+    /// The knots handed to the sweep while it runs, on 1, 2 or 3 threads, give the gains of the
+    /// knots computed first, bit for bit (each knot is the same pure computation whichever
+    /// thread does it).
+    #[test]
+    fn streamed_knots_give_the_batch_gains_for_every_thread_count() {
+        let mut s = Scenario::builtin().unwrap();
+        // A 100 Hz controller keeps the debug-build test quick: 201 knots.
+        s.timing.rate_hz = 100.0;
+        let robot = ModelRobot::from_spec(&s.robot).unwrap();
+        let nominal = prepare(&s, &robot).unwrap();
+        for method in [SweepMethod::Continuous, SweepMethod::Discrete] {
+            let opts = sweep_options(method);
+            let run = |threads, stream| {
+                schedule(
+                    &robot.control,
+                    &s,
+                    &nominal,
+                    method,
+                    &opts,
+                    StageSource::CubicKnots,
+                    threads,
+                    stream,
+                )
+                .unwrap()
+            };
+            let batch = run(1, false);
+            for threads in [1, 2, 3] {
+                let streamed = run(threads, true);
+                assert_eq!(streamed.k1, batch.k1, "{method:?}, {threads} threads");
+                assert_eq!(streamed.k2, batch.k2, "{method:?}, {threads} threads");
+            }
+        }
+    }
+
+    /// A knot whose linearization fails ends the sweep with that knot's error, streamed or not,
+    /// on any thread count (and the sweep's thread does not wait for it forever).
+    #[test]
+    fn a_failed_knot_linearization_is_reported_as_such() {
+        let mut s = Scenario::builtin().unwrap();
+        s.timing.rate_hz = 100.0;
+        let robot = ModelRobot::from_spec(&s.robot).unwrap();
+        let mut nominal = (*prepare(&s, &robot).unwrap()).clone();
+        // Knot 150 (t = 1.5 s) gets a non-finite acceleration.
+        nominal.qdd[150 * nominal.n + 2] = f64::NAN;
+        for (threads, stream) in [(1, false), (2, false), (1, true), (2, true), (3, true)] {
+            let err = schedule(
+                &robot.control,
+                &s,
+                &nominal,
+                SweepMethod::Continuous,
+                &sweep_options(SweepMethod::Continuous),
+                StageSource::CubicKnots,
+                threads,
+                stream,
+            )
+            .unwrap_err();
+            match err {
+                SimError::Dynamics(msg) => {
+                    assert!(
+                        msg.contains("t = 1.5"),
+                        "{threads} threads, {stream}: {msg}"
+                    );
+                }
+                other => panic!("{threads} threads, streamed {stream}: {other}"),
+            }
+        }
+    }
 }

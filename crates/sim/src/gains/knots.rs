@@ -4,13 +4,45 @@
 //! dynamics is needed to recover it).
 //!
 //! The knots are independent, so they can be split over threads (`std::thread::scope`, one
-//! workspace per thread); the result does not depend on the thread count.
+//! workspace per thread); the result does not depend on the thread count. Two ways:
+//! [`knot_stages`] computes them all before the sweep, and [`KnotQueue`] hands them to the
+//! sweep as it reads them, from tf down, with helper threads working ahead of it in the same
+//! order (the sweep's thread computes a knot itself when no helper has claimed it yet, so it
+//! never waits on a helper that has not started).
+
+use std::cell::{Cell, RefCell};
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use dynamics::{Model, Workspace};
-use sweep::Stage;
+use nalgebra::DMatrix;
+use sweep::{BoxError, KnotSource, Stage};
 
 use crate::error::{Result, SimError};
 use crate::nominal::Nominal;
+
+/// `F`, `G` at knot `k` into `st`.
+fn linearize_knot(
+    model: &Model,
+    nominal: &Nominal,
+    ws: &mut Workspace,
+    k: usize,
+    st: &mut Stage,
+) -> Result<()> {
+    let (q, qd, qdd) = (
+        nominal.row(&nominal.q, k),
+        nominal.row(&nominal.qd, k),
+        nominal.row(&nominal.qdd, k),
+    );
+    let ss = ws
+        .state_space_at_acceleration(model, q, qd, qdd)
+        .map_err(|e| {
+            SimError::Dynamics(format!("state space at t = {}: {e}", k as f64 * nominal.h))
+        })?;
+    st.f.copy_from(&ss.f);
+    st.g.copy_from(&ss.g);
+    Ok(())
+}
 
 /// Stages with `F`, `G` at every knot of `nominal` (`H` blocks zero), on `threads` threads
 /// (at least 1; contiguous chunks of knots, each thread with its own workspace).
@@ -21,19 +53,7 @@ pub(super) fn knot_stages(model: &Model, nominal: &Nominal, threads: usize) -> R
     let run = |first: usize, chunk: &mut [Stage]| -> Result<()> {
         let mut ws = Workspace::new(model);
         for (i, st) in chunk.iter_mut().enumerate() {
-            let k = first + i;
-            let (q, qd, qdd) = (
-                nominal.row(&nominal.q, k),
-                nominal.row(&nominal.qd, k),
-                nominal.row(&nominal.qdd, k),
-            );
-            let ss = ws
-                .state_space_at_acceleration(model, q, qd, qdd)
-                .map_err(|e| {
-                    SimError::Dynamics(format!("state space at t = {}: {e}", k as f64 * nominal.h))
-                })?;
-            st.f.copy_from(&ss.f);
-            st.g.copy_from(&ss.g);
+            linearize_knot(model, nominal, &mut ws, first + i, st)?;
         }
         Ok(())
     };
@@ -58,4 +78,153 @@ pub(super) fn knot_stages(model: &Model, nominal: &Nominal, threads: usize) -> R
         })
     })?;
     Ok(stages)
+}
+
+/// The knot linearizations shared by the sweep's thread and helper threads; each knot is computed
+/// once, by whichever thread claims it (claims go from the last knot down, the order in which
+/// the backward sweep reads them).
+pub(super) struct KnotQueue<'a> {
+    model: &'a Model,
+    nominal: &'a Nominal,
+    /// `F`, `G` of each knot once computed (the `H` blocks are empty: the table holds them
+    /// constant), or the error message.
+    slots: Vec<OnceLock<std::result::Result<Stage, String>>>,
+    /// Knots not claimed yet: `0 .. unclaimed`; the next claim is `unclaimed - 1`.
+    unclaimed: AtomicUsize,
+    /// Set when the sweep is over: helpers stop claiming.
+    done: AtomicBool,
+}
+
+impl<'a> KnotQueue<'a> {
+    pub(super) fn new(model: &'a Model, nominal: &'a Nominal) -> Self {
+        let nk = nominal.intervals + 1;
+        Self {
+            model,
+            nominal,
+            slots: (0..nk).map(|_| OnceLock::new()).collect(),
+            unclaimed: AtomicUsize::new(nk),
+            done: AtomicBool::new(false),
+        }
+    }
+
+    /// The next knot to compute, if any is left.
+    fn claim(&self) -> Option<usize> {
+        self.unclaimed
+            .fetch_update(Ordering::AcqRel, Ordering::Acquire, |u| u.checked_sub(1))
+            .ok()
+            .map(|u| u - 1)
+    }
+
+    /// Computes claimed knot `k` into its slot.
+    fn compute(&self, k: usize, ws: &mut Workspace) {
+        // Should the linearization panic, the slot still gets an error (set on unwinding), so
+        // the sweep's thread does not wait for it forever.
+        let _filled = FillOnUnwind(&self.slots[k]);
+        let n = self.nominal.n;
+        let mut st = Stage {
+            f: DMatrix::zeros(2 * n, 2 * n),
+            g: DMatrix::zeros(2 * n, n),
+            hxx: DMatrix::zeros(0, 0),
+            hxu: DMatrix::zeros(0, 0),
+            huu: DMatrix::zeros(0, 0),
+        };
+        let r = linearize_knot(self.model, self.nominal, ws, k, &mut st)
+            .map(|()| st)
+            .map_err(|e| match e {
+                SimError::Dynamics(msg) => msg,
+                other => other.to_string(),
+            });
+        // Only the claimant sets the slot, so it is empty.
+        let _ = self.slots[k].set(r);
+    }
+
+    /// A helper thread's loop: claims and computes knots until none is left or the sweep is over.
+    pub(super) fn help(&self) {
+        let mut ws = Workspace::new(self.model);
+        while !self.done.load(Ordering::Acquire) {
+            match self.claim() {
+                Some(k) => self.compute(k, &mut ws),
+                None => break,
+            }
+        }
+    }
+
+    /// Tells the helpers the sweep is over.
+    pub(super) fn finish(&self) {
+        self.done.store(true, Ordering::Release);
+    }
+
+    /// The sweep's side of the queue (a [`KnotSource`] on the calling thread).
+    pub(super) fn reader(&self) -> KnotReader<'_, 'a> {
+        KnotReader {
+            queue: self,
+            ws: RefCell::new(Workspace::new(self.model)),
+            failed: Cell::new(None),
+        }
+    }
+
+    /// The error of knot `k` as the batch computation reports it, if it failed.
+    pub(super) fn error(&self, k: usize) -> Option<SimError> {
+        match self.slots[k].get() {
+            Some(Err(msg)) => Some(SimError::Dynamics(msg.clone())),
+            _ => None,
+        }
+    }
+}
+
+/// Sets its slot to an error when dropped empty (a panic between claim and store).
+struct FillOnUnwind<'s>(&'s OnceLock<std::result::Result<Stage, String>>);
+
+impl Drop for FillOnUnwind<'_> {
+    fn drop(&mut self) {
+        let _ = self.0.set(Err("the knot linearization panicked".into()));
+    }
+}
+
+/// The sweep thread's reader of a [`KnotQueue`]: a knot not yet claimed by a helper is computed
+/// here (with this reader's workspace); one a helper is computing is waited for.
+pub(super) struct KnotReader<'q, 'a> {
+    queue: &'q KnotQueue<'a>,
+    ws: RefCell<Workspace>,
+    /// The knot whose error the sweep was given.
+    failed: Cell<Option<usize>>,
+}
+
+impl KnotReader<'_, '_> {
+    /// The knot whose error ended the sweep, if one did.
+    pub(super) fn failed_knot(&self) -> Option<usize> {
+        self.failed.get()
+    }
+}
+
+impl KnotSource for KnotReader<'_, '_> {
+    fn knot_count(&self) -> usize {
+        self.queue.slots.len()
+    }
+
+    fn knot(&self, k: usize) -> std::result::Result<&Stage, BoxError> {
+        let q = self.queue;
+        let mut spins = 0_u32;
+        loop {
+            if let Some(r) = q.slots[k].get() {
+                return r.as_ref().map_err(|msg| {
+                    self.failed.set(Some(k));
+                    msg.clone().into()
+                });
+            }
+            if q.unclaimed.load(Ordering::Acquire) > k {
+                // Not claimed yet: compute the next claims here until `k` is taken.
+                if let Some(j) = q.claim() {
+                    q.compute(j, &mut self.ws.borrow_mut());
+                }
+            } else if spins < 64 {
+                // A helper is computing `k` (a few microseconds).
+                spins += 1;
+                std::hint::spin_loop();
+            } else {
+                // The helper may share this CPU: let it run.
+                std::thread::yield_now();
+            }
+        }
+    }
 }
