@@ -3,11 +3,12 @@
 //! (eq. 29-40), continuous and discrete.
 //!
 //! - `continuous`, `discrete`: `sim::gains::gain_schedule`, the function the program runs
-//!   (2001 knot linearizations, cubic interpolation of the stage matrices between knots, the
-//!   sweep with `sim::gains::sweep_options`: continuous 1 RK4 step per interval, graded to 64 in
-//!   the last, discrete one ZOH step per period);
-//! - `continuous_2threads`, `discrete_2threads`: the same with the knot linearizations on two
-//!   threads (`sim::gains::gain_schedule_threads`);
+//!   (2001 knot linearizations handed to the sweep as it reads them, on the sweep's thread and
+//!   one helper, `sim::gains::DEFAULT_LINEARIZATION_THREADS`; cubic interpolation of the stage
+//!   matrices between knots; the sweep with `sim::gains::sweep_options`: continuous 1 RK4 step
+//!   per interval, graded to 64 in the last, discrete one ZOH step per period);
+//! - `continuous_1thread`, `discrete_1thread`: the same on the sweep's thread alone
+//!   (`sim::gains::gain_schedule_threads(.., 1)`);
 //! - `knot_linearizations_gains_{1,2}threads`: the knot linearizations as `gain_schedule` does
 //!   them (`sim::gains::knot_linearizations`: `linearize` at the nominal's `qdd0`, one blocked
 //!   solve), on one and two threads;
@@ -131,7 +132,7 @@ fn benches(c: &mut Criterion) {
         });
     }
     for &(name, method) in &methods {
-        g.bench_function(format!("{name}_2threads"), |b| {
+        g.bench_function(format!("{name}_1thread"), |b| {
             b.iter(|| {
                 let gs = sim::gains::gain_schedule_threads(
                     model,
@@ -140,7 +141,7 @@ fn benches(c: &mut Criterion) {
                     method,
                     &sim::gains::sweep_options(method),
                     sim::gains::StageSource::CubicKnots,
-                    2,
+                    1,
                 )
                 .expect("gains");
                 black_box(gs);

@@ -318,9 +318,13 @@ pub fn knot_linearizations(model: &Model, nominal: &Nominal, threads: usize) -> 
     knots::knot_stages(model, nominal, threads)
 }
 
-/// Threads for the knot linearizations of [`gain_schedule`]: the sweep's own, plus helpers
+/// Threads for the knot linearizations of [`gain_schedule`]: the sweep's own plus one helper
 /// (they are independent per knot; the gains do not depend on the thread count, bit for bit).
-pub const DEFAULT_LINEARIZATION_THREADS: usize = 1;
+/// Measured on the built-in scenario (BENCHMARKS.md, 2-core machine): with the knots handed to
+/// the sweep as it reads them, one helper takes them off the sweep's thread, continuous 42.7 ->
+/// 27.9 ms, discrete 55.3 -> 40.0 ms; on one CPU the sweep's thread computes whatever the helper
+/// has not claimed, so nothing is lost but the helper's start.
+pub const DEFAULT_LINEARIZATION_THREADS: usize = 2;
 
 /// [`gain_schedule_from`] with the knot linearizations on `threads` threads (at least one;
 /// `std::thread::scope`, one dynamics workspace per thread). For a tracking cost (zero costate,
