@@ -8,11 +8,13 @@
 //! [`knot_stages`] computes them all before the sweep, and [`KnotQueue`] hands them to the
 //! sweep as it reads them, from tf down, with helper threads working ahead of it in the same
 //! order (the sweep's thread computes a knot itself when no helper has claimed it yet, so it
-//! never waits on a helper that has not started).
+//! never waits on a helper that has not started, and also one a helper has claimed but not
+//! finished within 50 µs, so a helper that lost its CPU on a busy machine delays it by no more).
 
 use std::cell::{Cell, RefCell};
 use std::sync::OnceLock;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
 
 use dynamics::{Model, Workspace};
 use nalgebra::DMatrix;
@@ -134,7 +136,8 @@ impl<'a> KnotQueue<'a> {
                 SimError::Dynamics(msg) => msg,
                 other => other.to_string(),
             });
-        // Only the claimant sets the slot, so it is empty.
+        // The claimant, or the sweep's thread when it stopped waiting for the claimant: both
+        // compute the same bits, the first to finish sets the slot.
         let _ = self.slots[k].set(r);
     }
 
@@ -204,7 +207,7 @@ impl KnotSource for KnotReader<'_, '_> {
 
     fn knot(&self, k: usize) -> std::result::Result<&Stage, BoxError> {
         let q = self.queue;
-        let mut spins = 0_u32;
+        let mut waiting_since: Option<Instant> = None;
         loop {
             if let Some(r) = q.slots[k].get() {
                 return r.as_ref().map_err(|msg| {
@@ -217,14 +220,20 @@ impl KnotSource for KnotReader<'_, '_> {
                 if let Some(j) = q.claim() {
                     q.compute(j, &mut self.ws.borrow_mut());
                 }
-            } else if spins < 64 {
-                // A helper is computing `k` (a few microseconds).
-                spins += 1;
-                std::hint::spin_loop();
+                continue;
+            }
+            // A helper is computing `k` (about 7 µs for the PUMA-560). On a busy machine it may
+            // have lost its CPU: after a few knots' time, compute `k` here as well (the same
+            // bits; whichever finishes first fills the slot).
+            let since = *waiting_since.get_or_insert_with(Instant::now);
+            if since.elapsed() > STOP_WAITING {
+                q.compute(k, &mut self.ws.borrow_mut());
             } else {
-                // The helper may share this CPU: let it run.
-                std::thread::yield_now();
+                std::hint::spin_loop();
             }
         }
     }
 }
+
+/// How long the sweep's thread waits for a knot a helper has claimed before computing it too.
+const STOP_WAITING: Duration = Duration::from_micros(50);
