@@ -118,11 +118,9 @@ impl Workspace {
         if !all_finite(q) {
             first_non_finite(&[("q", q)])?;
         }
-        let d = &mut self.data;
-        algorithm::update_local(model, d, q);
         // Both triangles are written, so the row-major kernel output is also the DMatrix's
         // column-major storage: written in place, no copy.
-        algorithm::crba_into(model, &d.local, &mut d.ycrb, self.mass.as_mut_slice(), true);
+        algorithm::mass_matrix_f64(model, &mut self.data, q, self.mass.as_mut_slice());
         Ok(&self.mass)
     }
 

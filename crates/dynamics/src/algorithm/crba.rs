@@ -9,10 +9,9 @@
 //! permutation and mixed `f64` products ([`ConstXf`](crate::spatial::ConstXf)); the composite
 //! inertia is transformed with the symmetric parallel-axis formula.
 
-use super::crba_f64::crba_local;
+use super::crba_f64::crba_f64;
 use super::joint::JointXf;
 use super::kinematics::subspace_dot;
-use super::rnea_f64::update_local;
 use crate::data::Data;
 use crate::error::{DynamicsError, check_input};
 use crate::model::{Body, JointKind, Model};
@@ -42,15 +41,12 @@ fn inertia_times_subspace<S: Real>(b: &Body, y: &Inertia<S>) -> Force<S> {
 }
 
 /// Fills `data.mass` (row-major) for configuration `q`; `armature` adds the reflected rotor
-/// inertias. Inputs are assumed checked. For `f64` it runs the f64 kernel
-/// [`crba_local`] on freshly folded placements, otherwise [`crba_generic`].
+/// inertias. Inputs are assumed checked. For `f64` it runs the f64 kernels ([`crba_f64`]),
+/// otherwise [`crba_generic`].
 #[inline]
 pub(crate) fn crba_with<S: Real>(model: &Model, data: &mut Data<S>, q: &[S], armature: bool) {
     match data.as_f64() {
-        Some(d) => {
-            update_local(model, d, q);
-            crba_local(model, d, armature);
-        }
+        Some(d) => crba_f64(model, d, q, armature),
         None => crba_generic(model, data, q, armature),
     }
 }

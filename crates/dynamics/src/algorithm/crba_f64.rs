@@ -6,11 +6,15 @@
 //! Backward pass: `Ic_p += pXi* Ic_i iXp`; column i: `F = Ic_i S_i`, `M_ii = S_i . F`, then
 //! up the chain `F = pXj* F`, `M_ji = M_ij = S_j . F`.
 
+use super::crba_chain::{MAX_CHAIN, crba_chain, is_rev_z_perm_chain};
 use super::joint::JointXf;
 use super::local::LocalXf;
+use super::rnea_f64::update_local;
+use super::sincos::sin_cos;
 use super::subspace_f64::{Subspace, dot, inertia_times};
 use crate::data::Data;
 use crate::model::Model;
+use crate::scalar::{Real, re};
 use crate::spatial::Inertia;
 
 /// Fills `data.mass` (row-major, both triangles) from the placements in `data.local`;
@@ -20,6 +24,44 @@ pub(crate) fn crba_local(model: &Model, data: &mut Data<f64>, armature: bool) {
         local, ycrb, mass, ..
     } = data;
     crba_into(model, local, ycrb, mass, armature);
+}
+
+/// `[cos q_j, sin q_j]` of the joints after the root (the root's entry is unused).
+#[inline(always)]
+fn chain_cos_sin<S: Real>(q: &[S]) -> [[f64; 2]; MAX_CHAIN] {
+    let mut cs = [[1.0, 0.0]; MAX_CHAIN];
+    for (c, qj) in cs.iter_mut().zip(q).skip(1) {
+        let (s, co) = sin_cos(re(*qj));
+        *c = [co, s];
+    }
+    cs
+}
+
+/// `M(q)` into `data.mass` from the joint angles; `armature` adds the reflected rotor
+/// inertias. A chain accepted by [`is_rev_z_perm_chain`] needs only `cos q_j`, `sin q_j` of
+/// the joints after the root ([`crba_chain`]), so `data.local` is left as it is; other models
+/// fold their placements into `data.local` and run [`crba_local`].
+pub(crate) fn crba_f64<S: Real>(model: &Model, data: &mut Data<f64>, q: &[S], armature: bool) {
+    if is_rev_z_perm_chain(model) {
+        let cs = chain_cos_sin(q);
+        crba_chain(model, |j| cs[j], &mut data.mass, armature);
+        return;
+    }
+    update_local(model, data, q);
+    crba_local(model, data, armature);
+}
+
+/// [`crba_f64`] with armature, writing `M` into `mass` (`n x n`, both triangles) instead of
+/// `data.mass`.
+pub(crate) fn mass_matrix_f64(model: &Model, data: &mut Data<f64>, q: &[f64], mass: &mut [f64]) {
+    if is_rev_z_perm_chain(model) {
+        let cs = chain_cos_sin(q);
+        crba_chain(model, |j| cs[j], mass, true);
+        return;
+    }
+    update_local(model, data, q);
+    let Data { local, ycrb, .. } = data;
+    crba_into(model, local, ycrb, mass, true);
 }
 
 /// [`crba_local`] writing `M` into `mass` (`n x n`, both triangles, so row- and column-major
@@ -33,6 +75,10 @@ pub(crate) fn crba_into(
     mass: &mut [f64],
     armature: bool,
 ) {
+    if is_rev_z_perm_chain(model) {
+        crba_chain(model, |j| local[j].cs, mass, armature);
+        return;
+    }
     let n = model.dof();
     let bodies = &model.bodies[..n];
     let local = &local[..n];

@@ -33,6 +33,9 @@ pub(crate) struct ConstXf {
     /// The row signs `R[a][col[a]]` (`+-1`), and their products for the entries `01, 02, 12`.
     sign: [f64; 3],
     sign_off: [f64; 3],
+    /// For a signed permutation: the row `a` with `col[a] = 2` (see [`z_row`](Self::z_row));
+    /// `3` for a general rotation.
+    z_row: u8,
 }
 
 /// The column patterns `col` of the six permutations of `0, 1, 2`, in the order of
@@ -194,6 +197,13 @@ impl ConstXf {
         matches!(self.rot, ConstRot::Perm { .. })
     }
 
+    /// For a signed permutation, the row `a` with `R[a][2] = +-1`: the one row of
+    /// `R Rz(q)` that does not depend on `q` (`None` for a general rotation).
+    #[inline(always)]
+    pub(crate) fn z_row(&self) -> Option<usize> {
+        (self.z_row < 3).then_some(self.z_row as usize)
+    }
+
     /// Prepares `t` (rotation detected as a signed permutation when it is one up to round-off).
     pub(crate) fn new(t: &super::Transform<f64>) -> Self {
         let mut p = t.translation.0;
@@ -209,8 +219,13 @@ impl ConstXf {
             }
             ConstRot::General(_) => (6, [1.0; 3]),
         };
+        let z_row = match rot {
+            ConstRot::Perm { col, .. } => col.iter().position(|&c| c == 2).unwrap_or(3) as u8,
+            ConstRot::General(_) => 3,
+        };
         ConstXf {
             rot,
+            z_row,
             dense: t.rotation,
             p,
             pattern,
