@@ -59,11 +59,27 @@ fn start_column(yc: &Inertia<f64>) -> [f64; 6] {
 /// registers, so every pair in memory is written and read whole.
 #[inline(always)]
 fn top_pair(cols: &[Two], s: usize, v: [f64; 6]) -> Two {
+    // Spelled out: `[T; N]::map` was an outlined call here.
+    let [a, b, c, d, e, f] = v;
     if s.is_multiple_of(2) {
-        v.map(|x| Pair([x, 0.0]))
+        [
+            Pair([a, 0.0]),
+            Pair([b, 0.0]),
+            Pair([c, 0.0]),
+            Pair([d, 0.0]),
+            Pair([e, 0.0]),
+            Pair([f, 0.0]),
+        ]
     } else {
-        let old = &cols[s / 2];
-        core::array::from_fn(|r| Pair([old[r].0[0], v[r]]))
+        let o = &cols[s / 2];
+        [
+            Pair([o[0].0[0], a]),
+            Pair([o[1].0[0], b]),
+            Pair([o[2].0[0], c]),
+            Pair([o[3].0[0], d]),
+            Pair([o[4].0[0], e]),
+            Pair([o[5].0[0], f]),
+        ]
     }
 }
 

@@ -30,7 +30,7 @@ pub(crate) fn crba_local(model: &Model, data: &mut Data<f64>, armature: bool) {
 #[inline(always)]
 fn chain_cos_sin<S: Real>(q: &[S]) -> [[f64; 2]; MAX_CHAIN] {
     let mut cs = [[1.0, 0.0]; MAX_CHAIN];
-    for (c, qj) in cs.iter_mut().zip(q).skip(1) {
+    for (c, qj) in cs[1..].iter_mut().zip(q.get(1..).unwrap_or(&[])) {
         let (s, co) = sin_cos(re(*qj));
         *c = [co, s];
     }

@@ -72,7 +72,11 @@ impl<const Z: usize> RzPerm<Z> {
     /// `f' = E f`, `n' = E n + t x f'`; returns `(n', f')`.
     #[inline(always)]
     pub(crate) fn act_force(&self, n: [Pair; 3], f: [Pair; 3]) -> ([Pair; 3], [Pair; 3]) {
-        let t = self.t.map(Pair::splat);
+        let t = [
+            Pair::splat(self.t[0]),
+            Pair::splat(self.t[1]),
+            Pair::splat(self.t[2]),
+        ];
         let f = self.rotate(f);
         let m = self.rotate(n);
         let n = [
@@ -132,7 +136,7 @@ impl<const Z: usize> RzPerm<Z> {
             r[l][k] = v;
         }
         let t = &self.t;
-        let mt = t.map(|x| m * x);
+        let mt = [m * t[0], m * t[1], m * t[2]];
         let w = [c[0] + 0.5 * mt[0], c[1] + 0.5 * mt[1], c[2] + 0.5 * mt[2]];
         let p = [t[0] * w[0], t[1] * w[1], t[2] * w[2]];
         // `2 (t.w - t_k w_k)` on the diagonal.
