@@ -1,7 +1,7 @@
 //! The f64 CRBA for serial chains of revolute joints about z whose constant placements are
 //! signed permutations ([`is_rev_z_perm_chain`]): every DH arm with twists and offsets in
 //! multiples of `pi/2`, the PUMA-560 among them. Same recursion as
-//! [`crba_into`](super::crba_into), with the chain's structure spelled out:
+//! [`crba_into`](super::crba_f64::crba_into), with the chain's structure spelled out:
 //!
 //! * The composite inertia is one running value, `Ic_{j-1} = I_{j-1} + X_j* Ic_j X_j` (no
 //!   per-body buffer), moved in its compact form `(m, h, I_o)` by [`RzPerm::act_inertia`].

@@ -5,6 +5,10 @@
 //!
 //! Backward pass: `Ic_p += pXi* Ic_i iXp`; column i: `F = Ic_i S_i`, `M_ii = S_i . F`, then
 //! up the chain `F = pXj* F`, `M_ji = M_ij = S_j . F`.
+//!
+//! Serial chains of revolute joints about z with signed-permutation placements (DH arms with
+//! quarter-turn twists and offsets, the PUMA-560) go to the structured kernel
+//! [`crba_chain`](super::crba_chain) instead, which needs only each joint's `cos q`, `sin q`.
 
 use super::crba_chain::{MAX_CHAIN, crba_chain, is_rev_z_perm_chain};
 use super::joint::JointXf;

@@ -4,7 +4,9 @@
 //!
 //! Called with `f64`, the generic entry points run f64 kernels (`*_f64.rs`, `local.rs`): the
 //! placement and joint rotation folded into one rotation per body, computed once per call,
-//! and the joint subspace spelled out for joints about z. The articulated-body algorithm
+//! and the joint subspace spelled out for joints about z; the mass matrix of a revolute-z
+//! chain with signed-permutation placements (DH arms) by the structured, two-lane kernel
+//! `crba_chain.rs`. The articulated-body algorithm
 //! ([`aba`], f64) is the O(n) alternative for forward dynamics; for the 6-joint PUMA it
 //! measured 9.3k instructions against 8.7k for CRBA + Cholesky, so [`forward_dynamics`] keeps
 //! the CRBA route.
