@@ -4,7 +4,9 @@
 //!
 //! Called with `f64`, the generic entry points run f64 kernels (`*_f64.rs`, `local.rs`): the
 //! placement and joint rotation folded into one rotation per body, computed once per call,
-//! and the joint subspace spelled out for joints about z. The articulated-body algorithm
+//! and the joint subspace spelled out for joints about z; the mass matrix of a revolute-z
+//! chain with signed-permutation placements (DH arms) by the structured, two-lane kernel
+//! `crba_chain.rs`. The articulated-body algorithm
 //! ([`aba`], f64) is the O(n) alternative for forward dynamics; for the 6-joint PUMA it
 //! measured 9.3k instructions against 8.7k for CRBA + Cholesky, so [`forward_dynamics`] keeps
 //! the CRBA route.
@@ -13,6 +15,7 @@ mod aba;
 mod articulated;
 mod cholesky;
 mod crba;
+mod crba_chain;
 mod crba_f64;
 mod energy;
 mod forward;
@@ -20,8 +23,10 @@ mod joint;
 mod kinematics;
 mod local;
 pub(crate) mod output_screen;
+mod pair;
 mod rnea;
 mod rnea_f64;
+mod rz_perm;
 mod sincos;
 mod subspace_f64;
 
@@ -34,10 +39,10 @@ pub use rnea::{coriolis, gravity_torques, nonlinear_effects, rnea};
 
 pub(crate) use articulated::ArtInertia;
 pub(crate) use crba::crba_with;
-pub(crate) use crba_f64::crba_into;
+pub(crate) use crba_f64::mass_matrix_f64;
 pub(crate) use forward::forward_unchecked;
 pub(crate) use joint::JointXf;
 pub(crate) use local::LocalXf;
 pub(crate) use rnea::{coulomb_torque, rnea_with};
-pub(crate) use rnea_f64::{rnea_f64, update_local};
+pub(crate) use rnea_f64::rnea_f64;
 pub(crate) use subspace_f64::Subspace;
