@@ -97,14 +97,7 @@ impl Tabulated {
         stages: Vec<Stage>,
         interp: Interpolation,
     ) -> Result<Self, SweepError> {
-        if t.is_empty() || t.len() != stages.len() {
-            return Err(SweepError::InvalidGrid(format!(
-                "tabulated model needs as many stages as times (>= 1), got {} times and {} stages",
-                t.len(),
-                stages.len()
-            )));
-        }
-        check_grid(&t)?;
+        check_knots(&t, stages.len())?;
         let (n, m) = stages[0].g.shape();
         for (tk, st) in t.iter().zip(&stages) {
             st.validate(n, m, *tk)?;
@@ -144,14 +137,7 @@ impl<S: KnotSource> Tabulated<S> {
         interp: Interpolation,
         constant: ConstantBlocks,
     ) -> Result<Self, SweepError> {
-        if t.is_empty() || t.len() != source.knot_count() {
-            return Err(SweepError::InvalidGrid(format!(
-                "tabulated model needs as many stages as times (>= 1), got {} times and {} stages",
-                t.len(),
-                source.knot_count()
-            )));
-        }
-        check_grid(&t)?;
+        check_knots(&t, source.knot_count())?;
         let ConstantBlocks {
             f,
             g,
@@ -288,6 +274,17 @@ const NAMES: [&str; 5] = ["F", "G", "H_xx", "H_xtau", "H_tautau"];
 /// Shapes of the matrices in [`PICK`] order.
 fn shapes(n: usize, m: usize) -> [(usize, usize); 5] {
     [(n, n), (n, m), (n, n), (n, m), (m, m)]
+}
+
+/// As many knot stages as times (at least one), the times finite and strictly increasing.
+fn check_knots(t: &[f64], stages: usize) -> Result<(), SweepError> {
+    if t.is_empty() || t.len() != stages {
+        return Err(SweepError::InvalidGrid(format!(
+            "tabulated model needs as many stages as times (>= 1), got {} times and {stages} stages",
+            t.len()
+        )));
+    }
+    check_grid(t)
 }
 
 /// Checks matrix `i` (in [`PICK`] order) as [`Stage::validate`] does.
