@@ -237,3 +237,39 @@ impl KnotSource for KnotReader<'_, '_> {
 
 /// How long the sweep's thread waits for a knot a helper has claimed before computing it too.
 const STOP_WAITING: Duration = Duration::from_micros(50);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robots::ModelRobot;
+    use crate::scenario::Scenario;
+    use crate::study::prepare;
+
+    /// The sweep's thread gets every knot: one no helper has claimed (computed on demand), and
+    /// one a helper claimed but never stores (computed after the wait); both equal the batch
+    /// linearization bit for bit.
+    #[test]
+    fn the_reader_computes_unclaimed_knots_and_those_of_a_stalled_helper() {
+        let mut s = Scenario::builtin().unwrap();
+        s.timing.rate_hz = 100.0;
+        let robot = ModelRobot::from_spec(&s.robot).unwrap();
+        let nominal = prepare(&s, &robot).unwrap();
+        let batch = knot_stages(&robot.control, &nominal, 1).unwrap();
+        let queue = KnotQueue::new(&robot.control, &nominal);
+        // A "helper" claims the last knot and stalls.
+        let last = queue.claim().unwrap();
+        assert_eq!(last, nominal.intervals);
+        let reader = queue.reader();
+        let start = Instant::now();
+        let st = reader.knot(last).unwrap();
+        assert!(start.elapsed() >= STOP_WAITING);
+        assert_eq!((&st.f, &st.g), (&batch[last].f, &batch[last].g));
+        // Knots below are unclaimed: the reader claims down to the one it needs.
+        let k = last - 3;
+        let st = reader.knot(k).unwrap();
+        assert_eq!((&st.f, &st.g), (&batch[k].f, &batch[k].g));
+        assert_eq!(queue.unclaimed.load(Ordering::Acquire), k);
+        assert_eq!(reader.failed_knot(), None);
+        assert_eq!(reader.knot_count(), nominal.intervals + 1);
+    }
+}
