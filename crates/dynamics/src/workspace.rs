@@ -70,7 +70,13 @@ impl Workspace {
         check_len("qdd", qdd, n)?;
         // Finiteness is screened on the torques, not the inputs (see `output_screen`): every
         // non-finite input reaches its own joint's torque in the f64 kernel.
-        algorithm::rnea_f64(model, &mut self.data, q, Some(qd), Some(qdd), true, true);
+        // (The chain kernel keeps that property: see `rnea_chain`.)
+        if algorithm::rnea_chain_takes(model) {
+            let mut cs = [[0.0; 2]; algorithm::MAX_CHAIN];
+            algorithm::rnea_chain(model, q, qd, Some(qdd), &mut self.data.tau, &mut cs);
+        } else {
+            algorithm::rnea_f64(model, &mut self.data, q, Some(qd), Some(qdd), true, true);
+        }
         if !all_finite(&self.data.tau) {
             first_non_finite(&[("q", q), ("qd", qd), ("qdd", qdd)])?;
         }

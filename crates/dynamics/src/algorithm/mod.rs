@@ -6,7 +6,7 @@
 //! placement and joint rotation folded into one rotation per body, computed once per call,
 //! and the joint subspace spelled out for joints about z; the mass matrix of a revolute-z
 //! chain with signed-permutation placements (DH arms) by the structured, two-lane kernel
-//! `crba_chain.rs`. The articulated-body algorithm
+//! `crba_chain.rs`, and its inverse dynamics by `rnea_chain.rs`. The articulated-body algorithm
 //! ([`aba`], f64) is the O(n) alternative for forward dynamics; for the 6-joint PUMA it
 //! measured 9.3k instructions against 8.7k for CRBA + Cholesky, so [`forward_dynamics`] keeps
 //! the CRBA route.
@@ -25,6 +25,7 @@ mod local;
 pub(crate) mod output_screen;
 mod pair;
 mod rnea;
+mod rnea_chain;
 mod rnea_f64;
 mod rz_perm;
 mod sincos;
@@ -39,10 +40,12 @@ pub use rnea::{coriolis, gravity_torques, nonlinear_effects, rnea};
 
 pub(crate) use articulated::ArtInertia;
 pub(crate) use crba::crba_with;
+pub(crate) use crba_chain::MAX_CHAIN;
 pub(crate) use crba_f64::mass_matrix_f64;
 pub(crate) use forward::forward_unchecked;
 pub(crate) use joint::JointXf;
 pub(crate) use local::LocalXf;
 pub(crate) use rnea::{coulomb_torque, rnea_with};
+pub(crate) use rnea_chain::{rnea_chain, takes as rnea_chain_takes};
 pub(crate) use rnea_f64::rnea_f64;
 pub(crate) use subspace_f64::Subspace;

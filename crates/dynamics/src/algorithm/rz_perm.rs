@@ -68,6 +68,48 @@ impl<const Z: usize> RzPerm<Z> {
         [row(0), row(1), row(2)]
     }
 
+    /// `E^T v` on two lanes: `(E^T v)_0 = E[a][0] v_a + E[b][0] v_b`, likewise column 1,
+    /// `(E^T v)_2 = E[Z][2] v_Z` (the products with the zero entries of `E` are skipped).
+    #[inline(always)]
+    pub(crate) fn rotate_tr(&self, v: [Pair; 3]) -> [Pair; 3] {
+        let (a, b) = xy_rows(Z);
+        let sp = Pair::splat;
+        [
+            sp(self.ex[a]) * v[a] + sp(self.ex[b]) * v[b],
+            sp(self.ey[a]) * v[a] + sp(self.ey[b]) * v[b],
+            sp(self.ez) * v[Z],
+        ]
+    }
+
+    /// Motion from the parent frame into the joint frame on two lanes:
+    /// `w' = E^T w`, `l' = E^T (l - t x w)`; returns `(w', l')`.
+    #[inline(always)]
+    pub(crate) fn act_inv_motion(&self, w: [Pair; 3], l: [Pair; 3]) -> ([Pair; 3], [Pair; 3]) {
+        let t = [
+            Pair::splat(self.t[0]),
+            Pair::splat(self.t[1]),
+            Pair::splat(self.t[2]),
+        ];
+        let u = [
+            l[0] - (t[1] * w[2] - t[2] * w[1]),
+            l[1] - (t[2] * w[0] - t[0] * w[2]),
+            l[2] - (t[0] * w[1] - t[1] * w[0]),
+        ];
+        (self.rotate_tr(w), self.rotate_tr(u))
+    }
+
+    /// The same placement with another `Z` (the fields are `Z`-independent; a caller that
+    /// stores placements of mixed rows keeps them as one type and converts on use).
+    #[inline(always)]
+    pub(crate) fn with_row<const W: usize>(&self) -> RzPerm<W> {
+        RzPerm {
+            ex: self.ex,
+            ey: self.ey,
+            ez: self.ez,
+            t: self.t,
+        }
+    }
+
     /// Force from the joint frame into the parent frame on two lanes:
     /// `f' = E f`, `n' = E n + t x f'`; returns `(n', f')`.
     #[inline(always)]
