@@ -6,8 +6,10 @@ use super::cholesky::{
     cholesky_f64_in_place, cholesky_f64_solve_in_place, cholesky_in_place, cholesky_solve_in_place,
 };
 use super::crba::crba_with;
+use super::crba_chain::{MAX_CHAIN, crba_chain, is_rev_z_perm_chain};
 use super::crba_f64::crba_local;
 use super::rnea::rnea_with;
+use super::rnea_chain::rnea_chain;
 use super::rnea_f64::{rnea_local, update_local};
 use crate::data::Data;
 use crate::error::{DynamicsError, check_state};
@@ -87,7 +89,9 @@ pub(crate) fn forward_unchecked<S: Real>(
     }
 }
 
-/// The f64 CRBA route: `liMi(q)` folded once, then the bias RNEA and the CRBA on it, Cholesky.
+/// The f64 CRBA route: `liMi(q)` folded once, then the bias RNEA and the CRBA on it, Cholesky;
+/// for a chain accepted by [`is_rev_z_perm_chain`] the chain kernels [`rnea_chain`] and
+/// [`crba_chain`], which share each joint's `cos q`, `sin q`.
 pub(crate) fn forward_crba_f64<S: Real>(
     model: &Model,
     data: &mut Data<f64>,
@@ -96,10 +100,23 @@ pub(crate) fn forward_crba_f64<S: Real>(
     tau: &[S],
 ) -> Result<(), DynamicsError> {
     let n = model.dof();
-    update_local(model, data, q);
-    rnea_local(model, data, Some(qd), None, true, true);
-    data.h.copy_from_slice(&data.tau);
-    crba_local(model, data, true);
+    if is_rev_z_perm_chain(model) {
+        // The chain kernels: the bias RNEA leaves `cos q_j`, `sin q_j` for the CRBA.
+        let (mut qf, mut qdf) = ([0.0; MAX_CHAIN], [0.0; MAX_CHAIN]);
+        for i in 0..n {
+            qf[i] = re(q[i]);
+            qdf[i] = re(qd[i]);
+        }
+        let mut cs = [[0.0; 2]; MAX_CHAIN];
+        rnea_chain(model, &qf, &qdf, None, &mut data.tau, &mut cs);
+        data.h.copy_from_slice(&data.tau);
+        crba_chain(model, |j| cs[j], &mut data.mass, true);
+    } else {
+        update_local(model, data, q);
+        rnea_local(model, data, Some(qd), None, true, true);
+        data.h.copy_from_slice(&data.tau);
+        crba_local(model, data, true);
+    }
     data.chol.copy_from_slice(&data.mass);
     cholesky_f64_in_place(&mut data.chol, n)?;
     for i in 0..n {
