@@ -37,22 +37,11 @@ impl LocalXf {
     /// `r2` of `R = [r0 r1 r2]`; other axes by Rodrigues; prismatic: `t = p + R u q`.
     #[inline(always)]
     pub(crate) fn new(b: &Body, kind: Subspace, q: f64) -> Self {
-        let r = &b.placement.rotation.0;
         let p = b.placement.translation;
         match kind {
             Subspace::RevZ => {
                 let (s, c) = super::sincos::sin_cos(q);
-                let mut e = [[0.0; 3]; 3];
-                for k in 0..3 {
-                    e[k][0] = c * r[k][0] + s * r[k][1];
-                    e[k][1] = c * r[k][1] - s * r[k][0];
-                    e[k][2] = r[k][2];
-                }
-                LocalXf {
-                    e: Mat3(e),
-                    t: p,
-                    cs: [c, s],
-                }
+                Self::rev_z(b, c, s)
             }
             Subspace::Rev => LocalXf {
                 e: b.placement.rotation * Mat3::rotation(&b.axis, q),
@@ -64,6 +53,23 @@ impl LocalXf {
                 t: p + b.placement.rotation.mul_vec(&b.axis.scale(q)),
                 cs: [1.0, 0.0],
             },
+        }
+    }
+
+    /// [`new`](Self::new) of a joint about +z from `c = cos q`, `s = sin q`.
+    #[inline(always)]
+    pub(crate) fn rev_z(b: &Body, c: f64, s: f64) -> Self {
+        let r = &b.placement.rotation.0;
+        let mut e = [[0.0; 3]; 3];
+        for k in 0..3 {
+            e[k][0] = c * r[k][0] + s * r[k][1];
+            e[k][1] = c * r[k][1] - s * r[k][0];
+            e[k][2] = r[k][2];
+        }
+        LocalXf {
+            e: Mat3(e),
+            t: b.placement.translation,
+            cs: [c, s],
         }
     }
 

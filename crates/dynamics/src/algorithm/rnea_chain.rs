@@ -25,7 +25,7 @@ use super::local::LocalXf;
 use super::pair::Pair;
 use super::rnea_f64::motor_torque;
 use super::rz_perm::RzPerm;
-use super::sincos::sin_cos;
+use super::sincos::{sin_cos, sin_cos2};
 use super::subspace_f64::{Subspace, add_joint_motion};
 use crate::model::Model;
 use crate::spatial::{Inertia, Motion, Vec3};
@@ -180,8 +180,19 @@ pub(crate) fn rnea_chain(
     // The root: dense placement (base transform), parent velocity zero, parent
     // acceleration `-g` (exactly `rnea_local`'s first body).
     let b0 = &bodies[0];
-    let x0 = LocalXf::new(b0, Subspace::RevZ, q[0]);
-    cs[0] = x0.cs;
+    // Every joint's `sin_cos` first, two at a time.
+    let mut j = 0;
+    while j + 1 < n {
+        let [(s0, c0), (s1, c1)] = sin_cos2([q[j], q[j + 1]]);
+        cs[j] = [c0, s0];
+        cs[j + 1] = [c1, s1];
+        j += 2;
+    }
+    if j < n {
+        let (s, c) = sin_cos(q[j]);
+        cs[j] = [c, s];
+    }
+    let x0 = LocalXf::rev_z(b0, cs[0][0], cs[0][1]);
     let mut v = Motion::zeros();
     let mut a = x0.act_inv_motion(&Motion::new(Vec3::zeros(), -model.gravity));
     add_joint_motion(Subspace::RevZ, &b0.axis, &mut v, &mut a, qd[0], qdd_of(0));
@@ -198,8 +209,7 @@ pub(crate) fn rnea_chain(
 
     for i in 1..n {
         let b = &bodies[i];
-        let (s, c) = sin_cos(q[i]);
-        cs[i] = [c, s];
+        let [c, s] = cs[i];
         (w, l) = match xf[i].z_row() {
             Some(0) => {
                 let x = RzPerm::<0>::new(&b.placement, c, s);

@@ -10,6 +10,8 @@
 // the intended doubles.
 #![allow(clippy::excessive_precision)]
 
+use super::pair::Pair;
+
 /// Largest `|x|` reduced here: `k = round(x 2/pi) < 2^17`, so `k * PIO2_1` (33-bit constant)
 /// and `k * PIO2_2` are exact and the reduction loses nothing but the last rounding.
 const REDUCE_MAX: f64 = 1.0e5;
@@ -63,6 +65,38 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// [`sin_cos`] of two angles at once, the reduction and both polynomials on the two lanes of
+/// a [`Pair`] (packed SSE2), lane by lane the same operations in the same order, so the
+/// same values. Either angle outside the reduced range (or NaN): both by [`sin_cos`].
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+#[inline(always)]
+pub(crate) fn sin_cos2(x: [f64; 2]) -> [(f64, f64); 2] {
+    if !(x[0].abs() <= REDUCE_MAX && x[1].abs() <= REDUCE_MAX) {
+        return [sin_cos(x[0]), sin_cos(x[1])];
+    }
+    const SHIFT: f64 = 6_755_399_441_055_744.0;
+    let sp = Pair::splat;
+    let xv = Pair(x);
+    let shifted = xv * sp(core::f64::consts::FRAC_2_PI) + sp(SHIFT);
+    let k = shifted - sp(SHIFT);
+    let r = (xv - k * sp(PIO2_1)) - k * sp(PIO2_2) - k * sp(PIO2_2T);
+    let z = r * r;
+    let ps = sp(S1) + z * (sp(S2) + z * (sp(S3) + z * (sp(S4) + z * (sp(S5) + z * sp(S6)))));
+    let sv = r + r * z * ps;
+    let pc = sp(C1) + z * (sp(C2) + z * (sp(C3) + z * (sp(C4) + z * (sp(C5) + z * sp(C6)))));
+    let cv = (sp(1.0) - sp(0.5) * z) + z * z * pc;
+    let turn = |lane: usize| {
+        let (s, c) = (sv.0[lane], cv.0[lane]);
+        match shifted.0[lane].to_bits() & 3 {
+            0 => (s, c),
+            1 => (c, -s),
+            2 => (-s, -c),
+            _ => (-c, s),
+        }
+    };
+    [turn(0), turn(1)]
+}
+
 #[cfg(test)]
 mod tests {
     use super::sin_cos;
@@ -90,6 +124,12 @@ mod tests {
         }
         println!("worst |difference| {worst:e}");
         assert!(worst <= 2.0 * f64::EPSILON, "worst {worst:e}");
+        for i in -20_000..=20_000 {
+            let x = [i as f64 * 2.5e-3, 1.0 - i as f64 * 1.7e-3];
+            let [a, b] = super::sin_cos2(x);
+            assert_eq!([a, b], [sin_cos(x[0]), sin_cos(x[1])]);
+        }
+        assert!(super::sin_cos2([0.5, f64::NAN])[1].0.is_nan());
         assert!(sin_cos(f64::NAN).0.is_nan());
         assert_eq!(sin_cos(1e300), 1e300f64.sin_cos());
     }
