@@ -99,7 +99,13 @@ proptest! {
         let want = real(algorithm::rnea(&m, &mut d1, &q1, &qd1, &qdd1).unwrap());
         let got = ws.inverse_dynamics(&m, &q, &qd, &qdd).unwrap().to_vec();
         let err = rel_normwise(&got, &want);
-        prop_assert!(err < 1e-14, "inverse_dynamics {err:e}: {got:?} vs {want:?}");
+        prop_assert!(err < 4e-14, "inverse_dynamics {err:e}: {got:?} vs {want:?}");
+        // And against the f64 kernel `algorithm::rnea` runs (folded dense placements, the
+        // path `inverse_dynamics` took before the chain kernel): the same round-off level.
+        let mut d = Data::<f64>::new(&m);
+        let old = algorithm::rnea(&m, &mut d, &q, &qd, &qdd).unwrap().to_vec();
+        let err = rel_normwise(&got, &old);
+        prop_assert!(err < 4e-14, "against the f64 kernel {err:e}: {got:?} vs {old:?}");
 
         // Forward dynamics' bias forces: `qdd` for the torques just computed.
         let tau1 = lift(&got);

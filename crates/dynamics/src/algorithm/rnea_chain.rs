@@ -150,9 +150,10 @@ fn add(a: &Force6, b: &Force6) -> Force6 {
 /// Inverse dynamics with gravity, armature and friction of a chain accepted by [`takes`]:
 /// `tau` (`n` entries) for `q`, `qd` and `qdd` (`None`: zero), inputs assumed checked;
 /// Writes `[cos q_j, sin q_j]` of every joint into `cs` (at least `n` entries), for the mass
-/// matrix of the same call ([`crba_chain`](super::crba_chain::crba_chain)). The placements
-/// and body forces wait for the backward pass on the stack: reading them back from the
-/// heap buffers of `Data` measured slower (441 -> 488 ns) than clearing the arrays.
+/// matrix of the same call ([`crba_chain`](super::crba_chain::crba_chain)). The body forces
+/// wait for the backward pass in a stack array; the placements are rebuilt there from `cs`
+/// (8 products each): storing them took 77 fewer instructions but measured 7 % slower
+/// (423 -> 393 ns), and keeping both in the heap buffers of `Data` slower still.
 #[inline(always)]
 pub(crate) fn rnea_chain(
     model: &Model,
@@ -168,13 +169,6 @@ pub(crate) fn rnea_chain(
     let (q, qd, tau) = (&q[..n], &qd[..n], &mut tau[..n]);
     let qdd_of = |i: usize| qdd.map_or(0.0, |a| a[i]);
     let cs = &mut cs[..n];
-    let zero = RzPerm::<2> {
-        ex: [0.0; 3],
-        ey: [0.0; 3],
-        ez: 0.0,
-        t: [0.0; 3],
-    };
-    let mut xs = [zero; MAX_CHAIN];
     let mut fb = [[0.0; 6]; MAX_CHAIN];
 
     // The root: dense placement (base transform), parent velocity zero, parent
@@ -211,21 +205,9 @@ pub(crate) fn rnea_chain(
         let b = &bodies[i];
         let [c, s] = cs[i];
         (w, l) = match xf[i].z_row() {
-            Some(0) => {
-                let x = RzPerm::<0>::new(&b.placement, c, s);
-                xs[i] = x.with_row();
-                x.act_inv_motion(w, l)
-            }
-            Some(1) => {
-                let x = RzPerm::<1>::new(&b.placement, c, s);
-                xs[i] = x.with_row();
-                x.act_inv_motion(w, l)
-            }
-            _ => {
-                let x = RzPerm::<2>::new(&b.placement, c, s);
-                xs[i] = x;
-                x.act_inv_motion(w, l)
-            }
+            Some(0) => RzPerm::<0>::new(&b.placement, c, s).act_inv_motion(w, l),
+            Some(1) => RzPerm::<1>::new(&b.placement, c, s).act_inv_motion(w, l),
+            _ => RzPerm::<2>::new(&b.placement, c, s).act_inv_motion(w, l),
         };
         add_rev_z(&mut w, &mut l, qd[i], qdd_of(i));
         fb[i] = body_force(&b.inertia, w, l);
@@ -236,9 +218,18 @@ pub(crate) fn rnea_chain(
     for i in (2..n).rev() {
         tau[i] = f[2] + motor(i);
         let fp = match xf[i].z_row() {
-            Some(0) => act_force(&xs[i].with_row::<0>(), &f),
-            Some(1) => act_force(&xs[i].with_row::<1>(), &f),
-            _ => act_force(&xs[i], &f),
+            Some(0) => act_force(
+                &RzPerm::<0>::new(&bodies[i].placement, cs[i][0], cs[i][1]),
+                &f,
+            ),
+            Some(1) => act_force(
+                &RzPerm::<1>::new(&bodies[i].placement, cs[i][0], cs[i][1]),
+                &f,
+            ),
+            _ => act_force(
+                &RzPerm::<2>::new(&bodies[i].placement, cs[i][0], cs[i][1]),
+                &f,
+            ),
         };
         f = add(&fb[i - 1], &fp);
     }
@@ -246,9 +237,18 @@ pub(crate) fn rnea_chain(
     if n >= 2 {
         tau[1] = f[2] + motor(1);
         root_z += match xf[1].z_row() {
-            Some(0) => moment_z(&xs[1].with_row::<0>(), &f),
-            Some(1) => moment_z(&xs[1].with_row::<1>(), &f),
-            _ => moment_z(&xs[1], &f),
+            Some(0) => moment_z(
+                &RzPerm::<0>::new(&bodies[1].placement, cs[1][0], cs[1][1]),
+                &f,
+            ),
+            Some(1) => moment_z(
+                &RzPerm::<1>::new(&bodies[1].placement, cs[1][0], cs[1][1]),
+                &f,
+            ),
+            _ => moment_z(
+                &RzPerm::<2>::new(&bodies[1].placement, cs[1][0], cs[1][1]),
+                &f,
+            ),
         };
     }
     tau[0] = root_z + motor(0);

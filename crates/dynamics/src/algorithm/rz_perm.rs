@@ -98,18 +98,6 @@ impl<const Z: usize> RzPerm<Z> {
         (self.rotate_tr(w), self.rotate_tr(u))
     }
 
-    /// The same placement with another `Z` (the fields are `Z`-independent; a caller that
-    /// stores placements of mixed rows keeps them as one type and converts on use).
-    #[inline(always)]
-    pub(crate) fn with_row<const W: usize>(&self) -> RzPerm<W> {
-        RzPerm {
-            ex: self.ex,
-            ey: self.ey,
-            ez: self.ez,
-            t: self.t,
-        }
-    }
-
     /// Force from the joint frame into the parent frame on two lanes:
     /// `f' = E f`, `n' = E n + t x f'`; returns `(n', f')`.
     #[inline(always)]
