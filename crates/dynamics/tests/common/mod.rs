@@ -6,6 +6,8 @@ use dynamics::spatial::{Mat3, Transform, Vec3};
 use dynamics::{Actuator, Coulomb, CoulombMode, DhLink, DhModelBuilder, Model};
 use proptest::prelude::*;
 
+pub mod chains;
+
 /// One random link.
 #[derive(Clone, Debug)]
 pub struct LinkGen {
