@@ -494,21 +494,27 @@ pub fn optimal_gains(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::robots::ModelRobot;
     use crate::study::prepare;
+
+    /// The built-in scenario with a 100 Hz controller (201 knots, quick in a debug build), its
+    /// robot and its nominal.
+    pub(crate) fn builtin_at_100_hz() -> (Scenario, ModelRobot, Arc<Nominal>) {
+        let mut s = Scenario::builtin().unwrap();
+        s.timing.rate_hz = 100.0;
+        let robot = ModelRobot::from_spec(&s.robot).unwrap();
+        let nominal = prepare(&s, &robot).unwrap();
+        (s, robot, nominal)
+    }
 
     /// The knots handed to the sweep while it runs, on 1, 2 or 3 threads, give the gains of the
     /// knots computed first, bit for bit (each knot is the same pure computation whichever
     /// thread does it).
     #[test]
     fn streamed_knots_give_the_batch_gains_for_every_thread_count() {
-        let mut s = Scenario::builtin().unwrap();
-        // A 100 Hz controller keeps the debug-build test quick: 201 knots.
-        s.timing.rate_hz = 100.0;
-        let robot = ModelRobot::from_spec(&s.robot).unwrap();
-        let nominal = prepare(&s, &robot).unwrap();
+        let (s, robot, nominal) = builtin_at_100_hz();
         for method in [SweepMethod::Continuous, SweepMethod::Discrete] {
             let opts = sweep_options(method);
             let run = |threads, stream| {
@@ -537,10 +543,8 @@ mod tests {
     /// on any thread count (and the sweep's thread does not wait for it forever).
     #[test]
     fn a_failed_knot_linearization_is_reported_as_such() {
-        let mut s = Scenario::builtin().unwrap();
-        s.timing.rate_hz = 100.0;
-        let robot = ModelRobot::from_spec(&s.robot).unwrap();
-        let mut nominal = (*prepare(&s, &robot).unwrap()).clone();
+        let (s, robot, nominal) = builtin_at_100_hz();
+        let mut nominal = (*nominal).clone();
         // Knot 150 (t = 1.5 s) gets a non-finite acceleration.
         nominal.qdd[150 * nominal.n + 2] = f64::NAN;
         for (threads, stream) in [(1, false), (2, false), (1, true), (2, true), (3, true)] {

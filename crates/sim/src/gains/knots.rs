@@ -241,19 +241,14 @@ const STOP_WAITING: Duration = Duration::from_micros(50);
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robots::ModelRobot;
-    use crate::scenario::Scenario;
-    use crate::study::prepare;
+    use crate::gains::tests::builtin_at_100_hz;
 
     /// The sweep's thread gets every knot: one no helper has claimed (computed on demand), and
     /// one a helper claimed but never stores (computed after the wait); both equal the batch
     /// linearization bit for bit.
     #[test]
     fn the_reader_computes_unclaimed_knots_and_those_of_a_stalled_helper() {
-        let mut s = Scenario::builtin().unwrap();
-        s.timing.rate_hz = 100.0;
-        let robot = ModelRobot::from_spec(&s.robot).unwrap();
-        let nominal = prepare(&s, &robot).unwrap();
+        let (_, robot, nominal) = builtin_at_100_hz();
         let batch = knot_stages(&robot.control, &nominal, 1).unwrap();
         let queue = KnotQueue::new(&robot.control, &nominal);
         // A "helper" claims the last knot and stalls.
