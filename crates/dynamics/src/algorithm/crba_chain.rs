@@ -30,9 +30,15 @@ type Two = [Pair; 6];
 
 /// True if `model` is a serial chain (body `i`'s parent is `i - 1`) of at most
 /// [`MAX_CHAIN`] revolute joints about +z whose placements, except the root's, are signed
-/// permutations.
-#[inline]
+/// permutations: [`detect_rev_z_perm_chain`], evaluated once when the model was built.
+#[inline(always)]
 pub(crate) fn is_rev_z_perm_chain(model: &Model) -> bool {
+    model.rev_z_perm_chain
+}
+
+/// The test behind [`is_rev_z_perm_chain`], on the model's bodies, subspaces and placements
+/// (run by `Model::finish`; about 80 instructions, which every call of the kernels paid).
+pub(crate) fn detect_rev_z_perm_chain(model: &Model) -> bool {
     let n = model.dof();
     if n == 0 || n > MAX_CHAIN {
         return false;

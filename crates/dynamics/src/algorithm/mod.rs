@@ -40,7 +40,7 @@ pub use rnea::{coriolis, gravity_torques, nonlinear_effects, rnea};
 
 pub(crate) use articulated::ArtInertia;
 pub(crate) use crba::crba_with;
-pub(crate) use crba_chain::MAX_CHAIN;
+pub(crate) use crba_chain::{MAX_CHAIN, detect_rev_z_perm_chain};
 pub(crate) use crba_f64::mass_matrix_f64;
 pub(crate) use forward::forward_unchecked;
 pub(crate) use joint::JointXf;

@@ -215,6 +215,7 @@ impl ModelBuilder {
             position_limits: Vec::new(),
             xf: Vec::new(),
             subspace: Vec::new(),
+            rev_z_perm_chain: false,
         };
         Ok(model.finish())
     }

@@ -59,6 +59,9 @@ pub struct Model {
     pub(crate) xf: Vec<ConstXf>,
     /// The joint subspace form of each body for the f64 kernels (derived in `finish`).
     pub(crate) subspace: Vec<crate::algorithm::Subspace>,
+    /// A serial revolute-z chain with signed-permutation placements, which the f64 chain
+    /// kernels take (derived in `finish`).
+    pub(crate) rev_z_perm_chain: bool,
 }
 
 impl Model {
@@ -139,6 +142,7 @@ impl Model {
             .iter()
             .map(crate::algorithm::Subspace::of)
             .collect();
+        self.rev_z_perm_chain = crate::algorithm::detect_rev_z_perm_chain(&self);
         self
     }
 }
