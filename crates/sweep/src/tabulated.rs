@@ -167,20 +167,6 @@ impl<S: KnotSource> Tabulated<S> {
     pub fn times(&self) -> &[f64] {
         &self.t
     }
-
-    /// Knot `k` from the source, checked the first time it is read.
-    fn knot(&mut self, k: usize) -> Result<&Stage, BoxError> {
-        let st = self.stages.knot(k)?;
-        if !self.validated[k] {
-            for (i, pick) in PICK.iter().enumerate() {
-                if self.constant[i].is_none() {
-                    check_block(i, pick(st), self.n, self.m, self.t[k])?;
-                }
-            }
-            self.validated[k] = true;
-        }
-        Ok(st)
-    }
 }
 
 impl<S: KnotSource> StageModel for Tabulated<S> {
@@ -217,15 +203,28 @@ impl<S: KnotSource> StageModel for Tabulated<S> {
         } else {
             [0.0, w, 0.0, 0.0]
         };
-        // The window's knots, each read (and checked) once.
+        // The window's knots, each read once and checked the first time.
         let last = (j0 + len).min(nk) - 1;
-        for j in j0..=last {
-            self.knot(j)?;
-        }
-        let src = &self.stages;
+        let Self {
+            stages: src,
+            validated,
+            constant,
+            t: ts,
+            ..
+        } = self;
         let mut window: [&Stage; 4] = [src.knot(j0)?; 4];
         for (i, slot) in window.iter_mut().enumerate().take(len).skip(1) {
             *slot = src.knot((j0 + i).min(last))?;
+        }
+        for (j, st) in (j0..=last).zip(window) {
+            if !validated[j] {
+                for (i, pick) in PICK.iter().enumerate() {
+                    if constant[i].is_none() {
+                        check_block(i, pick(st), n, m, ts[j])?;
+                    }
+                }
+                validated[j] = true;
+            }
         }
         let outs: [&mut DMatrix<f64>; 5] = [
             &mut out.f,
@@ -234,7 +233,7 @@ impl<S: KnotSource> StageModel for Tabulated<S> {
             &mut out.hxu,
             &mut out.huu,
         ];
-        for ((dst, pick), constant) in outs.into_iter().zip(PICK).zip(&self.constant) {
+        for ((dst, pick), constant) in outs.into_iter().zip(PICK).zip(constant.iter()) {
             if let Some(c) = constant {
                 // One whole-slice copy (same shape, checked), not nalgebra's element-by-element
                 // `copy_from`.
