@@ -320,9 +320,9 @@ pub fn knot_linearizations(model: &Model, nominal: &Nominal, threads: usize) -> 
 
 /// Threads for the knot linearizations of [`gain_schedule`]: the sweep's own plus one helper
 /// (they are independent per knot; the gains do not depend on the thread count, bit for bit).
-/// Measured on the built-in scenario (BENCHMARKS.md, 2-core machine): with the knots handed to
-/// the sweep as it reads them, one helper takes them off the sweep's thread, continuous 42.7 ->
-/// 27.9 ms, discrete 55.3 -> 40.0 ms; on one CPU the sweep's thread computes whatever the helper
+/// Measured on the built-in scenario (BENCHMARKS.md, idle 2-core machine): with the knots handed
+/// to the sweep as it reads them, one helper takes them off the sweep's thread, continuous 42.4
+/// -> 28.0 ms, discrete 54.6 -> 39.6 ms; on one CPU the sweep's thread computes whatever the helper
 /// has not claimed, so nothing is lost but the helper's start.
 pub const DEFAULT_LINEARIZATION_THREADS: usize = 2;
 
@@ -366,20 +366,6 @@ fn schedule(
     let r_w = to_dmatrix(&scenario.cost_r(n)?);
     let phi = to_dmatrix(&scenario.phi(n)?);
     let grid = nominal.times();
-    let mut ev = StageEval {
-        model,
-        ws: Workspace::new(model),
-        nominal,
-        q_w,
-        r_w,
-        lambda_t: grid.clone(),
-        lambda: Vec::new(),
-        q: vec![0.0; n],
-        qd: vec![0.0; n],
-        qdd: vec![0.0; n],
-        tau: vec![0.0; n],
-        lam: vec![0.0; nx],
-    };
     // Eq. (19): L_x = Q (x0 - x_d) = 0 (the desired trajectory is the nominal),
     // lambda(tf) = phi_x + psi_x^T nu = H (x0(tf) - xf) + nu = 0 with nu = 0 on the nominal.
     let lx = vec![DVector::zeros(nx); grid.len()];
@@ -404,9 +390,9 @@ fn schedule(
         // while the sweep runs: it reads them from tf down, `threads - 1` helpers work ahead.
         let queue = knots::KnotQueue::new(model, nominal);
         let constant = ConstantBlocks {
-            hxx: Some(ev.q_w.clone()),
+            hxx: Some(q_w),
             hxu: Some(DMatrix::zeros(nx, n)),
-            huu: Some(ev.r_w.clone()),
+            huu: Some(r_w),
             ..ConstantBlocks::default()
         };
         std::thread::scope(|s| {
@@ -432,11 +418,26 @@ fn schedule(
     } else {
         // F, G at every knot first (the costate equation needs them all).
         let mut knots = knots::knot_stages(model, nominal, threads)?;
-        ev.lambda = if costate_zero {
+        let lambda = if costate_zero {
             vec![DVector::zeros(nx); grid.len()]
         } else {
             let f_knots: Vec<DMatrix<f64>> = knots.iter().map(|st| st.f.clone()).collect();
             costate_backward(&grid, &f_knots, &lx, &lambda_f)
+        };
+        // The stage evaluator of this path (its own workspace): the streamed path needs none.
+        let mut ev = StageEval {
+            model,
+            ws: Workspace::new(model),
+            nominal,
+            q_w,
+            r_w,
+            lambda_t: grid.clone(),
+            lambda,
+            q: vec![0.0; n],
+            qd: vec![0.0; n],
+            qdd: vec![0.0; n],
+            tau: vec![0.0; n],
+            lam: vec![0.0; nx],
         };
         match source {
             StageSource::Exact => {
