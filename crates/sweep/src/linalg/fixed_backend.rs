@@ -183,30 +183,79 @@ fn cholesky_fixed<const N: usize, const D: usize>(a: &mut SMatrix<f64, N, N>) ->
 }
 
 /// Cholesky solve with a compile-time order `D` on columns `first..cols` of `b`: the same
-/// operations in the same order as [`super::ops::chol_solve_cols`] (identical results), unrolled.
+/// operations on every entry in the same order as [`super::ops::chol_solve_cols`] (identical
+/// results), unrolled. Columns are solved `LANES` at a time, transposed into lanes: one column's
+/// substitutions are a chain of dependent divisions, so side by side the chains overlap (and
+/// the lanes share one packed division).
 fn chol_solve_fixed<const N: usize, const D: usize>(
     l: &SMatrix<f64, N, N>,
     b: &mut SMatrix<f64, N, N>,
     first: usize,
     cols: usize,
 ) {
+    let xs = &mut b.data.0[first..cols];
+    let mut chunks = xs.chunks_exact_mut(LANES);
+    for chunk in &mut chunks {
+        chol_solve_lanes::<N, D, LANES>(l, chunk);
+    }
+    let rest = chunks.into_remainder();
+    let mut pairs = rest.chunks_exact_mut(2);
+    for pair in &mut pairs {
+        chol_solve_lanes::<N, D, 2>(l, pair);
+    }
+    for x in pairs.into_remainder().chunks_exact_mut(1) {
+        chol_solve_lanes::<N, D, 1>(l, x);
+    }
+}
+
+/// Columns solved side by side in [`chol_solve_fixed`].
+const LANES: usize = 4;
+
+/// `L Lᵀ X = B` for the `W` columns of `xs` (each `N` long, first `D` entries used), entry
+/// `x[i][w]` of the lane array holding row `i` of column `w`.
+fn chol_solve_lanes<const N: usize, const D: usize, const W: usize>(
+    l: &SMatrix<f64, N, N>,
+    xs: &mut [[f64; N]],
+) {
     let lc = &l.data.0;
-    for x in b.data.0.iter_mut().take(cols).skip(first) {
-        // Forward: L y = b.
-        for k in 0..D {
-            let xk = x[k] / lc[k][k];
-            x[k] = xk;
-            for i in k + 1..D {
-                x[i] -= lc[k][i] * xk;
+    let mut x = [[0.0_f64; W]; D];
+    for (w, col) in xs.iter().enumerate().take(W) {
+        for (xi, &v) in x.iter_mut().zip(col) {
+            xi[w] = v;
+        }
+    }
+    // Forward: L y = b.
+    for k in 0..D {
+        let lkk = lc[k][k];
+        let mut xk = x[k];
+        for v in &mut xk {
+            *v /= lkk;
+        }
+        x[k] = xk;
+        for i in k + 1..D {
+            let lik = lc[k][i];
+            for (v, &vk) in x[i].iter_mut().zip(&xk) {
+                *v -= lik * vk;
             }
         }
-        // Backward: Lᵀ x = y.
-        for i in (0..D).rev() {
-            let mut s = x[i];
-            for k in i + 1..D {
-                s -= lc[i][k] * x[k];
+    }
+    // Backward: Lᵀ x = y.
+    for i in (0..D).rev() {
+        let mut s = x[i];
+        for k in i + 1..D {
+            let lki = lc[i][k];
+            for (v, &vk) in s.iter_mut().zip(&x[k]) {
+                *v -= lki * vk;
             }
-            x[i] = s / lc[i][i];
+        }
+        for v in &mut s {
+            *v /= lc[i][i];
+        }
+        x[i] = s;
+    }
+    for (w, col) in xs.iter_mut().enumerate().take(W) {
+        for (v, xi) in col.iter_mut().zip(&x) {
+            *v = xi[w];
         }
     }
 }
@@ -464,5 +513,74 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linalg::NalgebraStack;
+
+    /// A well-conditioned lower factor and a right-hand side, from a fixed pseudo-random stream.
+    fn factor_and_rhs<const N: usize>(
+        d: usize,
+        seed: u64,
+    ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
+        let mut state = seed;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let (mut l, mut b) = (SMatrix::<f64, N, N>::zeros(), SMatrix::<f64, N, N>::zeros());
+        for j in 0..d {
+            l[(j, j)] = 1.0 + next().abs();
+            for i in j + 1..d {
+                l[(i, j)] = next();
+            }
+        }
+        for v in b.iter_mut() {
+            *v = next();
+        }
+        (l, b)
+    }
+
+    /// The lane-interleaved solve gives bit for bit the column-wise reference, for every column
+    /// range (full chunks of four, a pair, a single column, and an offset start).
+    #[test]
+    fn lane_solve_is_bit_identical_to_the_column_solve() {
+        fn check<const N: usize, const D: usize>(seed: u64) {
+            for first in 0..3 {
+                for cols in first..=N {
+                    let (l, b) = factor_and_rhs::<N>(D, seed + cols as u64);
+                    let mut fast = b;
+                    chol_solve_fixed::<N, D>(&l, &mut fast, first, cols);
+                    let lv = l.view((0, 0), (D, D)).into_owned();
+                    let mut reference = b;
+                    for j in first..cols {
+                        let mut col = nalgebra::DMatrix::from_column_slice(
+                            D,
+                            1,
+                            &b.column(j).as_slice()[..D],
+                        );
+                        let mut lm = <NalgebraStack as LinAlg>::zeros(D, D);
+                        let mut cm = <NalgebraStack as LinAlg>::zeros(D, 1);
+                        crate::linalg::load::<NalgebraStack>(
+                            &mut lm,
+                            &nalgebra::DMatrix::from_iterator(D, D, lv.iter().copied()),
+                        );
+                        crate::linalg::load::<NalgebraStack>(&mut cm, &col);
+                        crate::linalg::chol_solve_cols::<NalgebraStack>(&lm, &mut cm);
+                        crate::linalg::store::<NalgebraStack>(&cm, &mut col);
+                        reference.column_mut(j).as_mut_slice()[..D].copy_from_slice(col.as_slice());
+                    }
+                    assert_eq!(fast, reference, "N = {N}, D = {D}, columns {first}..{cols}");
+                }
+            }
+        }
+        check::<12, 12>(1);
+        check::<12, 6>(2);
+        check::<4, 2>(3);
     }
 }
