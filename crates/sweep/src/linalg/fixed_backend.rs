@@ -185,8 +185,7 @@ fn cholesky_fixed<const N: usize, const D: usize>(a: &mut SMatrix<f64, N, N>) ->
 /// Cholesky solve with a compile-time order `D` on columns `first..cols` of `b`: the same
 /// operations on every entry in the same order as [`super::ops::chol_solve_cols`] (identical
 /// results), unrolled. Columns are solved `LANES` at a time, transposed into lanes: one column's
-/// substitutions are a chain of dependent divisions, so side by side the chains overlap (and
-/// the lanes share one packed division).
+/// substitutions are a chain of dependent steps, so side by side the chains overlap.
 fn chol_solve_fixed<const N: usize, const D: usize>(
     l: &SMatrix<f64, N, N>,
     b: &mut SMatrix<f64, N, N>,
@@ -218,6 +217,11 @@ fn chol_solve_lanes<const N: usize, const D: usize, const W: usize>(
     xs: &mut [[f64; N]],
 ) {
     let lc = &l.data.0;
+    // Reciprocal pivots: the substitutions multiply, so no division sits on their chains.
+    let mut inv = [0.0_f64; D];
+    for (k, v) in inv.iter_mut().enumerate() {
+        *v = 1.0 / lc[k][k];
+    }
     let mut x = [[0.0_f64; W]; D];
     for (w, col) in xs.iter().enumerate().take(W) {
         for (xi, &v) in x.iter_mut().zip(col) {
@@ -226,10 +230,9 @@ fn chol_solve_lanes<const N: usize, const D: usize, const W: usize>(
     }
     // Forward: L y = b.
     for k in 0..D {
-        let lkk = lc[k][k];
         let mut xk = x[k];
         for v in &mut xk {
-            *v /= lkk;
+            *v *= inv[k];
         }
         x[k] = xk;
         for i in k + 1..D {
@@ -249,7 +252,7 @@ fn chol_solve_lanes<const N: usize, const D: usize, const W: usize>(
             }
         }
         for v in &mut s {
-            *v /= lc[i][i];
+            *v *= inv[i];
         }
         x[i] = s;
     }

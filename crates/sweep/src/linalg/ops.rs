@@ -234,7 +234,9 @@ pub(crate) fn chol_solve_cols<B: LinAlg + ?Sized>(l: &B::Mat, b: &mut B::Mat) {
         // Forward: L y = b.
         for k in 0..n {
             let lk = B::col(l, k);
-            let xk = x[k] / lk[k];
+            // Times the reciprocal: off the chain of dependent substitutions, a division
+            // would sit on it.
+            let xk = x[k] * (1.0 / lk[k]);
             x[k] = xk;
             for i in k + 1..n {
                 x[i] -= lk[i] * xk;
@@ -247,7 +249,7 @@ pub(crate) fn chol_solve_cols<B: LinAlg + ?Sized>(l: &B::Mat, b: &mut B::Mat) {
             for k in i + 1..n {
                 s -= li[k] * x[k];
             }
-            x[i] = s / li[i];
+            x[i] = s * (1.0 / li[i]);
         }
     }
 }
