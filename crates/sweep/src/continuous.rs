@@ -168,6 +168,10 @@ fn rhs_inverse<B: LinAlg>(c: &Coeffs<B>, y: &Srq<B>, w: &mut RhsWork<B>, dy: &mu
         // symmetrized at load), so is their sum, and the symmetrization would be a no-op.
         la::symmetrize::<B>(&mut dy.s);
     }
+    debug_assert!(
+        la::is_symmetric::<B>(&dy.s),
+        "P equation not exactly symmetric"
+    );
     // Ẇ = (M + PE) W: form the n×n factor (n² adds) and multiply once.
     la::add_scaled::<B>(&mut w.f, &c.mm, 1.0, &w.sd);
     B::mul(&mut dy.r, false, 1.0, &w.f, false, &y.r);
@@ -381,10 +385,10 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
             tmp.set_combo(&y, -hh, k3);
             rhs_fn(c2, &tmp, &mut rw, k4);
             y.rk4_update([-hh / 6.0, -hh / 3.0, -hh / 3.0, -hh / 6.0], &k);
-            la::symmetrize::<B>(&mut y.s);
-            if y.has_q {
-                la::symmetrize::<B>(&mut y.q);
-            }
+            // Every right-hand side is exactly symmetric in `S` (or `P`) and `Q`, and the RK4
+            // combinations work entry by entry, so the state stays exactly symmetric: no
+            // symmetrization needed (checked in debug builds).
+            debug_assert!(la::is_symmetric::<B>(&y.s) && la::is_symmetric::<B>(&y.q));
             let norm = y.max_abs();
             if norm.is_nan() || norm > opts.blowup_bound {
                 return Err(SweepError::BlowUp {

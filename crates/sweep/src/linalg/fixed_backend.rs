@@ -367,9 +367,20 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
     fn mul_symmetric(c: &mut Self::Mat, a: &Self::Mat, b: &Self::Mat) -> bool {
         let square = [(a.r, a.c), (b.r, b.c), (c.r, c.c)] == [(N, N); 3];
         if N == 2 * M && square {
-            // Columns 0..M (blocks c₁₁, c₂₁) by the general kernel, then c₂₂ and the mirror.
+            // Columns 0..M (blocks c₁₁, c₂₁) by the general kernel, then c₂₂ and the mirror
+            // c₁₂ = c₂₁ᵀ; the diagonal blocks' upper triangles are mirrored from their lower
+            // ones (their own sums differ from the lower ones' by rounding: (P E)ᵢₖ Pₖⱼ is not
+            // (P E)ⱼₖ Pₖᵢ in floating point).
             kern::<N, N, N, M>(&mut c.m, 0.0, 1.0, &a.m, false, &b.m);
             kern_sym_rest::<N, M>(&mut c.m, &a.m, &b.m);
+            let cols = &mut c.m.data.0;
+            for off in [0, M] {
+                for j in off..off + M {
+                    for i in off..j {
+                        cols[j][i] = cols[i][j];
+                    }
+                }
+            }
             true
         } else {
             super::structure::mul_symmetric_general::<Self>(c, a, b)

@@ -61,6 +61,14 @@ pub(crate) fn symmetrize<B: LinAlg>(a: &mut B::Mat) {
     B::symmetrize(a)
 }
 
+/// `a` equals its transpose bit for bit (square `a`; a debug check of the sweep's symmetry).
+pub(crate) fn is_symmetric<B: LinAlg>(a: &B::Mat) -> bool {
+    let (n, c) = B::shape(a);
+    n == c
+        && (0..n)
+            .all(|j| (0..j).all(|i| get::<B>(a, i, j).to_bits() == get::<B>(a, j, i).to_bits()))
+}
+
 /// [`symmetrize`] element by element (the default of [`LinAlg::symmetrize`]).
 pub(crate) fn symmetrize_elems<B: LinAlg + ?Sized>(a: &mut B::Mat) {
     let (n, _) = B::shape(a);
