@@ -49,6 +49,8 @@ pub(crate) struct Coeffs<B: LinAlg> {
     /// `l` is the Cholesky factor of the current `huu` (a later load with the same `H_ττ`
     /// bits, e.g. constant input weights, reuses it).
     l_current: bool,
+    /// `l` is diagonal (a diagonal `H_ττ`): solves with it scale rows.
+    l_diag: bool,
     /// `e`, `e_diag` are `E = H_xx` of the current `hxx` with no cross weight (a later load with
     /// the same `H_xx` bits and no cross weight reuses them).
     e_current: bool,
@@ -71,6 +73,15 @@ fn same_bits<B: LinAlg>(a: &B::Mat, b: &[f64]) -> bool {
                 .zip(&b[j * r..(j + 1) * r])
                 .fold(acc, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits()))
         }) == 0
+}
+
+/// `b = L⁻ᵀL⁻¹ b` for the Cholesky factor `l`, diagonal when `diag`.
+fn solve_factor<B: LinAlg>(l: &B::Mat, diag: bool, b: &mut B::Mat) {
+    if diag {
+        B::chol_solve_diag(l, b);
+    } else {
+        la::chol_solve::<B>(l, b);
+    }
 }
 
 /// Every entry is `±0.0` (branch-free: the OR of the bit patterns without the sign bit).
@@ -101,6 +112,7 @@ impl<B: LinAlg> Coeffs<B> {
             x_zero: false,
             hxx_current: false,
             l_current: false,
+            l_diag: false,
             e_current: false,
             zoh_only: false,
         }
@@ -112,6 +124,11 @@ impl<B: LinAlg> Coeffs<B> {
             zoh_only: true,
             ..Self::new(n, m)
         }
+    }
+
+    /// `b = H_ττ⁻¹ b` with the factor `l` (a row scaling when it is diagonal).
+    pub fn solve_huu(&self, b: &mut B::Mat) {
+        solve_factor::<B>(&self.l, self.l_diag, b);
     }
 
     /// Loads a validated stage and forms M, D, E. A matrix with the same bits as at the previous
@@ -148,6 +165,7 @@ impl<B: LinAlg> Coeffs<B> {
                     what: "H_tautau",
                 });
             }
+            self.l_diag = la::is_diagonal::<B>(&self.l);
             self.l_current = true;
         }
         if self.zoh_only {
@@ -158,9 +176,9 @@ impl<B: LinAlg> Coeffs<B> {
         la::load_transposed::<B>(&mut self.y, &st.g);
         if la::is_zero_top::<B>(&self.g) {
             // G = [[0], [A⁻¹]]: D has only its lower-right block (same bits).
-            B::gram_zero_top(&mut self.d, &self.l, &self.g, &mut self.y);
+            B::gram_zero_top(&mut self.d, &self.l, self.l_diag, &self.g, &mut self.y);
         } else {
-            la::chol_solve::<B>(&self.l, &mut self.y);
+            solve_factor::<B>(&self.l, self.l_diag, &mut self.y);
             B::mul(&mut self.d, false, 1.0, &self.g, false, &self.y);
         }
         la::symmetrize::<B>(&mut self.d);
@@ -184,7 +202,7 @@ impl<B: LinAlg> Coeffs<B> {
         la::load::<B>(&mut self.e, &st.hxx);
         self.x_zero = false;
         la::copy::<B>(&mut self.x, &self.hxu_t);
-        la::chol_solve::<B>(&self.l, &mut self.x);
+        solve_factor::<B>(&self.l, self.l_diag, &mut self.x);
         B::mul(&mut self.mm, true, -1.0, &self.g, false, &self.x);
         B::mul(&mut self.e, true, -1.0, &self.hxu, false, &self.x);
         la::symmetrize::<B>(&mut self.e);

@@ -200,9 +200,9 @@ fn gains_inverse<B: LinAlg>(
     la::chol_solve::<B>(&w.sbar, &mut w.x);
     la::transpose_into::<B>(&mut w.k1, &w.x);
     la::axpy::<B>(&mut w.k1, 1.0, &c.hxu_t);
-    la::chol_solve::<B>(&c.l, &mut w.k1);
+    c.solve_huu(&mut w.k1);
     B::mul(&mut w.k2, false, -1.0, &w.x, true, &y.r);
-    la::chol_solve::<B>(&c.l, &mut w.k2);
+    c.solve_huu(&mut w.k2);
     Ok(())
 }
 
@@ -261,11 +261,11 @@ fn gains<B: LinAlg>(
         la::transpose_into::<B>(&mut w.zt, &w.z);
         // K2 = H⁻¹ Gᵀ R Q⁻¹ = -H⁻¹ Gᵀ R (-Q)⁻¹.
         B::mul(&mut w.k2, false, -1.0, &c.g, true, &w.zt);
-        la::chol_solve::<B>(&c.l, &mut w.k2);
+        c.solve_huu(&mut w.k2);
     }
     la::copy::<B>(&mut w.k1, &c.hxu_t);
     B::mul(&mut w.k1, true, 1.0, &c.g, true, &w.sbar);
-    la::chol_solve::<B>(&c.l, &mut w.k1);
+    c.solve_huu(&mut w.k1);
     Ok(())
 }
 

@@ -386,14 +386,41 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
             super::structure::mul_symmetric_general::<Self>(c, a, b)
         }
     }
-    fn gram_zero_top(d: &mut Self::Mat, l: &Self::Mat, g: &Self::Mat, y: &mut Self::Mat) {
+    fn gram_zero_top(
+        d: &mut Self::Mat,
+        l: &Self::Mat,
+        l_diag: bool,
+        g: &Self::Mat,
+        y: &mut Self::Mat,
+    ) {
         let shapes = (g.r, g.c) == (N, M) && (y.r, y.c) == (M, N) && (d.r, d.c) == (N, N);
         if N == 2 * M && shapes && l.r == M {
             // The first M columns of y = gᵀ are zero and stay zero under the solve.
-            chol_solve_fixed::<N, M>(&l.m, &mut y.m, M, N);
+            if l_diag {
+                let inv: [f64; M] = std::array::from_fn(|i| 1.0 / l.m.data.0[i][i]);
+                for col in &mut y.m.data.0[M..] {
+                    for (v, &s) in col.iter_mut().zip(&inv) {
+                        *v = *v * s * s;
+                    }
+                }
+            } else {
+                chol_solve_fixed::<N, M>(&l.m, &mut y.m, M, N);
+            }
             kern_gram_zero_top::<N, M>(&mut d.m, &g.m, &y.m);
         } else {
-            super::structure::gram_zero_top_general::<Self>(d, l, g, y);
+            super::structure::gram_zero_top_general::<Self>(d, l, l_diag, g, y);
+        }
+    }
+    fn chol_solve_diag(l: &Self::Mat, b: &mut Self::Mat) {
+        if l.r == M && b.r == M {
+            let inv: [f64; M] = std::array::from_fn(|i| 1.0 / l.m.data.0[i][i]);
+            for col in &mut b.m.data.0[..b.c] {
+                for (v, &s) in col.iter_mut().zip(&inv) {
+                    *v = *v * s * s;
+                }
+            }
+        } else {
+            super::ops::chol_solve_diag_cols::<Self>(l, b);
         }
     }
     fn add_sym_part(a: &mut Self::Mat, alpha: f64, b: &Self::Mat) {
@@ -596,5 +623,49 @@ mod tests {
         check::<12, 12>(1);
         check::<12, 6>(2);
         check::<4, 2>(3);
+    }
+
+    /// With a diagonal factor, the row scalings (the fixed-size one, the generic one and the one
+    /// inside `gram_zero_top`) give the substitutions' values (`==`: a zero's sign may differ).
+    #[test]
+    fn diagonal_solves_equal_the_substitutions() {
+        type B = Fixed<12, 6>;
+        let (full, rhs) = factor_and_rhs::<12>(6, 9);
+        let mut l = <B as LinAlg>::zeros(6, 6);
+        for i in 0..6 {
+            l.m[(i, i)] = full[(i, i)];
+        }
+        let mut b = <B as LinAlg>::zeros(6, 12);
+        b.m = rhs;
+        let mut reference = b.clone();
+        chol_solve_fixed::<12, 6>(&l.m, &mut reference.m, 0, 12);
+        let mut fixed = b.clone();
+        B::chol_solve_diag(&l, &mut fixed);
+        let mut generic = b.clone();
+        crate::linalg::chol_solve_diag_cols::<B>(&l, &mut generic);
+        for j in 0..12 {
+            for i in 0..6 {
+                let r = reference.m[(i, j)];
+                assert!(
+                    r != 0.0 && fixed.m[(i, j)] == r && generic.m[(i, j)] == r,
+                    "({i}, {j})"
+                );
+            }
+        }
+        // D = G H⁻¹ Gᵀ for G = [[0], [g₂]]: both solve routes.
+        let mut g = <B as LinAlg>::zeros(12, 6);
+        for j in 0..6 {
+            for i in 6..12 {
+                g.m[(i, j)] = rhs[(i, j)];
+            }
+        }
+        let mut y = <B as LinAlg>::zeros(6, 12);
+        crate::linalg::transpose_into::<B>(&mut y, &g);
+        let (mut d_diag, mut d_full) = (<B as LinAlg>::zeros(12, 12), <B as LinAlg>::zeros(12, 12));
+        let mut y2 = y.clone();
+        B::gram_zero_top(&mut d_diag, &l, true, &g, &mut y);
+        B::gram_zero_top(&mut d_full, &l, false, &g, &mut y2);
+        assert!(d_full.m.iter().any(|&v| v != 0.0));
+        assert!(d_diag.m == d_full.m);
     }
 }

@@ -62,6 +62,10 @@ pub(crate) trait LinAlg {
     fn chol_solve(l: &Self::Mat, b: &mut Self::Mat) {
         ops::chol_solve_cols::<Self>(l, b)
     }
+    /// [`LinAlg::chol_solve`] for a diagonal `l`, see [`ops::chol_solve_diag_cols`].
+    fn chol_solve_diag(l: &Self::Mat, b: &mut Self::Mat) {
+        ops::chol_solve_diag_cols::<Self>(l, b)
+    }
     /// `a += alpha (b + bᵀ)` (square `a`, `b`).
     fn add_sym_part(a: &mut Self::Mat, alpha: f64, b: &Self::Mat) {
         ops::add_sym_part_elems::<Self>(a, alpha, b)
@@ -85,11 +89,17 @@ pub(crate) trait LinAlg {
     fn mul_symmetric(c: &mut Self::Mat, a: &Self::Mat, b: &Self::Mat) -> bool {
         structure::mul_symmetric_general::<Self>(c, a, b)
     }
-    /// `y = L⁻ᵀL⁻¹ y` (in place, `l` the Cholesky factor of `H_ττ`), then `d = g y`, for `g`
-    /// with its top rows zero ([`is_zero_top`]; the caller checks) and `y = gᵀ` on entry: see
-    /// [`structure`].
-    fn gram_zero_top(d: &mut Self::Mat, l: &Self::Mat, g: &Self::Mat, y: &mut Self::Mat) {
-        structure::gram_zero_top_general::<Self>(d, l, g, y)
+    /// `y = L⁻ᵀL⁻¹ y` (in place, `l` the Cholesky factor of `H_ττ`, diagonal when `l_diag`:
+    /// then [`ops::chol_solve_diag_cols`]), then `d = g y`, for `g` with its top rows zero
+    /// ([`is_zero_top`]; the caller checks) and `y = gᵀ` on entry: see [`structure`].
+    fn gram_zero_top(
+        d: &mut Self::Mat,
+        l: &Self::Mat,
+        l_diag: bool,
+        g: &Self::Mat,
+        y: &mut Self::Mat,
+    ) {
+        structure::gram_zero_top_general::<Self>(d, l, l_diag, g, y)
     }
     /// `dst = src` from packed column-major data of `dst`'s shape (leading dimension = rows).
     fn load_packed(dst: &mut Self::Mat, src: &[f64]) {

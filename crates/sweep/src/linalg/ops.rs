@@ -262,6 +262,22 @@ pub(crate) fn chol_solve_cols<B: LinAlg + ?Sized>(l: &B::Mat, b: &mut B::Mat) {
     }
 }
 
+/// [`chol_solve`] for a diagonal factor `l` (a diagonal `H_ττ`, e.g. a tracking cost's input
+/// weights): each entry times the reciprocal pivot twice, what the substitutions compute on a
+/// diagonal factor less their subtractions of zero products (the same values; only a zero's
+/// sign may differ), with no chain from one row to the next.
+pub(crate) fn chol_solve_diag_cols<B: LinAlg + ?Sized>(l: &B::Mat, b: &mut B::Mat) {
+    let (n, _) = B::shape(l);
+    let (_, c) = B::shape(b);
+    for j in 0..c {
+        let x = B::col_mut(b, j);
+        for (i, v) in x.iter_mut().enumerate().take(n) {
+            let inv = 1.0 / B::col(l, i)[i];
+            *v = *v * inv * inv;
+        }
+    }
+}
+
 /// `true` when the square `a` has no nonzero entry off its diagonal (checked once per stage, so
 /// a diagonal weight, e.g. a tracking cost `Q = diag(q)`, is applied by scaling instead of a
 /// dense product).

@@ -55,10 +55,15 @@ pub(crate) fn mul_shift_top_general<B: LinAlg + ?Sized>(c: &mut B::Mat, a: &B::M
 pub(crate) fn gram_zero_top_general<B: LinAlg + ?Sized>(
     d: &mut B::Mat,
     l: &B::Mat,
+    l_diag: bool,
     g: &B::Mat,
     y: &mut B::Mat,
 ) {
-    B::chol_solve(l, y);
+    if l_diag {
+        super::ops::chol_solve_diag_cols::<B>(l, y);
+    } else {
+        B::chol_solve(l, y);
+    }
     B::mul(d, false, 1.0, g, false, y);
 }
 
