@@ -160,12 +160,13 @@ fn rhs_inverse<B: LinAlg>(c: &Coeffs<B>, y: &Srq<B>, w: &mut RhsWork<B>, dy: &mu
         B::mul(&mut w.sd, false, 1.0, &y.s, false, &c.e);
     }
     // P E P is symmetric (P symmetrized after every step, E symmetric): one triangle.
-    let mirrored = B::mul_symmetric(&mut dy.s, &w.sd, &y.s);
-    la::add_sym_part::<B>(&mut dy.s, 1.0, &w.a);
-    la::axpy::<B>(&mut dy.s, -1.0, &c.d);
-    if !mirrored {
+    if B::mul_symmetric(&mut dy.s, &w.sd, &y.s) {
         // With a mirrored P E P every term is exactly symmetric (`a + aᵀ` entry by entry, `D`
-        // symmetrized at load), so is their sum, and the symmetrization would be a no-op.
+        // symmetrized at load), so is their sum: one triangle, mirrored.
+        B::add_sym_part_axpy(&mut dy.s, 1.0, &w.a, -1.0, &c.d);
+    } else {
+        la::add_sym_part::<B>(&mut dy.s, 1.0, &w.a);
+        la::axpy::<B>(&mut dy.s, -1.0, &c.d);
         la::symmetrize::<B>(&mut dy.s);
     }
     debug_assert!(

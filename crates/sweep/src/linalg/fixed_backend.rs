@@ -228,8 +228,12 @@ fn chol_solve_lanes<const N: usize, const D: usize, const W: usize>(
             xi[w] = v;
         }
     }
-    // Forward: L y = b.
+    // Forward: L y = b. Rows of zeros stay zero and change nothing below (`G = [[0], [A⁻¹]]`
+    // starts with `M` of them), so they are skipped (the same values; a zero's sign may differ).
     for k in 0..D {
+        if x[k].iter().all(|&v| v == 0.0) {
+            continue;
+        }
         let mut xk = x[k];
         for v in &mut xk {
             *v *= inv[k];
@@ -431,6 +435,21 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
             super::ops::add_sym_part_elems::<Self>(a, alpha, b);
         }
     }
+    fn add_sym_part_axpy(a: &mut Self::Mat, alpha: f64, b: &Self::Mat, beta: f64, d: &Self::Mat) {
+        if (a.r, a.c, b.r, b.c, d.r, d.c) == (N, N, N, N, N, N) {
+            let (ac, bc, dc) = (&mut a.m.data.0, &b.m.data.0, &d.m.data.0);
+            for j in 0..N {
+                for i in j..N {
+                    let v = (ac[j][i] + alpha * (bc[j][i] + bc[i][j])) + beta * dc[j][i];
+                    ac[j][i] = v;
+                    ac[i][j] = v;
+                }
+            }
+        } else {
+            Self::add_sym_part(a, alpha, b);
+            Self::axpy(a, beta, d);
+        }
+    }
     // Diagonal scalings of `N × N` matrices on whole fixed-size columns (the same products as
     // the column-wise defaults, without the per-element slicing).
     fn mul_diag_right(out: &mut Self::Mat, a: &Self::Mat, d: &Self::Mat) {
@@ -588,7 +607,8 @@ mod tests {
     }
 
     /// The lane-interleaved solve gives bit for bit the column-wise reference, for every column
-    /// range (full chunks of four, a pair, a single column, and an offset start).
+    /// range (full chunks of four, a pair, a single column, and an offset start), and its values
+    /// where it skips zero rows.
     #[test]
     fn lane_solve_is_bit_identical_to_the_column_solve() {
         fn check<const N: usize, const D: usize>(seed: u64) {
@@ -623,6 +643,46 @@ mod tests {
         check::<12, 12>(1);
         check::<12, 6>(2);
         check::<4, 2>(3);
+        // Leading zero rows (as in `P⁻¹ G` for `G = [[0], [A⁻¹]]`) are skipped: the same values.
+        let (l, mut b) = factor_and_rhs::<12>(12, 4);
+        for j in 0..12 {
+            for i in 0..6 {
+                b[(i, j)] = 0.0;
+            }
+        }
+        let mut fast = b;
+        chol_solve_fixed::<12, 12>(&l, &mut fast, 0, 6);
+        let mut reference = b;
+        let lv = nalgebra::DMatrix::from_iterator(12, 12, l.iter().copied());
+        for j in 0..6 {
+            let mut col = nalgebra::DMatrix::from_column_slice(12, 1, b.column(j).as_slice());
+            let (mut lm, mut cm) = (
+                <NalgebraStack as LinAlg>::zeros(12, 12),
+                <NalgebraStack as LinAlg>::zeros(12, 1),
+            );
+            crate::linalg::load::<NalgebraStack>(&mut lm, &lv);
+            crate::linalg::load::<NalgebraStack>(&mut cm, &col);
+            crate::linalg::chol_solve_cols::<NalgebraStack>(&lm, &mut cm);
+            crate::linalg::store::<NalgebraStack>(&cm, &mut col);
+            reference.column_mut(j).copy_from(&col);
+        }
+        assert!(fast == reference && fast.column(0).iter().all(|&v| v != 0.0));
+    }
+
+    /// The one-triangle `a + α(b + bᵀ) + β d` gives the bits of `add_sym_part` then `axpy`.
+    #[test]
+    fn fused_symmetric_update_is_bit_identical() {
+        type B = Fixed<12, 6>;
+        let (x, y) = factor_and_rhs::<12>(12, 21);
+        let (mut a, mut b, mut d) = (B::zeros(12, 12), B::zeros(12, 12), B::zeros(12, 12));
+        a.m = x + x.transpose();
+        d.m = y * y.transpose();
+        b.m = x * y;
+        let mut two_passes = a.clone();
+        B::add_sym_part(&mut two_passes, 1.0, &b);
+        B::axpy(&mut two_passes, -1.0, &d);
+        B::add_sym_part_axpy(&mut a, 1.0, &b, -1.0, &d);
+        assert_eq!(a.m.map(f64::to_bits), two_passes.m.map(f64::to_bits));
     }
 
     /// With a diagonal factor, the row scalings (the fixed-size one, the generic one and the one

@@ -70,6 +70,13 @@ pub(crate) trait LinAlg {
     fn add_sym_part(a: &mut Self::Mat, alpha: f64, b: &Self::Mat) {
         ops::add_sym_part_elems::<Self>(a, alpha, b)
     }
+    /// `a = (a + alpha (b + bᵀ)) + beta d` entry by entry, for exactly symmetric `a` and `d`
+    /// (square): [`LinAlg::add_sym_part`] then [`LinAlg::axpy`], the same bits. A backend may
+    /// form the lower triangle and mirror it (each upper entry is the same sum of the same terms).
+    fn add_sym_part_axpy(a: &mut Self::Mat, alpha: f64, b: &Self::Mat, beta: f64, d: &Self::Mat) {
+        Self::add_sym_part(a, alpha, b);
+        Self::axpy(a, beta, d);
+    }
     /// `out = a · diag(d)`, see [`ops::mul_diag_right`].
     fn mul_diag_right(out: &mut Self::Mat, a: &Self::Mat, d: &Self::Mat) {
         ops::mul_diag_right_cols::<Self>(out, a, d)
