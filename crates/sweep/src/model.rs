@@ -235,6 +235,20 @@ pub(crate) fn bracket(ts: &[f64], t: f64) -> (usize, f64) {
     (k, w)
 }
 
+/// [`bracket`], trying the interval `hint` and the one below it first (the sweep runs down the
+/// grid): the same `(k, w)`.
+pub(crate) fn bracket_from(ts: &[f64], t: f64, hint: usize) -> (usize, f64) {
+    let n = ts.len();
+    if n >= 2 && ts[0] < t && t < ts[n - 1] {
+        for k in [hint, hint.wrapping_sub(1)] {
+            if k < n - 1 && ts[k] <= t && t < ts[k + 1] {
+                return (k, (t - ts[k]) / (ts[k + 1] - ts[k]));
+            }
+        }
+    }
+    bracket(ts, t)
+}
+
 /// Finite, strictly increasing.
 pub(crate) fn check_grid(t: &[f64]) -> Result<(), SweepError> {
     if t.iter().any(|v| !v.is_finite()) {
@@ -247,4 +261,31 @@ pub(crate) fn check_grid(t: &[f64]) -> Result<(), SweepError> {
         )));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `bracket_from` gives `bracket`'s answer for every hint, at knots, between them and
+    /// outside the grid.
+    #[test]
+    fn bracket_from_any_hint_is_bracket() {
+        let ts: Vec<f64> = (0..=20)
+            .map(|k| 0.1 * f64::from(k) + 0.01 * f64::from(k % 3))
+            .collect();
+        let mut queries: Vec<f64> = ts.clone();
+        queries.extend(ts.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+        queries.extend([-1.0, 5.0, ts[0], ts[20]]);
+        for &t in &queries {
+            let expect = bracket(&ts, t);
+            for hint in [0, 1, 5, 19, 20, 21, usize::MAX] {
+                let got = bracket_from(&ts, t, hint);
+                assert!(
+                    got.0 == expect.0 && got.1.to_bits() == expect.1.to_bits(),
+                    "t = {t}, hint {hint}: {got:?} vs {expect:?}"
+                );
+            }
+        }
+    }
 }

@@ -4,7 +4,7 @@
 //! down, so producers working in that order stay ahead of it).
 
 use crate::error::{BoxError, SweepError};
-use crate::model::{Stage, StageModel, bracket, check_grid, check_matrix, check_symmetric};
+use crate::model::{Stage, StageModel, bracket_from, check_grid, check_matrix, check_symmetric};
 use nalgebra::DMatrix;
 
 /// How [`Tabulated`] interpolates between knots.
@@ -82,6 +82,18 @@ pub struct Tabulated<S: KnotSource = Vec<Stage>> {
     constant: [Option<DMatrix<f64>>; 5],
     /// Knots validated so far.
     validated: Vec<bool>,
+    /// The bracket of the last evaluation (the next is usually the same or the one below).
+    hint: Hint,
+}
+
+/// A lookup cache: not part of a table's value (always equal).
+#[derive(Debug, Clone, Copy, Default)]
+struct Hint(usize);
+
+impl PartialEq for Hint {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl Tabulated {
@@ -120,6 +132,7 @@ impl Tabulated {
             interp,
             constant,
             validated,
+            hint: Hint(0),
         })
     }
 }
@@ -160,6 +173,7 @@ impl<S: KnotSource> Tabulated<S> {
             interp,
             constant,
             validated,
+            hint: Hint(0),
         })
     }
 
@@ -187,12 +201,18 @@ impl<S: KnotSource> StageModel for Tabulated<S> {
         {
             *out = Stage::zeros(n, m);
         }
-        let (k, w) = bracket(&self.t, t);
+        let (k, w) = bracket_from(&self.t, t, self.hint.0);
+        self.hint = Hint(k);
         let nk = self.t.len();
-        // Cubic: the window of four knots around the bracket, shifted inward at the ends, with
-        // the Lagrange weights; linear: knots k, k+1 with weights 1-w, w (as `a + w (b - a)`).
-        let cubic = self.interp == Interpolation::Cubic && nk >= 4;
-        let (j0, len) = if cubic {
+        // At a knot (the end of every sweep step) its own blocks, which is what either
+        // interpolation gives there (up to a zero's sign). Cubic: the window of four knots
+        // around the bracket, shifted inward at the ends, with the Lagrange weights; linear:
+        // knots k, k+1 with weights 1-w, w (as `a + w (b - a)`).
+        let at_knot = w == 0.0;
+        let cubic = !at_knot && self.interp == Interpolation::Cubic && nk >= 4;
+        let (j0, len) = if at_knot {
+            (k, 1)
+        } else if cubic {
             (k.saturating_sub(1).min(nk - 4), 4)
         } else {
             (k, 2)
@@ -240,7 +260,10 @@ impl<S: KnotSource> StageModel for Tabulated<S> {
                 dst.as_mut_slice().copy_from_slice(c.as_slice());
                 continue;
             }
-            if cubic {
+            if at_knot {
+                dst.as_mut_slice()
+                    .copy_from_slice(pick(window[0]).as_slice());
+            } else if cubic {
                 let [a, b, c, d] = window.map(|st| pick(st).as_slice());
                 let src = a.iter().zip(b).zip(c.iter().zip(d));
                 for (o, ((&ai, &bi), (&ci, &di))) in dst.as_mut_slice().iter_mut().zip(src) {
