@@ -175,13 +175,13 @@ impl<B: LinAlg> Coeffs<B> {
         la::load_transposed::<B>(&mut self.hxu_t, &st.hxu);
         la::load_transposed::<B>(&mut self.y, &st.g);
         if la::is_zero_top::<B>(&self.g) {
-            // G = [[0], [A⁻¹]]: D has only its lower-right block (same bits).
+            // G = [[0], [A⁻¹]]: D has only its lower-right block (same bits), symmetrized.
             B::gram_zero_top(&mut self.d, &self.l, self.l_diag, &self.g, &mut self.y);
         } else {
             solve_factor::<B>(&self.l, self.l_diag, &mut self.y);
             B::mul(&mut self.d, false, 1.0, &self.g, false, &self.y);
+            la::symmetrize::<B>(&mut self.d);
         }
-        la::symmetrize::<B>(&mut self.d);
         if cross_zero {
             // No cross weight (a tracking cost): X = 0, M = F and E = H_xx, so the two products
             // with X, which would only add zeros, are skipped.

@@ -411,6 +411,15 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
                 chol_solve_fixed::<N, M>(&l.m, &mut y.m, M, N);
             }
             kern_gram_zero_top::<N, M>(&mut d.m, &g.m, &y.m);
+            // Symmetrized as `symmetrize` does, on the only nonzero block.
+            let cols = &mut d.m.data.0;
+            for j in M..N {
+                for i in j + 1..N {
+                    let v = 0.5 * (cols[j][i] + cols[i][j]);
+                    cols[j][i] = v;
+                    cols[i][j] = v;
+                }
+            }
         } else {
             super::structure::gram_zero_top_general::<Self>(d, l, l_diag, g, y);
         }
@@ -727,5 +736,11 @@ mod tests {
         B::gram_zero_top(&mut d_full, &l, false, &g, &mut y2);
         assert!(d_full.m.iter().any(|&v| v != 0.0));
         assert!(d_diag.m == d_full.m);
+        // The zero-top kernel with its block symmetrization: the general route's bits.
+        let mut general = <B as LinAlg>::zeros(12, 12);
+        let mut y3 = <B as LinAlg>::zeros(6, 12);
+        crate::linalg::transpose_into::<B>(&mut y3, &g);
+        super::super::structure::gram_zero_top_general::<B>(&mut general, &l, false, &g, &mut y3);
+        assert_eq!(d_full.m.map(f64::to_bits), general.m.map(f64::to_bits));
     }
 }

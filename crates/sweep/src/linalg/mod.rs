@@ -97,8 +97,9 @@ pub(crate) trait LinAlg {
         structure::mul_symmetric_general::<Self>(c, a, b)
     }
     /// `y = L⁻ᵀL⁻¹ y` (in place, `l` the Cholesky factor of `H_ττ`, diagonal when `l_diag`:
-    /// then [`ops::chol_solve_diag_cols`]), then `d = g y`, for `g` with its top rows zero
-    /// ([`is_zero_top`]; the caller checks) and `y = gᵀ` on entry: see [`structure`].
+    /// then [`ops::chol_solve_diag_cols`]), then `d = g y` symmetrized (as
+    /// [`LinAlg::symmetrize`]), for `g` with its top rows zero ([`is_zero_top`]; the caller
+    /// checks) and `y = gᵀ` on entry: see [`structure`].
     fn gram_zero_top(
         d: &mut Self::Mat,
         l: &Self::Mat,

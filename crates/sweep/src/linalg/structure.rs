@@ -65,6 +65,7 @@ pub(crate) fn gram_zero_top_general<B: LinAlg + ?Sized>(
         B::chol_solve(l, y);
     }
     B::mul(d, false, 1.0, g, false, y);
+    B::symmetrize(d);
 }
 
 /// Default of [`LinAlg::mul_symmetric`]: the general product (symmetric only up to round-off,
