@@ -334,11 +334,15 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
         dst.m = src.m.transpose();
     }
     fn symmetrize(a: &mut Self::Mat) {
-        if a.r == N {
-            let t = a.m.transpose();
-            a.m.zip_apply(&t, |v, w| *v = 0.5 * (*v + w));
-        } else {
-            super::ops::symmetrize_elems::<Self>(a);
+        // In place on one triangle: each pair gets `0.5 (a_ij + a_ji)`, the default's value
+        // (the sum commutes), without forming the transpose.
+        let cols = &mut a.m.data.0;
+        for j in 0..a.r {
+            for i in 0..j {
+                let v = 0.5 * (cols[j][i] + cols[i][j]);
+                cols[j][i] = v;
+                cols[i][j] = v;
+            }
         }
     }
     fn cholesky(a: &mut Self::Mat) -> Option<f64> {
@@ -692,6 +696,29 @@ mod tests {
         B::axpy(&mut two_passes, -1.0, &d);
         B::add_sym_part_axpy(&mut a, 1.0, &b, -1.0, &d);
         assert_eq!(a.m.map(f64::to_bits), two_passes.m.map(f64::to_bits));
+    }
+
+    /// The in-place symmetrization gives the element-wise default's bits (12×12 and 6×6).
+    #[test]
+    fn symmetrize_is_the_default_bit_for_bit() {
+        type B = Fixed<12, 6>;
+        let (x, _) = factor_and_rhs::<12>(12, 33);
+        for r in [12, 6] {
+            let mut a = B::zeros(r, r);
+            for j in 0..r {
+                for i in 0..r {
+                    a.m[(i, j)] = x[(i, j)] + 0.37 * x[(j, i)];
+                }
+            }
+            let mut default = a.clone();
+            crate::linalg::symmetrize_elems::<B>(&mut default);
+            B::symmetrize(&mut a);
+            assert_eq!(
+                a.m.map(f64::to_bits),
+                default.m.map(f64::to_bits),
+                "{r}x{r}"
+            );
+        }
     }
 
     /// With a diagonal factor, the row scalings (the fixed-size one, the generic one and the one
