@@ -147,28 +147,18 @@ fn rhs<B: LinAlg>(c: &Coeffs<B>, y: &Srq<B>, w: &mut RhsWork<B>, dy: &mut Srq<B>
 /// invertible: `Ṗ = MP + PMᵀ - D + PEP`, `P(t_f) = 0`; `Ẇ = (M + PE)W`, `W(t_f) = ψ_x⁻¹`
 /// (from `δx = P δλ + W δψ` substituted into eq. 27-28). Stored in `(s, r)` of the state.
 fn rhs_inverse<B: LinAlg>(c: &Coeffs<B>, y: &Srq<B>, w: &mut RhsWork<B>, dy: &mut Srq<B>) {
-    if c.shift_top {
-        // M = F = [[0, I], [X, Y]] (no cross weight): the top half of M P is a copy.
-        B::mul_shift_top(&mut w.a, &c.mm, &y.s);
-    } else {
-        B::mul(&mut w.a, false, 1.0, &c.mm, false, &y.s);
-    }
     if c.e_diag {
         // A diagonal E (tracking cost): P E scales the columns of P.
         la::mul_diag_right::<B>(&mut w.sd, &y.s, &c.e);
     } else {
         B::mul(&mut w.sd, false, 1.0, &y.s, false, &c.e);
     }
-    // P E P is symmetric (P symmetrized after every step, E symmetric): one triangle.
-    if B::mul_symmetric(&mut dy.s, &w.sd, &y.s) {
-        // With a mirrored P E P every term is exactly symmetric (`a + aᵀ` entry by entry, `D`
-        // symmetrized at load), so is their sum: one triangle, mirrored.
-        B::add_sym_part_axpy(&mut dy.s, 1.0, &w.a, -1.0, &c.d);
-    } else {
-        la::add_sym_part::<B>(&mut dy.s, 1.0, &w.a);
-        la::axpy::<B>(&mut dy.s, -1.0, &c.d);
-        la::symmetrize::<B>(&mut dy.s);
-    }
+    // MP + PMᵀ + PEP = Z + Zᵀ with Z = (M + ½PE) P (P, E symmetric): one n×n product, where
+    // M P and P E P took two (1.25 n³ multiply-adds even with M's [0 | I] top rows), and the
+    // sum `Z + Zᵀ - D` is exactly symmetric (`D` symmetrized at load).
+    la::add_scaled::<B>(&mut w.f2, &c.mm, 0.5, &w.sd);
+    B::mul(&mut w.a, false, 1.0, &w.f2, false, &y.s);
+    B::sym_part_axpy(&mut dy.s, &w.a, -1.0, &c.d);
     debug_assert!(
         la::is_symmetric::<B>(&dy.s),
         "P equation not exactly symmetric"

@@ -100,29 +100,6 @@ fn kern_shift<const N: usize, const M: usize, const C: usize>(
     }
 }
 
-/// `c₂₂ = a₂ b₂` (rows `M..N` of `a` times columns `M..N` of `b`, `N = 2M`) into the lower-right
-/// block of `c`, each entry the general kernel's sum in the same order; `c₁₂ = c₂₁ᵀ` (mirror).
-fn kern_sym_rest<const N: usize, const M: usize>(
-    c: &mut SMatrix<f64, N, N>,
-    a: &SMatrix<f64, N, N>,
-    b: &SMatrix<f64, N, N>,
-) {
-    let acols = &a.data.0;
-    for j in M..N {
-        let bj = &b.data.0[j];
-        let mut acc = [0.0_f64; M];
-        for (ak, &bkj) in acols.iter().zip(bj) {
-            for (x, &aik) in acc.iter_mut().zip(&ak[M..]) {
-                *x += aik * bkj;
-            }
-        }
-        c.data.0[j][M..].copy_from_slice(&acc);
-        for i in 0..M {
-            c.data.0[j][i] = c.data.0[i][j];
-        }
-    }
-}
-
 /// `d = g y` for `g = [[0], [g₂]]` (`N × M`, `N = 2M`) and `y` (`M × N`) with its first `M`
 /// columns zero: only the lower-right `M × M` block is nonzero, each entry the general kernel's
 /// sum `Σ_k g_ik y_kj` in the same order.
@@ -372,28 +349,6 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
             _ => super::structure::mul_shift_top_general::<Self>(c, a, b),
         }
     }
-    fn mul_symmetric(c: &mut Self::Mat, a: &Self::Mat, b: &Self::Mat) -> bool {
-        let square = [(a.r, a.c), (b.r, b.c), (c.r, c.c)] == [(N, N); 3];
-        if N == 2 * M && square {
-            // Columns 0..M (blocks c₁₁, c₂₁) by the general kernel, then c₂₂ and the mirror
-            // c₁₂ = c₂₁ᵀ; the diagonal blocks' upper triangles are mirrored from their lower
-            // ones (their own sums differ from the lower ones' by rounding: (P E)ᵢₖ Pₖⱼ is not
-            // (P E)ⱼₖ Pₖᵢ in floating point).
-            kern::<N, N, N, M>(&mut c.m, 0.0, 1.0, &a.m, false, &b.m);
-            kern_sym_rest::<N, M>(&mut c.m, &a.m, &b.m);
-            let cols = &mut c.m.data.0;
-            for off in [0, M] {
-                for j in off..off + M {
-                    for i in off..j {
-                        cols[j][i] = cols[i][j];
-                    }
-                }
-            }
-            true
-        } else {
-            super::structure::mul_symmetric_general::<Self>(c, a, b)
-        }
-    }
     fn gram_zero_top(
         d: &mut Self::Mat,
         l: &Self::Mat,
@@ -448,19 +403,20 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
             super::ops::add_sym_part_elems::<Self>(a, alpha, b);
         }
     }
-    fn add_sym_part_axpy(a: &mut Self::Mat, alpha: f64, b: &Self::Mat, beta: f64, d: &Self::Mat) {
-        if (a.r, a.c, b.r, b.c, d.r, d.c) == (N, N, N, N, N, N) {
-            let (ac, bc, dc) = (&mut a.m.data.0, &b.m.data.0, &d.m.data.0);
+    fn sym_part_axpy(dst: &mut Self::Mat, b: &Self::Mat, beta: f64, d: &Self::Mat) {
+        if (dst.r, dst.c, b.r, b.c, d.r, d.c) == (N, N, N, N, N, N) {
+            let (ac, bc, dc) = (&mut dst.m.data.0, &b.m.data.0, &d.m.data.0);
             for j in 0..N {
                 for i in j..N {
-                    let v = (ac[j][i] + alpha * (bc[j][i] + bc[i][j])) + beta * dc[j][i];
+                    let v = (bc[i][j] + bc[j][i]) + beta * dc[j][i];
                     ac[j][i] = v;
                     ac[i][j] = v;
                 }
             }
         } else {
-            Self::add_sym_part(a, alpha, b);
-            Self::axpy(a, beta, d);
+            Self::transpose_into(dst, b);
+            Self::axpy(dst, 1.0, b);
+            Self::axpy(dst, beta, d);
         }
     }
     // Diagonal scalings of `N × N` matrices on whole fixed-size columns (the same products as
@@ -682,20 +638,20 @@ mod tests {
         assert!(fast == reference && fast.column(0).iter().all(|&v| v != 0.0));
     }
 
-    /// The one-triangle `a + α(b + bᵀ) + β d` gives the bits of `add_sym_part` then `axpy`.
+    /// The one-triangle `(b + bᵀ) + β d` gives the default's bits.
     #[test]
-    fn fused_symmetric_update_is_bit_identical() {
+    fn fused_symmetric_sum_is_bit_identical() {
         type B = Fixed<12, 6>;
         let (x, y) = factor_and_rhs::<12>(12, 21);
         let (mut a, mut b, mut d) = (B::zeros(12, 12), B::zeros(12, 12), B::zeros(12, 12));
-        a.m = x + x.transpose();
         d.m = y * y.transpose();
         b.m = x * y;
-        let mut two_passes = a.clone();
-        B::add_sym_part(&mut two_passes, 1.0, &b);
-        B::axpy(&mut two_passes, -1.0, &d);
-        B::add_sym_part_axpy(&mut a, 1.0, &b, -1.0, &d);
-        assert_eq!(a.m.map(f64::to_bits), two_passes.m.map(f64::to_bits));
+        let mut default = a.clone();
+        B::transpose_into(&mut default, &b);
+        B::axpy(&mut default, 1.0, &b);
+        B::axpy(&mut default, -1.0, &d);
+        B::sym_part_axpy(&mut a, &b, -1.0, &d);
+        assert_eq!(a.m.map(f64::to_bits), default.m.map(f64::to_bits));
     }
 
     /// The in-place symmetrization gives the element-wise default's bits (12×12 and 6×6).

@@ -70,12 +70,13 @@ pub(crate) trait LinAlg {
     fn add_sym_part(a: &mut Self::Mat, alpha: f64, b: &Self::Mat) {
         ops::add_sym_part_elems::<Self>(a, alpha, b)
     }
-    /// `a = (a + alpha (b + bᵀ)) + beta d` entry by entry, for exactly symmetric `a` and `d`
-    /// (square): [`LinAlg::add_sym_part`] then [`LinAlg::axpy`], the same bits. A backend may
-    /// form the lower triangle and mirror it (each upper entry is the same sum of the same terms).
-    fn add_sym_part_axpy(a: &mut Self::Mat, alpha: f64, b: &Self::Mat, beta: f64, d: &Self::Mat) {
-        Self::add_sym_part(a, alpha, b);
-        Self::axpy(a, beta, d);
+    /// `dst = (b + bᵀ) + beta d` entry by entry, exactly symmetric for an exactly symmetric `d`
+    /// (square): the transpose, plus `b`, plus `beta d`. A backend may form one triangle and
+    /// mirror it (each upper entry is the same sum of the same terms).
+    fn sym_part_axpy(dst: &mut Self::Mat, b: &Self::Mat, beta: f64, d: &Self::Mat) {
+        Self::transpose_into(dst, b);
+        Self::axpy(dst, 1.0, b);
+        Self::axpy(dst, beta, d);
     }
     /// `out = a · diag(d)`, see [`ops::mul_diag_right`].
     fn mul_diag_right(out: &mut Self::Mat, a: &Self::Mat, d: &Self::Mat) {
@@ -89,12 +90,6 @@ pub(crate) trait LinAlg {
     /// see [`structure`].
     fn mul_shift_top(c: &mut Self::Mat, a: &Self::Mat, b: &Self::Mat) {
         structure::mul_shift_top_general::<Self>(c, a, b)
-    }
-    /// `c = a b` for square `a`, `b` whose product is symmetric (e.g. `(P E) P` with `P`, `E`
-    /// symmetric): the lower triangle formed, the upper mirrored where a backend can (see
-    /// [`structure`]). Returns whether `c` is exactly symmetric (mirrored).
-    fn mul_symmetric(c: &mut Self::Mat, a: &Self::Mat, b: &Self::Mat) -> bool {
-        structure::mul_symmetric_general::<Self>(c, a, b)
     }
     /// `y = L⁻ᵀL⁻¹ y` (in place, `l` the Cholesky factor of `H_ττ`, diagonal when `l_diag`:
     /// then [`ops::chol_solve_diag_cols`]), then `d = g y` symmetrized (as

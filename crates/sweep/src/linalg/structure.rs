@@ -9,13 +9,6 @@
 //!   columns are zero, only the lower-right block of `G Y` is nonzero (a quarter of the product,
 //!   half of the solve).
 //!
-//! * a product known to be symmetric (`P E P` of the inverse Riccati equation, `P`, `E`
-//!   symmetric) needs only its lower triangle: the fixed-size backend forms the blocks
-//!   `C₁₁`, `C₂₁`, `C₂₂` of the `2 × 2` block partition and mirrors `C₂₁` into `C₁₂` (three
-//!   quarters of the multiply-adds). Here the upper-right block changes at round-off (it is
-//!   `C₂₁ᵀ` instead of its own sums, which differ in the last bits), before the symmetrization
-//!   that follows in the right-hand side.
-//!
 //! The other fast paths compute every nonzero entry with the same operations in the same order as the
 //! general product, so the results are the same bits (up to the sign of zeros); the defaults
 //! here are the general operations, used by every backend without a fast path.
@@ -66,15 +59,4 @@ pub(crate) fn gram_zero_top_general<B: LinAlg + ?Sized>(
     }
     B::mul(d, false, 1.0, g, false, y);
     B::symmetrize(d);
-}
-
-/// Default of [`LinAlg::mul_symmetric`]: the general product (symmetric only up to round-off,
-/// so `false`).
-pub(crate) fn mul_symmetric_general<B: LinAlg + ?Sized>(
-    c: &mut B::Mat,
-    a: &B::Mat,
-    b: &B::Mat,
-) -> bool {
-    B::mul(c, false, 1.0, a, false, b);
-    false
 }
