@@ -184,6 +184,17 @@ fn chol_solve_fixed<const N: usize, const D: usize>(
     }
 }
 
+/// `L Lᵀ X = B` for a diagonal `L` of order `D` on the columns `xs`: each entry times the
+/// reciprocal pivot twice, as [`super::ops::chol_solve_diag_cols`].
+fn diag_solve_fixed<const N: usize, const D: usize>(l: &SMatrix<f64, N, N>, xs: &mut [[f64; N]]) {
+    let inv: [f64; D] = std::array::from_fn(|i| 1.0 / l.data.0[i][i]);
+    for col in xs {
+        for (v, &s) in col.iter_mut().zip(&inv) {
+            *v = *v * s * s;
+        }
+    }
+}
+
 /// Columns solved side by side in [`chol_solve_fixed`].
 const LANES: usize = 4;
 
@@ -360,12 +371,7 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
         if N == 2 * M && shapes && l.r == M {
             // The first M columns of y = gᵀ are zero and stay zero under the solve.
             if l_diag {
-                let inv: [f64; M] = std::array::from_fn(|i| 1.0 / l.m.data.0[i][i]);
-                for col in &mut y.m.data.0[M..] {
-                    for (v, &s) in col.iter_mut().zip(&inv) {
-                        *v = *v * s * s;
-                    }
-                }
+                diag_solve_fixed::<N, M>(&l.m, &mut y.m.data.0[M..]);
             } else {
                 chol_solve_fixed::<N, M>(&l.m, &mut y.m, M, N);
             }
@@ -385,12 +391,7 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
     }
     fn chol_solve_diag(l: &Self::Mat, b: &mut Self::Mat) {
         if l.r == M && b.r == M {
-            let inv: [f64; M] = std::array::from_fn(|i| 1.0 / l.m.data.0[i][i]);
-            for col in &mut b.m.data.0[..b.c] {
-                for (v, &s) in col.iter_mut().zip(&inv) {
-                    *v = *v * s * s;
-                }
-            }
+            diag_solve_fixed::<N, M>(&l.m, &mut b.m.data.0[..b.c]);
         } else {
             super::ops::chol_solve_diag_cols::<Self>(l, b);
         }
