@@ -161,7 +161,7 @@ fn cholesky_fixed<const N: usize, const D: usize>(a: &mut SMatrix<f64, N, N>) ->
 
 /// Cholesky solve with a compile-time order `D` on columns `first..cols` of `b`: the same
 /// operations on every entry in the same order as [`super::ops::chol_solve_cols`] (identical
-/// results), unrolled. Columns are solved `LANES` at a time, transposed into lanes: one column's
+/// results; where a forward row is all zeros it is skipped, the same values), unrolled. Columns are solved `LANES` at a time, transposed into lanes: one column's
 /// substitutions are a chain of dependent steps, so side by side the chains overlap.
 fn chol_solve_fixed<const N: usize, const D: usize>(
     l: &SMatrix<f64, N, N>,
