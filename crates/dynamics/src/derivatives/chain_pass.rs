@@ -26,15 +26,10 @@ use dual::Dual;
 /// Joints per chunk: two directions (`q_j`, `qd_j`) each.
 pub(crate) const CHUNK_JOINTS: usize = FIRST_WIDTH / 2;
 
-/// Whether [`chain_rnea`] applies: every joint revolute about its frame's +z axis (tested once,
-/// in `Model::finish`).
+/// Whether [`chain_rnea`] applies: every joint revolute about its frame's +z axis.
 pub(crate) fn applies(model: &Model) -> bool {
-    model.rev_z_joints
-}
-
-/// Every joint of `bodies` revolute about its frame's +z axis.
-pub(crate) fn all_revolute_z(bodies: &[Body]) -> bool {
-    bodies
+    model
+        .bodies
         .iter()
         .all(|b| b.kind == JointKind::Revolute && b.axis.0 == [0.0, 0.0, 1.0])
 }

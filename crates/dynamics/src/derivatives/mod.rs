@@ -21,7 +21,6 @@ mod tensor;
 mod types;
 
 pub(crate) use buffers::DerivativeBuffers;
-pub(crate) use chain_pass::all_revolute_z;
 pub use seed::{FIRST_WIDTH, HYPER_WIDTH, Hyper, Tangent};
 pub use tensor::Tensor3;
 pub use types::{CostateHessian, Linearization, SecondOrder, StateSpace};

@@ -216,7 +216,6 @@ impl ModelBuilder {
             xf: Vec::new(),
             subspace: Vec::new(),
             rev_z_perm_chain: false,
-            rev_z_joints: false,
         };
         Ok(model.finish())
     }

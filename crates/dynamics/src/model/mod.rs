@@ -62,9 +62,6 @@ pub struct Model {
     /// A serial revolute-z chain with signed-permutation placements, which the f64 chain
     /// kernels take (derived in `finish`).
     pub(crate) rev_z_perm_chain: bool,
-    /// Every joint revolute about its frame's +z axis, the dual chain passes' condition
-    /// (derived in `finish`).
-    pub(crate) rev_z_joints: bool,
 }
 
 impl Model {
@@ -146,7 +143,6 @@ impl Model {
             .map(crate::algorithm::Subspace::of)
             .collect();
         self.rev_z_perm_chain = crate::algorithm::detect_rev_z_perm_chain(&self);
-        self.rev_z_joints = crate::derivatives::all_revolute_z(&self.bodies);
         self
     }
 }
