@@ -321,8 +321,8 @@ pub fn knot_linearizations(model: &Model, nominal: &Nominal, threads: usize) -> 
 /// Threads for the knot linearizations of [`gain_schedule`]: the sweep's own plus one helper
 /// (they are independent per knot; the gains do not depend on the thread count, bit for bit).
 /// Measured on the built-in scenario (BENCHMARKS.md, idle 2-core machine): with the knots handed
-/// to the sweep as it reads them, one helper takes them off the sweep's thread, continuous 34.1
-/// -> 18.6 ms, discrete 49.4 -> 33.3 ms; on one CPU the sweep's thread computes whatever the helper
+/// to the sweep as it reads them, one helper takes them off the sweep's thread, continuous 33.0
+/// -> 18.4 ms, discrete 48.3 -> 33.3 ms; on one CPU the sweep's thread computes whatever the helper
 /// has not claimed, so nothing is lost but the helper's start.
 pub const DEFAULT_LINEARIZATION_THREADS: usize = 2;
 
