@@ -71,7 +71,7 @@ impl Workspace {
         // Finiteness is screened on the torques, not the inputs (see `output_screen`): every
         // non-finite input reaches its own joint's torque in the f64 kernel.
         // (The chain kernel keeps that property: see `rnea_chain`.)
-        if algorithm::rnea_chain_takes(model) {
+        if algorithm::is_rev_z_perm_chain(model) {
             let mut cs = [[0.0; 2]; algorithm::MAX_CHAIN];
             algorithm::rnea_chain(model, q, qd, Some(qdd), &mut self.data.tau, &mut cs);
         } else {

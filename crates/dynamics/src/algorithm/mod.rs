@@ -40,12 +40,12 @@ pub use rnea::{coriolis, gravity_torques, nonlinear_effects, rnea};
 
 pub(crate) use articulated::ArtInertia;
 pub(crate) use crba::crba_with;
-pub(crate) use crba_chain::{MAX_CHAIN, detect_rev_z_perm_chain};
+pub(crate) use crba_chain::{MAX_CHAIN, detect_rev_z_perm_chain, is_rev_z_perm_chain};
 pub(crate) use crba_f64::mass_matrix_f64;
 pub(crate) use forward::forward_unchecked;
 pub(crate) use joint::JointXf;
 pub(crate) use local::LocalXf;
 pub(crate) use rnea::{coulomb_torque, rnea_with};
-pub(crate) use rnea_chain::{rnea_chain, takes as rnea_chain_takes};
+pub(crate) use rnea_chain::rnea_chain;
 pub(crate) use rnea_f64::rnea_f64;
 pub(crate) use subspace_f64::Subspace;

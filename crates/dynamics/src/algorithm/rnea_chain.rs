@@ -1,5 +1,5 @@
 //! The f64 RNEA for serial chains of revolute joints about z whose constant placements are
-//! signed permutations ([`is_rev_z_perm_chain`]: DH arms with twists and offsets in multiples
+//! signed permutations ([`is_rev_z_perm_chain`](super::crba_chain::is_rev_z_perm_chain): DH arms with twists and offsets in multiples
 //! of `pi/2`, the PUMA-560 among them). Same recursion and the same operations, in the same
 //! order, as [`rnea_local`](super::rnea_f64::rnea_local) (eq. 2-3, Featherstone body frames),
 //! with the chain's structure spelled out:
@@ -20,7 +20,7 @@
 //! non-finite input reaches its own joint's torque exactly as `output_screen` argues; only
 //! products with the structural zeros of the permutation rows are skipped.
 
-use super::crba_chain::{MAX_CHAIN, is_rev_z_perm_chain};
+use super::crba_chain::MAX_CHAIN;
 use super::local::LocalXf;
 use super::pair::Pair;
 use super::rnea_f64::motor_torque;
@@ -32,12 +32,6 @@ use crate::spatial::{Inertia, Motion, Vec3};
 
 /// A force `(n, f)` as six numbers `n_x, n_y, n_z, f_x, f_y, f_z`.
 type Force6 = [f64; 6];
-
-/// True if [`rnea_chain`] takes `model` (the chain test of the CRBA kernel).
-#[inline(always)]
-pub(crate) fn takes(model: &Model) -> bool {
-    is_rev_z_perm_chain(model)
-}
 
 /// `a x b`.
 #[inline(always)]
@@ -147,7 +141,8 @@ fn add(a: &Force6, b: &Force6) -> Force6 {
     ]
 }
 
-/// Inverse dynamics with gravity, armature and friction of a chain accepted by [`takes`]:
+/// Inverse dynamics with gravity, armature and friction of a chain accepted by
+/// [`is_rev_z_perm_chain`](super::crba_chain::is_rev_z_perm_chain):
 /// `tau` (`n` entries) for `q`, `qd` and `qdd` (`None`: zero), inputs assumed checked;
 /// Writes `[cos q_j, sin q_j]` of every joint into `cs` (at least `n` entries), for the mass
 /// matrix of the same call ([`crba_chain`](super::crba_chain::crba_chain)). The body forces

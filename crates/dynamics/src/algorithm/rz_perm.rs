@@ -85,11 +85,7 @@ impl<const Z: usize> RzPerm<Z> {
     /// `w' = E^T w`, `l' = E^T (l - t x w)`; returns `(w', l')`.
     #[inline(always)]
     pub(crate) fn act_inv_motion(&self, w: [Pair; 3], l: [Pair; 3]) -> ([Pair; 3], [Pair; 3]) {
-        let t = [
-            Pair::splat(self.t[0]),
-            Pair::splat(self.t[1]),
-            Pair::splat(self.t[2]),
-        ];
+        let t = self.t.map(Pair::splat);
         let u = [
             l[0] - (t[1] * w[2] - t[2] * w[1]),
             l[1] - (t[2] * w[0] - t[0] * w[2]),
@@ -102,11 +98,7 @@ impl<const Z: usize> RzPerm<Z> {
     /// `f' = E f`, `n' = E n + t x f'`; returns `(n', f')`.
     #[inline(always)]
     pub(crate) fn act_force(&self, n: [Pair; 3], f: [Pair; 3]) -> ([Pair; 3], [Pair; 3]) {
-        let t = [
-            Pair::splat(self.t[0]),
-            Pair::splat(self.t[1]),
-            Pair::splat(self.t[2]),
-        ];
+        let t = self.t.map(Pair::splat);
         let f = self.rotate(f);
         let m = self.rotate(n);
         let n = [
