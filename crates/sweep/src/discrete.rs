@@ -169,14 +169,13 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
             la::scale::<B>(&mut w.qn, -1.0);
             let rc = la::cholesky::<B>(&mut w.qn);
             let regular = matches!(rc, Some(r) if r >= opts.q_rcond_min);
-            la::transpose_into::<B>(&mut w.z, &w.r);
+            // Only the m columns of K_νᵀ are solved, not the p columns of Rᵀ as well:
+            // kvt = (-Q)⁻¹K_νᵀ, so K2 = K_ν Q⁻¹ = -kvtᵀ and K1 = K_x - K2 Rᵀ = K_x + kvtᵀRᵀ.
             la::transpose_into::<B>(&mut w.kvt, &w.kv);
             if regular {
                 in_window = false;
-                la::chol_solve::<B>(&w.qn, &mut w.z);
                 la::chol_solve::<B>(&w.qn, &mut w.kvt);
             } else if in_window && nk - 1 - idx <= n {
-                pinv_solve::<B>(&w.q, &mut w.z);
                 pinv_solve::<B>(&w.q, &mut w.kvt);
             } else {
                 return Err(SweepError::QSingular {
@@ -184,9 +183,8 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
                     rcond: rc.unwrap_or(0.0),
                 });
             }
-            // z = (-Q)⁻¹Rᵀ: K1 = K_x - K_ν Q⁻¹ Rᵀ = K_x + K_ν z.
-            B::mul(&mut w.k1, true, 1.0, &w.kv, false, &w.z);
-            // K2 = K_ν Q⁻¹ = -((-Q)⁻¹ K_νᵀ)ᵀ.
+            la::transpose_into::<B>(&mut w.z, &w.r);
+            B::mul(&mut w.k1, true, 1.0, &w.kvt, true, &w.z);
             la::transpose_into::<B>(&mut w.k2, &w.kvt);
             la::scale::<B>(&mut w.k2, -1.0);
         }
