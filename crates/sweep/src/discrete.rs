@@ -19,6 +19,15 @@
 //! [`SweepError::QSingular`]. The pseudo-inverse is computed with nalgebra's symmetric eigensolver,
 //! which allocates: the only allocation after setup, and only in the terminal window.
 //! At `t_N = t_f` no control is applied; the stored gains repeat those of `t_{N-1}`.
+//!
+//! # Helper threads
+//! A period's discretization depends on the stage model only, so
+//! [`crate::sweep_discrete_with_helpers`] lets helper threads (one per helper model) discretize
+//! periods ahead of the recursion, from `t_f` down, on a board of 32 slots; the recursion's
+//! thread takes each period from the board and, while the one it needs is still being computed,
+//! does [`crate::StageModel::work_ahead`] (e.g. knots of a streamed table, from the bottom) or
+//! discretizes the next unclaimed period itself (module `pipeline`). The gains are those of the
+//! sweep on one thread, bit for bit.
 
 use crate::coeffs::Evaluator;
 use crate::continuous::{RiccatiTrace, validate_problem};
@@ -27,8 +36,11 @@ use crate::linalg::{self as la, LinAlg};
 use crate::model::{StageModel, Terminal};
 use crate::options::SweepOptions;
 use crate::schedule::GainSchedule;
-use crate::zoh::ZohIntegrator;
+use crate::zoh::{Zoh, ZohIntegrator};
 use nalgebra::DMatrix;
+
+mod pipeline;
+pub(crate) use pipeline::run as run_with_helpers;
 
 /// Uniform period of the grid, or an error.
 pub(crate) fn uniform_period(grid: &[f64]) -> Result<f64, SweepError> {
@@ -67,7 +79,7 @@ struct Work<B: LinAlg> {
     k2: B::Mat,
 }
 
-/// The discrete sweep on backend `B`.
+/// The discrete sweep on backend `B`, every period discretized on the calling thread.
 pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
     model: &mut Mdl,
     terminal: &Terminal,
@@ -75,48 +87,96 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
     opts: &SweepOptions,
     keep_trace: bool,
 ) -> Result<(GainSchedule, Option<RiccatiTrace>), SweepError> {
-    let (n, m, p) = validate_problem(model, terminal, grid, opts)?;
-    let h = uniform_period(grid)?;
-    let nk = grid.len();
+    let mut rec = Recursion::<B>::new(model, terminal, grid, opts, keep_trace)?;
+    let (n, m) = model.dims();
+    let steps = opts.steps_for(rec.h);
     let mut ev = Evaluator::new(model);
     let mut zoh = ZohIntegrator::<B>::new(n, m);
-    let mut w = Work::<B> {
-        s: B::zeros(n, n),
-        r: B::zeros(n, p),
-        q: B::zeros(p, p),
-        sphi: B::zeros(n, n),
-        sgam: B::zeros(n, m),
-        w: B::zeros(m, m),
-        l: B::zeros(m, n),
-        kx: B::zeros(m, n),
-        gtr: B::zeros(m, p),
-        kv: B::zeros(m, p),
-        acl: B::zeros(n, n),
-        qn: B::zeros(p, p),
-        z: B::zeros(p, n),
-        zt: B::zeros(n, p),
-        kvt: B::zeros(p, m),
-        k1: B::zeros(m, n),
-        k2: B::zeros(m, p),
-    };
-    la::load::<B>(&mut w.s, &terminal.s_f);
-    la::load_transposed::<B>(&mut w.r, &terminal.psi_x);
-    let mut sched = GainSchedule::zeros(grid, m, n, p);
-    let mut trace = keep_trace.then(|| RiccatiTrace::zeros(grid, n, p));
-    let record = |idx: usize, w: &Work<B>, trace: &mut Option<RiccatiTrace>| {
-        if let Some(tr) = trace.as_mut() {
-            la::store::<B>(&w.s, &mut tr.s[idx]);
-            la::store::<B>(&w.r, &mut tr.r[idx]);
-            la::store::<B>(&w.q, &mut tr.q[idx]);
+    for idx in (0..grid.len() - 1).rev() {
+        zoh.run(&mut ev, grid[idx], grid[idx + 1], steps)?;
+        rec.step(idx, grid[idx], &zoh.out)?;
+    }
+    Ok(rec.finish())
+}
+
+/// The backward recursion over the periods (the module doc's equations), fed one discretized
+/// period at a time from `t_f` down, wherever the periods were discretized.
+#[derive(Debug)]
+pub(crate) struct Recursion<'o, B: LinAlg> {
+    w: Work<B>,
+    sched: GainSchedule,
+    trace: Option<RiccatiTrace>,
+    opts: &'o SweepOptions,
+    /// The period `h` of the uniform grid.
+    pub h: f64,
+    n: usize,
+    p: usize,
+    nk: usize,
+    /// Still in the terminal window where a singular `Q_k` is expected.
+    in_window: bool,
+}
+
+impl<'o, B: LinAlg> Recursion<'o, B> {
+    /// Checks the problem and sets the terminal values `S_N = S_f`, `R_N = ψ_xᵀ`, `Q_N = 0`.
+    pub fn new<Mdl: StageModel + ?Sized>(
+        model: &Mdl,
+        terminal: &Terminal,
+        grid: &[f64],
+        opts: &'o SweepOptions,
+        keep_trace: bool,
+    ) -> Result<Self, SweepError> {
+        let (n, m, p) = validate_problem(model, terminal, grid, opts)?;
+        let h = uniform_period(grid)?;
+        let nk = grid.len();
+        let mut w = Work::<B> {
+            s: B::zeros(n, n),
+            r: B::zeros(n, p),
+            q: B::zeros(p, p),
+            sphi: B::zeros(n, n),
+            sgam: B::zeros(n, m),
+            w: B::zeros(m, m),
+            l: B::zeros(m, n),
+            kx: B::zeros(m, n),
+            gtr: B::zeros(m, p),
+            kv: B::zeros(m, p),
+            acl: B::zeros(n, n),
+            qn: B::zeros(p, p),
+            z: B::zeros(p, n),
+            zt: B::zeros(n, p),
+            kvt: B::zeros(p, m),
+            k1: B::zeros(m, n),
+            k2: B::zeros(m, p),
+        };
+        la::load::<B>(&mut w.s, &terminal.s_f);
+        la::load_transposed::<B>(&mut w.r, &terminal.psi_x);
+        let mut rec = Self {
+            w,
+            sched: GainSchedule::zeros(grid, m, n, p),
+            trace: keep_trace.then(|| RiccatiTrace::zeros(grid, n, p)),
+            opts,
+            h,
+            n,
+            p,
+            nk,
+            in_window: p > 0,
+        };
+        rec.record(nk - 1);
+        Ok(rec)
+    }
+
+    fn record(&mut self, idx: usize) {
+        if let Some(tr) = self.trace.as_mut() {
+            la::store::<B>(&self.w.s, &mut tr.s[idx]);
+            la::store::<B>(&self.w.r, &mut tr.r[idx]);
+            la::store::<B>(&self.w.q, &mut tr.q[idx]);
         }
-    };
-    record(nk - 1, &w, &mut trace);
-    let steps = opts.steps_for(h);
-    let mut in_window = p > 0;
-    for idx in (0..nk - 1).rev() {
-        let tk = grid[idx];
-        zoh.run(&mut ev, tk, grid[idx + 1], steps)?;
-        let d = &zoh.out;
+    }
+
+    /// One step back over period `idx` (`[t_idx, t_idx+1]`, discretized in `d`): `S`, `R`, `Q`
+    /// at `t_idx` and the gains `K1[idx]`, `K2[idx]`. Periods must come from `N-1` down to 0.
+    pub fn step(&mut self, idx: usize, tk: f64, d: &Zoh<B>) -> Result<(), SweepError> {
+        let (n, p, nk, opts) = (self.n, self.p, self.nk, self.opts);
+        let w = &mut self.w;
         // W = R_d + ΓᵀS'Γ, L = N_dᵀ + ΓᵀS'Φ.
         B::mul(&mut w.sgam, false, 1.0, &w.s, false, &d.gam);
         B::mul(&mut w.sphi, false, 1.0, &w.s, false, &d.phi);
@@ -161,7 +221,6 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
                 bound: opts.blowup_bound,
             });
         }
-        record(idx, &w, &mut trace);
         // Gains.
         la::copy::<B>(&mut w.k1, &w.kx);
         if p > 0 {
@@ -173,9 +232,9 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
             // kvt = (-Q)⁻¹K_νᵀ, so K2 = K_ν Q⁻¹ = -kvtᵀ and K1 = K_x - K2 Rᵀ = K_x + kvtᵀRᵀ.
             la::transpose_into::<B>(&mut w.kvt, &w.kv);
             if regular {
-                in_window = false;
+                self.in_window = false;
                 la::chol_solve::<B>(&w.qn, &mut w.kvt);
-            } else if in_window && nk - 1 - idx <= n {
+            } else if self.in_window && nk - 1 - idx <= n {
                 pinv_solve::<B>(&w.q, &mut w.kvt);
             } else {
                 return Err(SweepError::QSingular {
@@ -188,14 +247,20 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
             la::transpose_into::<B>(&mut w.k2, &w.kvt);
             la::scale::<B>(&mut w.k2, -1.0);
         }
-        la::store::<B>(&w.k1, &mut sched.k1[idx]);
-        la::store::<B>(&w.k2, &mut sched.k2[idx]);
+        la::store::<B>(&w.k1, &mut self.sched.k1[idx]);
+        la::store::<B>(&w.k2, &mut self.sched.k2[idx]);
         if idx == nk - 2 {
-            sched.k1[nk - 1] = sched.k1[idx].clone();
-            sched.k2[nk - 1] = sched.k2[idx].clone();
+            self.sched.k1[nk - 1] = self.sched.k1[idx].clone();
+            self.sched.k2[nk - 1] = self.sched.k2[idx].clone();
         }
+        self.record(idx);
+        Ok(())
     }
-    Ok((sched, trace))
+
+    /// The gain schedule (and the trace, if kept).
+    pub fn finish(self) -> (GainSchedule, Option<RiccatiTrace>) {
+        (self.sched, self.trace)
+    }
 }
 
 /// `b = (-Q)⁺ b` with the eigen-decomposition of `-Q` (eigenvalues below `1e-10·max` dropped).

@@ -11,7 +11,8 @@
 //! * [`sweep_continuous`]: eq. (29)-(40), RK4 backward, gains at every knot of the grid.
 //!   Full-state constraints (`p = n`) use the inverse formulation by default
 //!   ([`Formulation`]); gains are finite at every knot `t < t_f` and held at `t_f`.
-//! * [`sweep_discrete`]: exact ZOH discretization per control period + discrete sweep.
+//! * [`sweep_discrete`]: exact ZOH discretization per control period + discrete sweep;
+//!   [`sweep_discrete_with_helpers`]: the same, the periods discretized on helper threads too.
 //! * [`GainSchedule`]: `t, k1, k2, x0, tau0`, allocation-free evaluation, JSON and CSV.
 //! * Linear algebra ([`Backend`]): nalgebra (stack buffers when n, m, p ≤ 12; compile-time-sized
 //!   matrices and kernels when `n = 2m`, `m ≤ 6`, e.g. the PUMA-560's n = 12, m = 6) below
@@ -188,6 +189,40 @@ pub fn sweep_discrete_traced<Mdl: StageModel + ?Sized>(
             discrete::run::<linalg::Faer, _>(model, terminal, grid, opts, keep_trace)
         }
     }
+}
+
+/// [`sweep_discrete`] with the periods' ZOH discretizations shared with one helper thread per
+/// model in `helpers` (`std::thread::scope`): the helpers discretize periods ahead of the
+/// recursion, from `t_f` down, and the calling thread runs the recursion and discretizes any
+/// period no helper has claimed yet (module [`discrete`], "Helper threads"). Each helper model
+/// must evaluate exactly the stages of `model` (e.g. a second reader of the same knots); then
+/// the schedule is that of [`sweep_discrete`], bit for bit, for any number of helpers. With no
+/// helpers this is [`sweep_discrete`].
+pub fn sweep_discrete_with_helpers<Mdl: StageModel + ?Sized, H: StageModel + Send>(
+    model: &mut Mdl,
+    helpers: &mut [H],
+    terminal: &Terminal,
+    grid: &[f64],
+    opts: &SweepOptions,
+) -> Result<GainSchedule, SweepError> {
+    if helpers.is_empty() {
+        return sweep_discrete(model, terminal, grid, opts);
+    }
+    let (n, m) = model.dims();
+    let (gs, _) = match resolve_backend(opts.backend, n, m, terminal.p()) {
+        ResolvedBackend::NalgebraStack => {
+            with_fixed!(n, m, |B| discrete::run_with_helpers::<B, _, _>(
+                model, helpers, terminal, grid, opts, false
+            ))
+        }
+        ResolvedBackend::NalgebraHeap => discrete::run_with_helpers::<linalg::NalgebraHeap, _, _>(
+            model, helpers, terminal, grid, opts, false,
+        ),
+        ResolvedBackend::Faer => discrete::run_with_helpers::<linalg::Faer, _, _>(
+            model, helpers, terminal, grid, opts, false,
+        ),
+    }?;
+    Ok(gs)
 }
 
 #[cfg(test)]

@@ -168,6 +168,13 @@ pub trait StageModel {
     fn prevalidated(&self) -> bool {
         false
     }
+    /// Does one piece of work that later evaluations will need (e.g. a knot a table will read,
+    /// computed ahead), returning `false` when there is none. The discrete sweep with helper
+    /// threads ([`crate::sweep_discrete_with_helpers`]) calls it on the recursion's thread while
+    /// the period it needs is still being discretized; the default has nothing to do.
+    fn work_ahead(&mut self) -> bool {
+        false
+    }
 }
 
 /// A [`StageModel`] from a closure `FnMut(t, &mut Stage) -> Result<(), BoxError>`.

@@ -27,6 +27,11 @@ pub trait KnotSource {
     /// The stage at knot `k < knot_count()`. May wait until it is available; an error ends the
     /// sweep with it. The matrices the table holds constant ([`ConstantBlocks`]) are not read.
     fn knot(&self, k: usize) -> Result<&Stage, BoxError>;
+    /// Computes one knot ahead of need, if the source computes its knots and one is left
+    /// (`false` otherwise, the default): [`StageModel::work_ahead`] of a table on this source.
+    fn work_ahead(&self) -> bool {
+        false
+    }
 }
 
 /// A borrowed source (the owner keeps it, e.g. to inspect it after the sweep).
@@ -36,6 +41,9 @@ impl<S: KnotSource + ?Sized> KnotSource for &S {
     }
     fn knot(&self, k: usize) -> Result<&Stage, BoxError> {
         (**self).knot(k)
+    }
+    fn work_ahead(&self) -> bool {
+        (**self).work_ahead()
     }
 }
 
@@ -181,6 +189,11 @@ impl<S: KnotSource> Tabulated<S> {
     pub fn times(&self) -> &[f64] {
         &self.t
     }
+
+    /// The knot source (e.g. to ask it after the sweep which knot failed).
+    pub fn source(&self) -> &S {
+        &self.stages
+    }
 }
 
 impl<S: KnotSource> StageModel for Tabulated<S> {
@@ -283,6 +296,10 @@ impl<S: KnotSource> StageModel for Tabulated<S> {
         // Interpolating validated knots gives finite, symmetric matrices (the same weights for
         // `a_ij` and `a_ji`), of the shapes set above.
         true
+    }
+
+    fn work_ahead(&mut self) -> bool {
+        self.stages.work_ahead()
     }
 }
 

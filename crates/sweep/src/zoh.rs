@@ -59,7 +59,9 @@ impl<B: LinAlg> Zoh<B> {
 /// Preallocated integrator for [`Zoh`].
 #[derive(Debug)]
 pub(crate) struct ZohIntegrator<B: LinAlg> {
-    pub out: Zoh<B>,
+    /// The last period discretized (boxed: the discrete sweep with helpers hands it over by
+    /// exchanging boxes, not by copying ~6 KB).
+    pub out: Box<Zoh<B>>,
     tmp: Zoh<B>,
     k: [Zoh<B>; 4],
     /// Stage slots: `c[1]` the midpoints, `c[i_start]`, `c[i_end]` the step ends.
@@ -124,7 +126,7 @@ fn rhs_at_start<B: LinAlg>(c: &Coeffs<B>, d: &mut Zoh<B>) {
 impl<B: LinAlg> ZohIntegrator<B> {
     pub fn new(n: usize, m: usize) -> Self {
         Self {
-            out: Zoh::new(n, m),
+            out: Box::new(Zoh::new(n, m)),
             tmp: Zoh::new(n, m),
             k: std::array::from_fn(|_| Zoh::new(n, m)),
             c: std::array::from_fn(|_| Coeffs::new_zoh(n, m)),
@@ -169,7 +171,7 @@ impl<B: LinAlg> ZohIntegrator<B> {
     ) -> Result<(), SweepError> {
         let (n, _) = B::shape(&self.out.phi);
         {
-            let y = &mut self.out;
+            let y = &mut *self.out;
             for z in [&mut y.phi, &mut y.gam, &mut y.qd, &mut y.nd, &mut y.rd] {
                 la::scale::<B>(z, 0.0);
             }
@@ -193,7 +195,7 @@ impl<B: LinAlg> ZohIntegrator<B> {
                 ev.eval(tb, &mut self.c[i_end])?;
             }
             let (c0, c1, c2) = (&self.c[self.i_start], &self.c[1], &self.c[self.i_end]);
-            let y = &mut self.out;
+            let y = &mut *self.out;
             let [k1, k2, k3, k4] = &mut self.k;
             let (hphi, hgam) = (&mut self.hphi, &mut self.hgam);
             if s == 0 {
