@@ -318,19 +318,21 @@ pub fn knot_linearizations(model: &Model, nominal: &Nominal, threads: usize) -> 
     knots::knot_stages(model, nominal, threads)
 }
 
-/// Threads for the knot linearizations of [`gain_schedule`]: the sweep's own plus one helper
-/// (they are independent per knot; the gains do not depend on the thread count, bit for bit).
-/// Measured on the built-in scenario (BENCHMARKS.md, idle 2-core machine): with the knots handed
-/// to the sweep as it reads them, one helper takes them off the sweep's thread, continuous 33.0
-/// -> 18.4 ms, discrete 48.3 -> 33.3 ms; on one CPU the sweep's thread computes whatever the helper
-/// has not claimed, so nothing is lost but the helper's start.
+/// Threads of [`gain_schedule`]: the sweep's own plus one helper (the gains do not depend on
+/// the thread count, bit for bit). Measured on the built-in scenario (BENCHMARKS.md, idle 2-core
+/// machine): continuous, the helper linearizes knots ahead of the sweep, 33.0 -> 18.4 ms;
+/// discrete, it discretizes whole periods ahead of the recursion (knots included), 47.3 ->
+/// 26.9 ms. On one CPU the sweep's thread computes whatever the helper has not claimed, so
+/// nothing is lost but the helper's start.
 pub const DEFAULT_LINEARIZATION_THREADS: usize = 2;
 
-/// [`gain_schedule_from`] with the knot linearizations on `threads` threads (at least one;
-/// `std::thread::scope`, one dynamics workspace per thread). For a tracking cost (zero costate,
-/// constant `H` blocks) the sweep starts at once and reads the knots from tf down as they are
-/// computed: `threads - 1` helpers work ahead of it in that order, and the sweep's thread
-/// computes any knot no helper has claimed yet. Otherwise every knot is linearized first (the
+/// [`gain_schedule_from`] on `threads` threads (at least one; `std::thread::scope`, one
+/// dynamics workspace per thread). For a tracking cost (zero costate, constant `H` blocks) the
+/// sweep starts at once and reads the knots from tf down as they are computed: `threads - 1`
+/// helpers work ahead of it in that order (continuous: linearizing knots; discrete:
+/// discretizing periods, [`sweep::sweep_discrete_with_helpers`], each helper with its own reader
+/// of the knots), and the sweep's thread computes any knot or period no helper has claimed yet
+/// (while it waits, knots from the bottom). Otherwise every knot is linearized first (the
 /// costate equation needs them all), split over the threads. The schedule is the same for every
 /// thread count, bit for bit.
 pub fn gain_schedule_threads(
@@ -395,23 +397,54 @@ fn schedule(
             huu: Some(r_w),
             ..ConstantBlocks::default()
         };
+        // Continuous: the extra threads linearize knots ahead of the sweep. Discrete: they
+        // discretize whole periods ahead of the recursion (each with its own reader of the
+        // knots, which it computes as it needs them), a larger share of the work.
+        let extra = threads.max(1) - 1;
+        let (knot_helpers, period_helpers) = match method {
+            SweepMethod::Continuous => (extra, 0),
+            SweepMethod::Discrete => (0, extra),
+        };
         std::thread::scope(|s| {
-            for _ in 1..threads.max(1) {
+            for _ in 0..knot_helpers {
                 s.spawn(|| queue.help());
             }
-            let reader = queue.reader();
-            let result =
-                Tabulated::streamed(grid.clone(), &reader, nx, n, Interpolation::Cubic, constant)
-                    .map_err(|e| SimError::Sweep(e.to_string()))
-                    .and_then(|mut tab| {
-                        sweep_on(&mut tab).map_err(|e| {
-                            // A failed knot linearization is reported as the batch path reports it.
-                            reader
-                                .failed_knot()
-                                .and_then(|k| queue.error(k))
-                                .unwrap_or_else(|| SimError::Sweep(e.to_string()))
-                        })
-                    });
+            let table = |reader| {
+                Tabulated::streamed(
+                    grid.clone(),
+                    reader,
+                    nx,
+                    n,
+                    Interpolation::Cubic,
+                    constant.clone(),
+                )
+                .map_err(|e| SimError::Sweep(e.to_string()))
+            };
+            let result = table(queue.reader()).and_then(|mut tab| {
+                let mut helpers = (0..period_helpers)
+                    .map(|_| table(queue.reader()))
+                    .collect::<Result<Vec<_>>>()?;
+                let swept = match method {
+                    SweepMethod::Continuous => {
+                        sweep::sweep_continuous(&mut tab, &terminal, &grid, opts)
+                    }
+                    SweepMethod::Discrete => sweep::sweep_discrete_with_helpers(
+                        &mut tab,
+                        &mut helpers,
+                        &terminal,
+                        &grid,
+                        opts,
+                    ),
+                };
+                swept.map_err(|e| {
+                    // A failed knot linearization is reported as the batch path reports it.
+                    std::iter::once(&tab)
+                        .chain(&helpers)
+                        .find_map(|t| t.source().failed_knot())
+                        .and_then(|k| queue.error(k))
+                        .unwrap_or_else(|| SimError::Sweep(e.to_string()))
+                })
+            });
             queue.finish();
             result
         })

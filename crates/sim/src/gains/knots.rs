@@ -10,6 +10,8 @@
 //! order (the sweep's thread computes a knot itself when no helper has claimed it yet, so it
 //! never waits on a helper that has not started, and also one a helper has claimed but not
 //! finished within 50 µs, so a helper that lost its CPU on a busy machine delays it by no more).
+//! A reader with nothing to do (the discrete sweep's recursion waiting for a period) computes
+//! knots from the bottom ([`KnotSource::work_ahead`]), which no one needs soon.
 
 use std::cell::{Cell, RefCell};
 use std::sync::OnceLock;
@@ -91,8 +93,12 @@ pub(super) struct KnotQueue<'a> {
     /// `F`, `G` of each knot once computed (the `H` blocks are empty: the table holds them
     /// constant), or the error message.
     slots: Vec<OnceLock<std::result::Result<Stage, String>>>,
-    /// Knots not claimed yet: `0 .. unclaimed`; the next claim is `unclaimed - 1`.
+    /// Knots not claimed yet: `bottom .. unclaimed`; the next claim is `unclaimed - 1`, the next
+    /// claim from below ([`KnotQueue::claim_bottom`]) `bottom`. The two ends are separate
+    /// atomics: where they meet, a knot may be claimed from both, and computed twice (the same
+    /// bits; the first to finish sets it).
     unclaimed: AtomicUsize,
+    bottom: AtomicUsize,
     /// Set when the sweep is over: helpers stop claiming.
     done: AtomicBool,
 }
@@ -105,16 +111,36 @@ impl<'a> KnotQueue<'a> {
             nominal,
             slots: (0..nk).map(|_| OnceLock::new()).collect(),
             unclaimed: AtomicUsize::new(nk),
+            bottom: AtomicUsize::new(0),
             done: AtomicBool::new(false),
         }
     }
 
-    /// The next knot to compute, if any is left.
+    /// The next knot to compute from the top (the order the sweep reads them), if any is left.
     fn claim(&self) -> Option<usize> {
+        let bottom = self.bottom.load(Ordering::Acquire);
         self.unclaimed
-            .fetch_update(Ordering::AcqRel, Ordering::Acquire, |u| u.checked_sub(1))
+            .fetch_update(Ordering::AcqRel, Ordering::Acquire, |u| {
+                u.checked_sub(1).filter(|&k| k >= bottom)
+            })
             .ok()
             .map(|u| u - 1)
+    }
+
+    /// The lowest knot not claimed yet, if any is left: work for a thread that would otherwise
+    /// wait, on knots the sweep reads last (so no reader waits for it soon).
+    fn claim_bottom(&self) -> Option<usize> {
+        let top = self.unclaimed.load(Ordering::Acquire);
+        self.bottom
+            .fetch_update(Ordering::AcqRel, Ordering::Acquire, |b| {
+                (b < top).then_some(b + 1)
+            })
+            .ok()
+    }
+
+    /// Knot `k` is not claimed yet.
+    fn unclaimed(&self, k: usize) -> bool {
+        self.bottom.load(Ordering::Acquire) <= k && k < self.unclaimed.load(Ordering::Acquire)
     }
 
     /// Computes claimed knot `k` into its slot.
@@ -215,7 +241,7 @@ impl KnotSource for KnotReader<'_, '_> {
                     msg.clone().into()
                 });
             }
-            if q.unclaimed.load(Ordering::Acquire) > k {
+            if q.unclaimed(k) {
                 // Not claimed yet: compute the next claims here until `k` is taken.
                 if let Some(j) = q.claim() {
                     q.compute(j, &mut self.ws.borrow_mut());
@@ -231,6 +257,19 @@ impl KnotSource for KnotReader<'_, '_> {
             } else {
                 std::hint::spin_loop();
             }
+        }
+    }
+
+    fn work_ahead(&self) -> bool {
+        let q = self.queue;
+        match q.claim_bottom() {
+            Some(k) => {
+                if q.slots[k].get().is_none() {
+                    q.compute(k, &mut self.ws.borrow_mut());
+                }
+                true
+            }
+            None => false,
         }
     }
 }
@@ -266,5 +305,16 @@ mod tests {
         assert_eq!(queue.unclaimed.load(Ordering::Acquire), k);
         assert_eq!(reader.failed_knot(), None);
         assert_eq!(reader.knot_count(), nominal.intervals + 1);
+        // Work ahead takes knots from the bottom up to the top claims, then there is none left.
+        let mut ahead = 0;
+        while reader.work_ahead() {
+            ahead += 1;
+        }
+        assert_eq!(ahead, k);
+        for j in 0..k {
+            let st = reader.knot(j).unwrap();
+            assert_eq!((&st.f, &st.g), (&batch[j].f, &batch[j].g), "knot {j}");
+        }
+        assert!(!reader.work_ahead());
     }
 }
