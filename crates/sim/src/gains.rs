@@ -232,7 +232,7 @@ pub enum StageSource {
 /// 4's 1e-9 criterion, all of it within 0.2 s of tf; 1 step with grading 64: 2.7e-10, and 2
 /// steps with grading 8 (the previous default): 1.5e-10, with 2273 instead of 4032 RK4 steps.
 /// Discrete: the ZOH discretization integrates only the linear Phi, Gamma and the cost over one
-/// period; 1 -> 2 steps changes K1 by about 1e-10, so 1.
+/// period; 1 -> 2 steps changes K1 by 1.6e-11 away from tf (tests/sweep_accuracy.rs), so 1.
 pub fn sweep_substeps(method: SweepMethod) -> usize {
     match method {
         SweepMethod::Continuous => 1,
