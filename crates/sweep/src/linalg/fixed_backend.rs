@@ -282,6 +282,14 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
     // Element-wise operations on whole `N × N` buffers when the logical shape is `N × N`
     // (the state-sized matrices that dominate); same operations, same order, same bits as the
     // column-wise defaults.
+    fn copy(dst: &mut Self::Mat, src: &Self::Mat) {
+        // Whole fixed-size columns (their rows past the logical ones are never read): inline
+        // moves, not one `memcpy` call per column.
+        debug_assert_eq!((dst.r, dst.c), (src.r, src.c));
+        for (d, s) in dst.m.data.0.iter_mut().zip(&src.m.data.0).take(src.c) {
+            *d = *s;
+        }
+    }
     fn add_scaled(dst: &mut Self::Mat, x: &Self::Mat, alpha: f64, k: &Self::Mat) {
         if (x.r, x.c) == (N, N) {
             dst.m

@@ -31,6 +31,10 @@ pub(crate) trait LinAlg {
     /// `c = alpha op(a) b` (`acc = false`) or `c += alpha op(a) b` (`acc = true`), with
     /// `op(a) = aᵀ` when `ta`.
     fn mul(c: &mut Self::Mat, acc: bool, alpha: f64, a: &Self::Mat, ta: bool, b: &Self::Mat);
+    /// `dst = src` (same shapes).
+    fn copy(dst: &mut Self::Mat, src: &Self::Mat) {
+        ops::copy_cols::<Self>(dst, src)
+    }
     /// `dst = x + alpha k` (same shapes).
     fn add_scaled(dst: &mut Self::Mat, x: &Self::Mat, alpha: f64, k: &Self::Mat) {
         ops::add_scaled_cols::<Self>(dst, x, alpha, k)

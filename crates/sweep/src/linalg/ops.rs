@@ -14,6 +14,11 @@ pub(crate) fn set<B: LinAlg + ?Sized>(a: &mut B::Mat, i: usize, j: usize, v: f64
 
 /// `dst = src`.
 pub(crate) fn copy<B: LinAlg>(dst: &mut B::Mat, src: &B::Mat) {
+    B::copy(dst, src)
+}
+
+/// [`copy`] column by column (the default of [`LinAlg::copy`]).
+pub(crate) fn copy_cols<B: LinAlg + ?Sized>(dst: &mut B::Mat, src: &B::Mat) {
     let (_, c) = B::shape(src);
     for j in 0..c {
         B::col_mut(dst, j).copy_from_slice(B::col(src, j));
