@@ -194,17 +194,18 @@ impl<'o, B: LinAlg> Recursion<'o, B> {
         la::copy::<B>(&mut w.kx, &w.l);
         la::chol_solve::<B>(&w.w, &mut w.kx);
         // S_k = Q_d + ΦᵀS'Φ - LᵀK_x (S' is overwritten: sphi holds S'Φ).
+        // Each term exactly symmetric (Q_d by construction, the products by mul_tn_symmetric),
+        // so is S_k.
         la::copy::<B>(&mut w.s, &d.qd);
-        B::mul(&mut w.s, true, 1.0, &d.phi, true, &w.sphi);
-        B::mul(&mut w.s, true, -1.0, &w.l, true, &w.kx);
-        la::symmetrize::<B>(&mut w.s);
+        B::mul_tn_symmetric(&mut w.s, true, 1.0, &d.phi, &w.sphi);
+        B::mul_tn_symmetric(&mut w.s, true, -1.0, &w.l, &w.kx);
+        debug_assert!(la::is_symmetric::<B>(&w.s));
         if p > 0 {
             B::mul(&mut w.gtr, false, 1.0, &d.gam, true, &w.r);
             la::copy::<B>(&mut w.kv, &w.gtr);
             la::chol_solve::<B>(&w.w, &mut w.kv);
             // Q_k = Q' - (ΓᵀR')ᵀK_ν.
-            B::mul(&mut w.q, true, -1.0, &w.gtr, true, &w.kv);
-            la::symmetrize::<B>(&mut w.q);
+            B::mul_tn_symmetric(&mut w.q, true, -1.0, &w.gtr, &w.kv);
             // R_k = (Φ - ΓK_x)ᵀR'.
             la::copy::<B>(&mut w.acl, &d.phi);
             B::mul(&mut w.acl, true, -1.0, &d.gam, false, &w.kx);

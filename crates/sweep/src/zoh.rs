@@ -116,8 +116,7 @@ fn cost_rate<B: LinAlg>(
     } else {
         B::mul(hphi, false, 1.0, &c.hxx, false, &y.phi);
     }
-    B::mul(&mut d.qd, false, 1.0, &y.phi, true, hphi);
-    la::symmetrize::<B>(&mut d.qd);
+    B::mul_tn_symmetric(&mut d.qd, false, 1.0, &y.phi, hphi);
     if c.hxx_diag {
         la::mul_diag_left::<B>(hgam, &c.hxx, &y.gam);
     } else {

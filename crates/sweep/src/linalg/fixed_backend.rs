@@ -79,6 +79,69 @@ fn kern<const N: usize, const R: usize, const K: usize, const C: usize>(
     }
 }
 
+/// `c = alpha aᵀb + beta c` (`N × N`, `aᵀ: N×K`) for a symmetric result (and a symmetric `c`
+/// when `beta = 1`): the first `M` columns in full and rows `M..N` of the others, each entry the
+/// sum [`kern`] forms, then the strict upper triangle mirrored from the lower. `N = 2M`: 3/4 of
+/// the multiply-adds of the full product.
+fn kern_tn_symmetric<const N: usize, const M: usize, const K: usize>(
+    c: &mut SMatrix<f64, N, N>,
+    beta: f64,
+    alpha: f64,
+    a: &SMatrix<f64, N, N>,
+    b: &SMatrix<f64, N, N>,
+) {
+    let at = a.transpose();
+    let (acols, bcols) = (&at.data.0, &b.data.0);
+    let cols = &mut c.data.0;
+    let store = |cj: &mut [f64], acc: &[f64]| {
+        if beta == 0.0 {
+            cj.copy_from_slice(acc);
+        } else {
+            for (x, &v) in cj.iter_mut().zip(acc) {
+                *x = beta * *x + v;
+            }
+        }
+    };
+    for (cc, bb) in cols[..M].chunks_exact_mut(2).zip(bcols.chunks_exact(2)) {
+        let (mut acc0, mut acc1) = ([0.0_f64; N], [0.0_f64; N]);
+        for ((ak, &b0), &b1) in acols.iter().zip(&bb[0]).zip(&bb[1]).take(K) {
+            let (s0, s1) = (alpha * b0, alpha * b1);
+            for ((x0, x1), &aik) in acc0.iter_mut().zip(acc1.iter_mut()).zip(ak) {
+                *x0 += aik * s0;
+                *x1 += aik * s1;
+            }
+        }
+        let (c0, c1) = cc.split_at_mut(1);
+        store(&mut c0[0], &acc0);
+        store(&mut c1[0], &acc1);
+    }
+    if M % 2 == 1 {
+        let mut acc = [0.0_f64; N];
+        for (ak, &bkj) in acols.iter().zip(&bcols[M - 1]).take(K) {
+            let s = alpha * bkj;
+            for (x, &aik) in acc.iter_mut().zip(ak) {
+                *x += aik * s;
+            }
+        }
+        store(&mut cols[M - 1], &acc);
+    }
+    for (cj, bj) in cols[M..].iter_mut().zip(&bcols[M..]) {
+        let mut acc = [0.0_f64; M];
+        for (ak, &bkj) in acols.iter().zip(bj).take(K) {
+            let s = alpha * bkj;
+            for (x, &aik) in acc.iter_mut().zip(&ak[M..]) {
+                *x += aik * s;
+            }
+        }
+        store(&mut cj[M..], &acc);
+    }
+    for j in 1..N {
+        for i in 0..j {
+            cols[j][i] = cols[i][j];
+        }
+    }
+}
+
 /// `c = a b` for `a = [[0, I], [a₂₁, a₂₂]]` (`N = 2M`, `b` with `C` columns): the top `M`
 /// rows of `c` are the bottom rows of `b` (exactly what the general kernel's sums of `0·b` and
 /// `1·b` give), the bottom rows the general kernel's sums restricted to rows `M..N` of `a`.
@@ -282,6 +345,18 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
     // Element-wise operations on whole `N × N` buffers when the logical shape is `N × N`
     // (the state-sized matrices that dominate); same operations, same order, same bits as the
     // column-wise defaults.
+    fn mul_tn_symmetric(c: &mut Self::Mat, acc: bool, alpha: f64, a: &Self::Mat, b: &Self::Mat) {
+        let beta = if acc { 1.0 } else { 0.0 };
+        let square = (c.r, c.c) == (N, N) && a.c == N && b.c == N && a.r == b.r;
+        if N == 2 * M && square && a.r == N {
+            kern_tn_symmetric::<N, M, N>(&mut c.m, beta, alpha, &a.m, &b.m);
+        } else if N == 2 * M && square && a.r == M {
+            kern_tn_symmetric::<N, M, M>(&mut c.m, beta, alpha, &a.m, &b.m);
+        } else {
+            Self::mul(c, acc, alpha, a, true, b);
+            Self::symmetrize(c);
+        }
+    }
     fn copy(dst: &mut Self::Mat, src: &Self::Mat) {
         // Whole fixed-size columns (their rows past the logical ones are never read): inline
         // moves, not one `memcpy` call per column.
@@ -661,6 +736,40 @@ mod tests {
         B::axpy(&mut default, -1.0, &d);
         B::sym_part_axpy(&mut a, &b, -1.0, &d);
         assert_eq!(a.m.map(f64::to_bits), default.m.map(f64::to_bits));
+    }
+
+    /// The symmetric product's lower triangle is the general product's, bit for bit, mirrored
+    /// (inner dimension 12 and 6, assigned and accumulated onto a symmetric matrix).
+    #[test]
+    fn symmetric_product_is_the_mirrored_lower_triangle_of_the_product() {
+        type B = Fixed<12, 6>;
+        let (x, y) = factor_and_rhs::<12>(12, 41);
+        for k in [12, 6] {
+            let (mut a, mut b) = (B::zeros(k, 12), B::zeros(k, 12));
+            for j in 0..12 {
+                for i in 0..k {
+                    a.m[(i, j)] = x[(i, j)] - 0.3;
+                    b.m[(i, j)] = y[(i, j)] + 0.1 * x[(j, i)];
+                }
+            }
+            let mut start = B::zeros(12, 12);
+            for j in 0..12 {
+                for i in 0..12 {
+                    start.m[(i, j)] = x[(i, j)] + x[(j, i)];
+                }
+            }
+            for acc in [false, true] {
+                let (mut general, mut sym) = (start.clone(), start.clone());
+                B::mul(&mut general, acc, -0.7, &a, true, &b);
+                B::mul_tn_symmetric(&mut sym, acc, -0.7, &a, &b);
+                for j in 0..12 {
+                    for i in j..12 {
+                        assert_eq!(sym.m[(i, j)].to_bits(), general.m[(i, j)].to_bits());
+                        assert_eq!(sym.m[(j, i)].to_bits(), general.m[(i, j)].to_bits());
+                    }
+                }
+            }
+        }
     }
 
     /// The in-place symmetrization gives the element-wise default's bits (12×12 and 6×6).

@@ -35,6 +35,14 @@ pub(crate) trait LinAlg {
     fn copy(dst: &mut Self::Mat, src: &Self::Mat) {
         ops::copy_cols::<Self>(dst, src)
     }
+    /// `c = alpha aᵀb` (`acc = false`) or `c += alpha aᵀb` (`acc = true`, `c` exactly symmetric)
+    /// for a product known to be symmetric (square `c`, e.g. `ΦᵀSΦ` as `Φᵀ(SΦ)`): the result is
+    /// exactly symmetric. The default is [`LinAlg::mul`] then [`LinAlg::symmetrize`]; a backend
+    /// may form one triangle and mirror it.
+    fn mul_tn_symmetric(c: &mut Self::Mat, acc: bool, alpha: f64, a: &Self::Mat, b: &Self::Mat) {
+        Self::mul(c, acc, alpha, a, true, b);
+        Self::symmetrize(c);
+    }
     /// `dst = x + alpha k` (same shapes).
     fn add_scaled(dst: &mut Self::Mat, x: &Self::Mat, alpha: f64, k: &Self::Mat) {
         ops::add_scaled_cols::<Self>(dst, x, alpha, k)
