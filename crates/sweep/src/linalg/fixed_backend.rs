@@ -21,9 +21,8 @@ pub(crate) struct Fx<const N: usize> {
 pub(crate) struct Fixed<const N: usize, const M: usize>;
 
 /// `c = alpha op(a) b + beta c` for `op(a): R×K`, `b: K×C` (`beta ∈ {0, 1}`; with `beta = 0`
-/// `c` is not read). Column-oriented: each column of `c` is accumulated in a register-resident
-/// `[f64; R]` (`Σ_k a_k (alpha b_kj)`), so with compile-time `R, K, C` the loops unroll and
-/// vectorize. `aᵀ` is formed explicitly first (n² moves against n³ multiply-adds).
+/// `c` is not read). Column-oriented ([`kern_cols`]); `aᵀ` is formed explicitly first (n² moves
+/// against n³ multiply-adds).
 fn kern<const N: usize, const R: usize, const K: usize, const C: usize>(
     c: &mut SMatrix<f64, N, N>,
     beta: f64,
@@ -39,25 +38,38 @@ fn kern<const N: usize, const R: usize, const K: usize, const C: usize>(
     } else {
         a
     };
-    let (acols, bcols) = (&a.data.0, &b.data.0);
+    kern_cols::<N, 0, R, K>(&mut c.data.0[..C], beta, alpha, &a.data.0, &b.data.0[..C]);
+}
+
+/// Rows `R0 .. R0 + R` of `c_j = alpha Σ_k a_k b_kj + beta c_j` for the columns `cols` of `c`
+/// and `bcols` of `b` (side by side), `a_k` the columns of `a` (`K` of them). Each column of `c`
+/// is accumulated in a register-resident `[f64; R]`, so with compile-time `R0, R, K` the loops
+/// unroll and vectorize; two columns per pass, each loaded `a_k` serving both (the same sums,
+/// entry by entry, as one column at a time; half the loads of `a`).
+fn kern_cols<const N: usize, const R0: usize, const R: usize, const K: usize>(
+    cols: &mut [[f64; N]],
+    beta: f64,
+    alpha: f64,
+    acols: &[[f64; N]; N],
+    bcols: &[[f64; N]],
+) {
     let store = |cj: &mut [f64; N], acc: &[f64; R]| {
+        let cj = &mut cj[R0..R0 + R];
         if beta == 0.0 {
-            cj[..R].copy_from_slice(acc);
+            cj.copy_from_slice(acc);
         } else {
             for (x, &v) in cj.iter_mut().zip(acc) {
                 *x = beta * *x + v;
             }
         }
     };
-    // Two columns of c per pass: each loaded column `a_k` serves both (the same sums, entry by
-    // entry, as one column at a time; half the loads of `a`).
-    let pairs = C / 2;
-    let (cpairs, crest) = c.data.0.split_at_mut(2 * pairs);
-    for (cc, bb) in cpairs.chunks_exact_mut(2).zip(bcols.chunks_exact(2)) {
+    let mut pairs = cols.chunks_exact_mut(2);
+    let mut bpairs = bcols.chunks_exact(2);
+    for (cc, bb) in (&mut pairs).zip(&mut bpairs) {
         let (mut acc0, mut acc1) = ([0.0_f64; R], [0.0_f64; R]);
         for ((ak, &b0), &b1) in acols.iter().zip(&bb[0]).zip(&bb[1]).take(K) {
             let (s0, s1) = (alpha * b0, alpha * b1);
-            for ((x0, x1), &aik) in acc0.iter_mut().zip(acc1.iter_mut()).zip(ak) {
+            for ((x0, x1), &aik) in acc0.iter_mut().zip(acc1.iter_mut()).zip(&ak[R0..]) {
                 *x0 += aik * s0;
                 *x1 += aik * s1;
             }
@@ -66,12 +78,14 @@ fn kern<const N: usize, const R: usize, const K: usize, const C: usize>(
         store(&mut c0[0], &acc0);
         store(&mut c1[0], &acc1);
     }
-    if C % 2 == 1 {
-        let (cj, bj) = (&mut crest[0], &bcols[C - 1]);
+    if let (Some(cj), Some(bj)) = (
+        pairs.into_remainder().first_mut(),
+        bpairs.remainder().first(),
+    ) {
         let mut acc = [0.0_f64; R];
         for (ak, &bkj) in acols.iter().zip(bj).take(K) {
             let s = alpha * bkj;
-            for (x, &aik) in acc.iter_mut().zip(ak) {
+            for (x, &aik) in acc.iter_mut().zip(&ak[R0..]) {
                 *x += aik * s;
             }
         }
@@ -93,48 +107,9 @@ fn kern_tn_symmetric<const N: usize, const M: usize, const K: usize>(
     let at = a.transpose();
     let (acols, bcols) = (&at.data.0, &b.data.0);
     let cols = &mut c.data.0;
-    let store = |cj: &mut [f64], acc: &[f64]| {
-        if beta == 0.0 {
-            cj.copy_from_slice(acc);
-        } else {
-            for (x, &v) in cj.iter_mut().zip(acc) {
-                *x = beta * *x + v;
-            }
-        }
-    };
-    for (cc, bb) in cols[..M].chunks_exact_mut(2).zip(bcols.chunks_exact(2)) {
-        let (mut acc0, mut acc1) = ([0.0_f64; N], [0.0_f64; N]);
-        for ((ak, &b0), &b1) in acols.iter().zip(&bb[0]).zip(&bb[1]).take(K) {
-            let (s0, s1) = (alpha * b0, alpha * b1);
-            for ((x0, x1), &aik) in acc0.iter_mut().zip(acc1.iter_mut()).zip(ak) {
-                *x0 += aik * s0;
-                *x1 += aik * s1;
-            }
-        }
-        let (c0, c1) = cc.split_at_mut(1);
-        store(&mut c0[0], &acc0);
-        store(&mut c1[0], &acc1);
-    }
-    if M % 2 == 1 {
-        let mut acc = [0.0_f64; N];
-        for (ak, &bkj) in acols.iter().zip(&bcols[M - 1]).take(K) {
-            let s = alpha * bkj;
-            for (x, &aik) in acc.iter_mut().zip(ak) {
-                *x += aik * s;
-            }
-        }
-        store(&mut cols[M - 1], &acc);
-    }
-    for (cj, bj) in cols[M..].iter_mut().zip(&bcols[M..]) {
-        let mut acc = [0.0_f64; M];
-        for (ak, &bkj) in acols.iter().zip(bj).take(K) {
-            let s = alpha * bkj;
-            for (x, &aik) in acc.iter_mut().zip(&ak[M..]) {
-                *x += aik * s;
-            }
-        }
-        store(&mut cj[M..], &acc);
-    }
+    let (left, right) = cols.split_at_mut(M);
+    kern_cols::<N, 0, N, K>(left, beta, alpha, acols, &bcols[..M]);
+    kern_cols::<N, M, M, K>(right, beta, alpha, acols, &bcols[M..]);
     for j in 1..N {
         for i in 0..j {
             cols[j][i] = cols[i][j];
