@@ -317,9 +317,9 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
         let r = a.r;
         &mut a.m.as_mut_slice()[j * N..j * N + r]
     }
-    // Element-wise operations on whole `N × N` buffers when the logical shape is `N × N`
-    // (the state-sized matrices that dominate); same operations, same order, same bits as the
-    // column-wise defaults.
+    // Element-wise operations on whole fixed-length columns when the logical rows fill them
+    // (`r = N`: the state-sized matrices and `Γ`, `N_d`); same operations, same order, same bits
+    // as the column-wise defaults.
     fn mul_tn_symmetric(c: &mut Self::Mat, acc: bool, alpha: f64, a: &Self::Mat, b: &Self::Mat) {
         let beta = if acc { 1.0 } else { 0.0 };
         let square = (c.r, c.c) == (N, N) && a.c == N && b.c == N && a.r == b.r;
@@ -341,25 +341,33 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
         }
     }
     fn add_scaled(dst: &mut Self::Mat, x: &Self::Mat, alpha: f64, k: &Self::Mat) {
-        if (x.r, x.c) == (N, N) {
-            dst.m
-                .zip_zip_apply(&x.m, &k.m, |d, xi, ki| *d = xi + alpha * ki);
+        if x.r == N {
+            let cols = dst.m.data.0.iter_mut().zip(&x.m.data.0).zip(&k.m.data.0);
+            for ((d, xc), kc) in cols.take(x.c) {
+                for ((di, &xi), &ki) in d.iter_mut().zip(xc).zip(kc) {
+                    *di = xi + alpha * ki;
+                }
+            }
         } else {
             super::ops::add_scaled_cols::<Self>(dst, x, alpha, k);
         }
     }
     fn axpy(y: &mut Self::Mat, alpha: f64, x: &Self::Mat) {
-        if (x.r, x.c) == (N, N) {
-            y.m.zip_apply(&x.m, |yi, xi| *yi += alpha * xi);
+        if x.r == N {
+            for (yc, xc) in y.m.data.0.iter_mut().zip(&x.m.data.0).take(x.c) {
+                for (yi, &xi) in yc.iter_mut().zip(xc) {
+                    *yi += alpha * xi;
+                }
+            }
         } else {
             super::ops::axpy_cols::<Self>(y, alpha, x);
         }
     }
     fn axpy4(y: &mut Self::Mat, a: [f64; 4], k: [&Self::Mat; 4]) {
-        if (y.r, y.c) == (N, N) {
+        if y.r == N {
             // One pass, the four terms per entry in the order of four axpys (same bits).
-            let ys = y.m.as_mut_slice();
-            let ks = k.map(|m| m.m.as_slice());
+            let ys = &mut y.m.as_mut_slice()[..N * y.c];
+            let ks = k.map(|m| &m.m.as_slice()[..N * y.c]);
             for (i, v) in ys.iter_mut().enumerate() {
                 let mut x = *v;
                 x += a[0] * ks[0][i];
@@ -493,9 +501,9 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
         }
     }
     fn mul_diag_left(out: &mut Self::Mat, d: &Self::Mat, a: &Self::Mat) {
-        if (a.r, a.c) == (N, N) {
+        if a.r == N {
             let dd: [f64; N] = std::array::from_fn(|i| d.m.data.0[i][i]);
-            for (o, x) in out.m.data.0.iter_mut().zip(&a.m.data.0) {
+            for (o, x) in out.m.data.0.iter_mut().zip(&a.m.data.0).take(a.c) {
                 for ((oi, &xi), &di) in o.iter_mut().zip(x).zip(&dd) {
                     *oi = di * xi;
                 }
