@@ -4,8 +4,10 @@
 //! recursion, so helpers can compute periods ahead of it. Each helper claims the next period
 //! (from `t_f` down, the order the recursion reads them) and puts its discretization on a board
 //! of [`BOARD`] slots. The recursion's thread takes each period from the board when it reaches
-//! it; while the one it needs is still being computed, it claims and computes the next unclaimed
-//! period itself, so it never idles while periods are left and the work splits by speed. A
+//! it; while the one it needs is still being computed, it does the stage model's work ahead
+//! ([`StageModel::work_ahead`]: a streamed table's knots from the bottom, which no thread needs
+//! soon) or else claims and computes the next unclaimed period itself, so it never idles while
+//! work is left and the work splits by speed. A
 //! period a helper claimed but has not delivered within [`STOP_WAITING`], with nothing left to
 //! claim, the recursion's thread computes as well (a helper that lost its CPU delays it by no
 //! more). Every period is computed from the same stage values by the same integrator, so the
