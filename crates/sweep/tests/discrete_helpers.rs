@@ -81,7 +81,8 @@ fn a_stalling_helper_changes_nothing() {
 }
 
 /// A stage evaluation that fails on `[0.3, 0.31]` ends both sweeps with the same error, whichever
-/// thread met it first; helper dims that differ from the model's are an error.
+/// thread met it first, and so does a blow-up of the recursion; helper dims that differ from the
+/// model's are an error.
 #[test]
 fn errors_are_those_of_the_one_thread_sweep() {
     let sys = Ltv::random(4, 2, 3);
@@ -105,6 +106,17 @@ fn errors_are_those_of_the_one_thread_sweep() {
             sweep_discrete_with_helpers(&mut failing(), &mut hs, &term, &ts, &opts).unwrap_err();
         assert_eq!(e.to_string(), alone.to_string(), "{helpers} helpers");
     }
+    // An error of the recursion itself (a blow-up bound below the terminal weight's size).
+    let tight = SweepOptions {
+        blowup_bound: 1e-3,
+        ..SweepOptions::default()
+    };
+    let big = Terminal::free(DMatrix::identity(4, 4));
+    let alone = sweep_discrete(&mut sys.model(), &big, &ts, &tight).unwrap_err();
+    assert!(matches!(alone, SweepError::BlowUp { .. }), "{alone}");
+    let mut hs = vec![sys.model()];
+    let e = sweep_discrete_with_helpers(&mut sys.model(), &mut hs, &big, &ts, &tight).unwrap_err();
+    assert_eq!(e.to_string(), alone.to_string());
     let mut wrong = vec![FnModel::new(2, 1, |_t, _s: &mut Stage| Ok(()))];
     let e =
         sweep_discrete_with_helpers(&mut sys.model(), &mut wrong, &term, &ts, &opts).unwrap_err();
