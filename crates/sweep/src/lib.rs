@@ -155,9 +155,10 @@ pub fn sweep_continuous_traced<Mdl: StageModel + ?Sized>(
 }
 
 /// Discrete-time sweep for a controller with period `h` (the uniform spacing of `grid`) and
-/// zero-order hold: exact ZOH discretization of each period (RK4, `opts.substeps` per period)
-/// and the discrete Riccati recursion with the same terminal constraint. `K1[k]`, `K2[k]` apply
-/// on `[t_k, t_{k+1})`. See [`discrete`] for the last periods.
+/// zero-order hold: exact ZOH discretization of each period (`opts.substeps` substeps per
+/// period: RK4 for `Φ`, `Γ`, Simpson's rule for the sampled cost) and the discrete Riccati
+/// recursion with the same terminal constraint. `K1[k]`, `K2[k]` apply on `[t_k, t_{k+1})`. See
+/// [`discrete`] for the last periods.
 pub fn sweep_discrete<Mdl: StageModel + ?Sized>(
     model: &mut Mdl,
     terminal: &Terminal,
