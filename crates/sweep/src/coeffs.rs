@@ -75,15 +75,6 @@ fn same_bits<B: LinAlg>(a: &B::Mat, b: &[f64]) -> bool {
         }) == 0
 }
 
-/// `b = L⁻ᵀL⁻¹ b` for the Cholesky factor `l`, diagonal when `diag`.
-fn solve_factor<B: LinAlg>(l: &B::Mat, diag: bool, b: &mut B::Mat) {
-    if diag {
-        B::chol_solve_diag(l, b);
-    } else {
-        la::chol_solve::<B>(l, b);
-    }
-}
-
 /// Every entry is `±0.0` (branch-free: the OR of the bit patterns without the sign bit).
 fn all_zero(v: &[f64]) -> bool {
     v.iter().fold(0_u64, |acc, x| acc | (x.to_bits() << 1)) == 0
@@ -128,7 +119,7 @@ impl<B: LinAlg> Coeffs<B> {
 
     /// `b = H_ττ⁻¹ b` with the factor `l` (a row scaling when it is diagonal).
     pub fn solve_huu(&self, b: &mut B::Mat) {
-        solve_factor::<B>(&self.l, self.l_diag, b);
+        la::solve_factor::<B>(&self.l, self.l_diag, b);
     }
 
     /// Loads a validated stage and forms M, D, E. A matrix with the same bits as at the previous
@@ -178,7 +169,7 @@ impl<B: LinAlg> Coeffs<B> {
             // G = [[0], [A⁻¹]]: D has only its lower-right block (same bits), symmetrized.
             B::gram_zero_top(&mut self.d, &self.l, self.l_diag, &self.g, &mut self.y);
         } else {
-            solve_factor::<B>(&self.l, self.l_diag, &mut self.y);
+            la::solve_factor::<B>(&self.l, self.l_diag, &mut self.y);
             B::mul(&mut self.d, false, 1.0, &self.g, false, &self.y);
             la::symmetrize::<B>(&mut self.d);
         }
@@ -202,7 +193,7 @@ impl<B: LinAlg> Coeffs<B> {
         la::load::<B>(&mut self.e, &st.hxx);
         self.x_zero = false;
         la::copy::<B>(&mut self.x, &self.hxu_t);
-        solve_factor::<B>(&self.l, self.l_diag, &mut self.x);
+        la::solve_factor::<B>(&self.l, self.l_diag, &mut self.x);
         B::mul(&mut self.mm, true, -1.0, &self.g, false, &self.x);
         B::mul(&mut self.e, true, -1.0, &self.hxu, false, &self.x);
         la::symmetrize::<B>(&mut self.e);

@@ -199,8 +199,9 @@ fn cholesky_fixed<const N: usize, const D: usize>(a: &mut SMatrix<f64, N, N>) ->
 
 /// Cholesky solve with a compile-time order `D` on columns `first..cols` of `b`: the same
 /// operations on every entry in the same order as [`super::ops::chol_solve_cols`] (identical
-/// results; where a forward row is all zeros it is skipped, the same values), unrolled. Columns are solved `LANES` at a time, transposed into lanes: one column's
-/// substitutions are a chain of dependent steps, so side by side the chains overlap.
+/// results; where a forward row is all zeros it is skipped, the same values), unrolled. Columns
+/// are solved `LANES` at a time, transposed into lanes: one column's substitutions are a chain of
+/// dependent steps, so side by side the chains overlap.
 fn chol_solve_fixed<const N: usize, const D: usize>(
     l: &SMatrix<f64, N, N>,
     b: &mut SMatrix<f64, N, N>,
@@ -229,6 +230,19 @@ fn diag_solve_fixed<const N: usize, const D: usize>(l: &SMatrix<f64, N, N>, xs: 
     for col in xs {
         for (v, &s) in col.iter_mut().zip(&inv) {
             *v = *v * s * s;
+        }
+    }
+}
+
+/// In place on one triangle of the diagonal block `lo..hi`: each pair `(i, j)` gets
+/// `0.5 (a_ij + a_ji)`, the value of the element-wise default (the sum commutes), without
+/// forming the transpose.
+fn symmetrize_block<const N: usize>(cols: &mut [[f64; N]; N], lo: usize, hi: usize) {
+    for j in lo..hi {
+        for i in lo..j {
+            let v = 0.5 * (cols[j][i] + cols[i][j]);
+            cols[j][i] = v;
+            cols[i][j] = v;
         }
     }
 }
@@ -317,9 +331,6 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
         let r = a.r;
         &mut a.m.as_mut_slice()[j * N..j * N + r]
     }
-    // Element-wise operations on whole fixed-length columns when the logical rows fill them
-    // (`r = N`: the state-sized matrices and `Γ`, `N_d`); same operations, same order, same bits
-    // as the column-wise defaults.
     fn mul_tn_symmetric(c: &mut Self::Mat, acc: bool, alpha: f64, a: &Self::Mat, b: &Self::Mat) {
         let beta = if acc { 1.0 } else { 0.0 };
         let square = (c.r, c.c) == (N, N) && a.c == N && b.c == N && a.r == b.r;
@@ -328,8 +339,7 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
         } else if N == 2 * M && square && a.r == M {
             kern_tn_symmetric::<N, M, M>(&mut c.m, beta, alpha, &a.m, &b.m);
         } else {
-            Self::mul(c, acc, alpha, a, true, b);
-            Self::symmetrize(c);
+            super::ops::mul_tn_symmetric_general::<Self>(c, acc, alpha, a, b);
         }
     }
     fn copy(dst: &mut Self::Mat, src: &Self::Mat) {
@@ -340,6 +350,9 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
             *d = *s;
         }
     }
+    // Element-wise operations on whole fixed-length columns when the logical rows fill them
+    // (`r = N`: the state-sized matrices and `Γ`, `N_d`); same operations, same order, same bits
+    // as the column-wise defaults.
     fn add_scaled(dst: &mut Self::Mat, x: &Self::Mat, alpha: f64, k: &Self::Mat) {
         if x.r == N {
             let cols = dst.m.data.0.iter_mut().zip(&x.m.data.0).zip(&k.m.data.0);
@@ -388,16 +401,7 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
         dst.m = src.m.transpose();
     }
     fn symmetrize(a: &mut Self::Mat) {
-        // In place on one triangle: each pair gets `0.5 (a_ij + a_ji)`, the default's value
-        // (the sum commutes), without forming the transpose.
-        let cols = &mut a.m.data.0;
-        for j in 0..a.r {
-            for i in 0..j {
-                let v = 0.5 * (cols[j][i] + cols[i][j]);
-                cols[j][i] = v;
-                cols[i][j] = v;
-            }
-        }
+        symmetrize_block(&mut a.m.data.0, 0, a.r);
     }
     fn cholesky(a: &mut Self::Mat) -> Option<f64> {
         if a.r == M {
@@ -443,14 +447,7 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
             }
             kern_gram_zero_top::<N, M>(&mut d.m, &g.m, &y.m);
             // Symmetrized as `symmetrize` does, on the only nonzero block.
-            let cols = &mut d.m.data.0;
-            for j in M..N {
-                for i in j + 1..N {
-                    let v = 0.5 * (cols[j][i] + cols[i][j]);
-                    cols[j][i] = v;
-                    cols[i][j] = v;
-                }
-            }
+            symmetrize_block(&mut d.m.data.0, M, N);
         } else {
             super::structure::gram_zero_top_general::<Self>(d, l, l_diag, g, y);
         }
@@ -481,9 +478,7 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
                 }
             }
         } else {
-            Self::transpose_into(dst, b);
-            Self::axpy(dst, 1.0, b);
-            Self::axpy(dst, beta, d);
+            super::ops::sym_part_axpy_general::<Self>(dst, b, beta, d);
         }
     }
     // Diagonal scalings of `N × N` matrices on whole fixed-size columns (the same products as

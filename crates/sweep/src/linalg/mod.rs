@@ -40,8 +40,7 @@ pub(crate) trait LinAlg {
     /// exactly symmetric. The default is [`LinAlg::mul`] then [`LinAlg::symmetrize`]; a backend
     /// may form one triangle and mirror it.
     fn mul_tn_symmetric(c: &mut Self::Mat, acc: bool, alpha: f64, a: &Self::Mat, b: &Self::Mat) {
-        Self::mul(c, acc, alpha, a, true, b);
-        Self::symmetrize(c);
+        ops::mul_tn_symmetric_general::<Self>(c, acc, alpha, a, b)
     }
     /// `dst = x + alpha k` (same shapes).
     fn add_scaled(dst: &mut Self::Mat, x: &Self::Mat, alpha: f64, k: &Self::Mat) {
@@ -86,9 +85,7 @@ pub(crate) trait LinAlg {
     /// (square): the transpose, plus `b`, plus `beta d`. A backend may form one triangle and
     /// mirror it (each upper entry is the same sum of the same terms).
     fn sym_part_axpy(dst: &mut Self::Mat, b: &Self::Mat, beta: f64, d: &Self::Mat) {
-        Self::transpose_into(dst, b);
-        Self::axpy(dst, 1.0, b);
-        Self::axpy(dst, beta, d);
+        ops::sym_part_axpy_general::<Self>(dst, b, beta, d)
     }
     /// `out = a · diag(d)`, see [`ops::mul_diag_right`].
     fn mul_diag_right(out: &mut Self::Mat, a: &Self::Mat, d: &Self::Mat) {

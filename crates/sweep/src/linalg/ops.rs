@@ -283,6 +283,40 @@ pub(crate) fn chol_solve_diag_cols<B: LinAlg + ?Sized>(l: &B::Mat, b: &mut B::Ma
     }
 }
 
+/// `b = L⁻ᵀL⁻¹ b` for the Cholesky factor `l`, diagonal when `diag` (then by row scaling,
+/// [`LinAlg::chol_solve_diag`]).
+pub(crate) fn solve_factor<B: LinAlg + ?Sized>(l: &B::Mat, diag: bool, b: &mut B::Mat) {
+    if diag {
+        B::chol_solve_diag(l, b);
+    } else {
+        B::chol_solve(l, b);
+    }
+}
+
+/// The default of [`LinAlg::mul_tn_symmetric`]: the general product, then symmetrized.
+pub(crate) fn mul_tn_symmetric_general<B: LinAlg + ?Sized>(
+    c: &mut B::Mat,
+    acc: bool,
+    alpha: f64,
+    a: &B::Mat,
+    b: &B::Mat,
+) {
+    B::mul(c, acc, alpha, a, true, b);
+    B::symmetrize(c);
+}
+
+/// The default of [`LinAlg::sym_part_axpy`]: the transpose, plus `b`, plus `beta d`.
+pub(crate) fn sym_part_axpy_general<B: LinAlg + ?Sized>(
+    dst: &mut B::Mat,
+    b: &B::Mat,
+    beta: f64,
+    d: &B::Mat,
+) {
+    B::transpose_into(dst, b);
+    B::axpy(dst, 1.0, b);
+    B::axpy(dst, beta, d);
+}
+
 /// `true` when the square `a` has no nonzero entry off its diagonal (checked once per stage, so
 /// a diagonal weight, e.g. a tracking cost `Q = diag(q)`, is applied by scaling instead of a
 /// dense product).

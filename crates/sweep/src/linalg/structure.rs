@@ -52,11 +52,7 @@ pub(crate) fn gram_zero_top_general<B: LinAlg + ?Sized>(
     g: &B::Mat,
     y: &mut B::Mat,
 ) {
-    if l_diag {
-        super::ops::chol_solve_diag_cols::<B>(l, y);
-    } else {
-        B::chol_solve(l, y);
-    }
+    super::ops::solve_factor::<B>(l, l_diag, y);
     B::mul(d, false, 1.0, g, false, y);
     B::symmetrize(d);
 }
