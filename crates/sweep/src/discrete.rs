@@ -29,14 +29,13 @@
 //! discretizes the next unclaimed period itself (module `pipeline`). The gains are those of the
 //! sweep on one thread, bit for bit.
 
-use crate::coeffs::Evaluator;
 use crate::continuous::{RiccatiTrace, validate_problem};
 use crate::error::SweepError;
 use crate::linalg::{self as la, LinAlg};
 use crate::model::{StageModel, Terminal};
 use crate::options::SweepOptions;
 use crate::schedule::GainSchedule;
-use crate::zoh::{Zoh, ZohIntegrator};
+use crate::zoh::{Discretizer, Zoh};
 use nalgebra::DMatrix;
 
 mod pipeline;
@@ -88,13 +87,10 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
     keep_trace: bool,
 ) -> Result<(GainSchedule, Option<RiccatiTrace>), SweepError> {
     let mut rec = Recursion::<B>::new(model, terminal, grid, opts, keep_trace)?;
-    let (n, m) = model.dims();
-    let steps = opts.steps_for(rec.h);
-    let mut ev = Evaluator::new(model);
-    let mut zoh = ZohIntegrator::<B>::new(n, m);
+    let mut periods = Discretizer::<B, _>::new(model, grid, opts.steps_for(rec.h));
     for idx in (0..grid.len() - 1).rev() {
-        zoh.run(&mut ev, grid[idx], grid[idx + 1], steps)?;
-        rec.step(idx, grid[idx], &zoh.out)?;
+        periods.period(idx)?;
+        rec.step(idx, grid[idx], &periods.zoh.out)?;
     }
     Ok(rec.finish())
 }

@@ -263,6 +263,34 @@ impl<B: LinAlg> ZohIntegrator<B> {
     }
 }
 
+/// The periods `[t_j, t_{j+1}]` of a uniform control grid discretized from a stage model: the
+/// model's evaluator and an integrator, with the grid and the substeps per period.
+#[derive(Debug)]
+pub(crate) struct Discretizer<'a, B: LinAlg, Mdl: StageModel + ?Sized> {
+    pub ev: Evaluator<'a, Mdl>,
+    pub zoh: ZohIntegrator<B>,
+    grid: &'a [f64],
+    steps: usize,
+}
+
+impl<'a, B: LinAlg, Mdl: StageModel + ?Sized> Discretizer<'a, B, Mdl> {
+    pub fn new(model: &'a mut Mdl, grid: &'a [f64], steps: usize) -> Self {
+        let (n, m) = model.dims();
+        Self {
+            ev: Evaluator::new(model),
+            zoh: ZohIntegrator::new(n, m),
+            grid,
+            steps,
+        }
+    }
+
+    /// Discretizes period `j` into `self.zoh.out`.
+    pub fn period(&mut self, j: usize) -> Result<(), SweepError> {
+        let grid = self.grid;
+        self.zoh.run(&mut self.ev, grid[j], grid[j + 1], self.steps)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -316,9 +344,10 @@ mod tests {
             s.huu.copy_from(&huu);
             Ok(())
         });
-        let mut ev = Evaluator::new(&mut model);
-        let mut zoh = ZohIntegrator::<NalgebraStack>::new(3, 2);
-        zoh.run(&mut ev, 0.0, h, steps).unwrap();
+        let grid = [0.0, h];
+        let mut periods = Discretizer::<NalgebraStack, _>::new(&mut model, &grid, steps);
+        periods.period(0).unwrap();
+        let zoh = &periods.zoh;
         let get = |a: &<NalgebraStack as LinAlg>::Mat, r, c| {
             let mut d = DMatrix::zeros(r, c);
             la::store::<NalgebraStack>(a, &mut d);

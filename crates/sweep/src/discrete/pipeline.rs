@@ -19,14 +19,13 @@ use std::sync::{Mutex, MutexGuard, PoisonError};
 use std::time::{Duration, Instant};
 
 use super::Recursion;
-use crate::coeffs::Evaluator;
 use crate::continuous::RiccatiTrace;
 use crate::error::SweepError;
 use crate::linalg::LinAlg;
 use crate::model::{StageModel, Terminal};
 use crate::options::SweepOptions;
 use crate::schedule::GainSchedule;
-use crate::zoh::{Zoh, ZohIntegrator};
+use crate::zoh::{Discretizer, Zoh};
 
 /// Slots on the board: how far (in periods) the helpers may run ahead of the recursion.
 const BOARD: usize = 32;
@@ -119,20 +118,12 @@ impl Drop for Finish<'_> {
 }
 
 /// A helper's loop: claims and discretizes periods until none is left or the recursion is over.
-fn help<B: LinAlg, H: StageModel + ?Sized>(
-    board: &Board<B>,
-    model: &mut H,
-    grid: &[f64],
-    steps: usize,
-) {
-    let (n, m) = model.dims();
-    let mut ev = Evaluator::new(model);
-    let mut zoh = ZohIntegrator::<B>::new(n, m);
+fn help<B: LinAlg, H: StageModel + ?Sized>(board: &Board<B>, mut periods: Discretizer<'_, B, H>) {
     while !board.done.load(Ordering::Acquire) {
         match board.claim() {
             Some(j) => {
-                let outcome = zoh.run(&mut ev, grid[j], grid[j + 1], steps);
-                board.deliver(j, outcome, &mut zoh.out);
+                let outcome = periods.period(j);
+                board.deliver(j, outcome, &mut periods.zoh.out);
             }
             None if board.unclaimed.load(Ordering::Acquire) == 0 => break,
             // Ahead of the recursion by a whole board: let it run.
@@ -173,12 +164,12 @@ where
             .iter_mut()
             .map(|hm| {
                 let board = &board;
-                s.spawn(move || help(board, hm, grid, steps))
+                s.spawn(move || help(board, Discretizer::new(hm, grid, steps)))
             })
             .collect();
         let result = {
             let _finish = Finish(&board.done);
-            recurse(&mut rec, &board, model, grid, steps)
+            recurse(&mut rec, &board, Discretizer::new(model, grid, steps), grid)
         };
         // A helper that panicked delivered nothing the recursion used: it computed those periods
         // itself (after the wait), so a panic there does not change the result.
@@ -194,13 +185,9 @@ where
 fn recurse<B: LinAlg, Mdl: StageModel + ?Sized>(
     rec: &mut Recursion<'_, B>,
     board: &Board<B>,
-    model: &mut Mdl,
+    mut periods: Discretizer<'_, B, Mdl>,
     grid: &[f64],
-    steps: usize,
 ) -> Result<(), SweepError> {
-    let (n, m) = model.dims();
-    let mut ev = Evaluator::new(model);
-    let mut zoh = ZohIntegrator::<B>::new(n, m);
     for idx in (0..grid.len() - 1).rev() {
         let mut waiting_since: Option<Instant> = None;
         loop {
@@ -216,23 +203,23 @@ fn recurse<B: LinAlg, Mdl: StageModel + ?Sized>(
             }
             // Work while the period is being discretized: first knots or the like that the
             // stage model will need later (no thread waits for them soon), then periods ahead.
-            if board.unclaimed.load(Ordering::Acquire) <= idx && ev.model.work_ahead() {
+            if board.unclaimed.load(Ordering::Acquire) <= idx && periods.ev.model.work_ahead() {
                 continue;
             }
             if let Some(j) = board.claim() {
-                let outcome = zoh.run(&mut ev, grid[j], grid[j + 1], steps);
+                let outcome = periods.period(j);
                 if j == idx {
                     outcome?;
-                    rec.step(idx, grid[idx], &zoh.out)?;
+                    rec.step(idx, grid[idx], &periods.zoh.out)?;
                     break;
                 }
-                board.deliver(j, outcome, &mut zoh.out);
+                board.deliver(j, outcome, &mut periods.zoh.out);
                 continue;
             }
             let since = *waiting_since.get_or_insert_with(Instant::now);
             if since.elapsed() > STOP_WAITING {
-                zoh.run(&mut ev, grid[idx], grid[idx + 1], steps)?;
-                rec.step(idx, grid[idx], &zoh.out)?;
+                periods.period(idx)?;
+                rec.step(idx, grid[idx], &periods.zoh.out)?;
                 break;
             }
             std::hint::spin_loop();
