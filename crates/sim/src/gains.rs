@@ -425,9 +425,6 @@ fn schedule(
                     .map(|_| table(queue.reader()))
                     .collect::<Result<Vec<_>>>()?;
                 let swept = match method {
-                    SweepMethod::Continuous => {
-                        sweep::sweep_continuous(&mut tab, &terminal, &grid, opts)
-                    }
                     SweepMethod::Discrete => sweep::sweep_discrete_with_helpers(
                         &mut tab,
                         &mut helpers,
@@ -435,6 +432,7 @@ fn schedule(
                         &grid,
                         opts,
                     ),
+                    SweepMethod::Continuous => sweep_on(&mut tab),
                 };
                 swept.map_err(|e| {
                     // A failed knot linearization is reported as the batch path reports it.
