@@ -1,8 +1,8 @@
 //! The f64 RNEA for serial chains of revolute joints about z whose constant placements are
-//! signed permutations ([`is_rev_z_perm_chain`](super::crba_chain::is_rev_z_perm_chain): DH arms with twists and offsets in multiples
-//! of `pi/2`, the PUMA-560 among them). Same recursion and the same operations, in the same
-//! order, as [`rnea_local`](super::rnea_f64::rnea_local) (eq. 2-3, Featherstone body frames),
-//! with the chain's structure spelled out:
+//! signed permutations ([`is_rev_z_perm_chain`](super::crba_chain::is_rev_z_perm_chain): DH
+//! arms with twists and offsets in multiples of `pi/2`, the PUMA-560 among them). Same recursion
+//! and the same operations, in the same order, as [`rnea_local`](super::rnea_f64::rnea_local)
+//! (eq. 2-3, Featherstone body frames), with the chain's structure spelled out:
 //!
 //! * Forward pass: the velocity `v_i` and acceleration `a_i` (gravity as the base
 //!   acceleration `-g`) move together, in the two lanes of a [`Pair`], through
