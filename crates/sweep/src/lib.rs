@@ -210,20 +210,19 @@ pub fn sweep_discrete_with_helpers<Mdl: StageModel + ?Sized, H: StageModel + Sen
         return sweep_discrete(model, terminal, grid, opts);
     }
     let (n, m) = model.dims();
-    let (gs, _) = match resolve_backend(opts.backend, n, m, terminal.p()) {
+    match resolve_backend(opts.backend, n, m, terminal.p()) {
         ResolvedBackend::NalgebraStack => {
             with_fixed!(n, m, |B| discrete::run_with_helpers::<B, _, _>(
-                model, helpers, terminal, grid, opts, false
+                model, helpers, terminal, grid, opts
             ))
         }
         ResolvedBackend::NalgebraHeap => discrete::run_with_helpers::<linalg::NalgebraHeap, _, _>(
-            model, helpers, terminal, grid, opts, false,
+            model, helpers, terminal, grid, opts,
         ),
-        ResolvedBackend::Faer => discrete::run_with_helpers::<linalg::Faer, _, _>(
-            model, helpers, terminal, grid, opts, false,
-        ),
-    }?;
-    Ok(gs)
+        ResolvedBackend::Faer => {
+            discrete::run_with_helpers::<linalg::Faer, _, _>(model, helpers, terminal, grid, opts)
+        }
+    }
 }
 
 #[cfg(test)]

@@ -19,7 +19,6 @@ use std::sync::{Mutex, MutexGuard, PoisonError};
 use std::time::{Duration, Instant};
 
 use super::Recursion;
-use crate::continuous::RiccatiTrace;
 use crate::error::SweepError;
 use crate::linalg::LinAlg;
 use crate::model::{StageModel, Terminal};
@@ -140,8 +139,7 @@ pub(crate) fn run<B, Mdl, H>(
     terminal: &Terminal,
     grid: &[f64],
     opts: &SweepOptions,
-    keep_trace: bool,
-) -> Result<(GainSchedule, Option<RiccatiTrace>), SweepError>
+) -> Result<GainSchedule, SweepError>
 where
     B: LinAlg,
     B::Mat: Send,
@@ -155,7 +153,7 @@ where
             hm.dims()
         )));
     }
-    let mut rec = Recursion::<B>::new(model, terminal, grid, opts, keep_trace)?;
+    let mut rec = Recursion::<B>::new(model, terminal, grid, opts, false)?;
     let steps = opts.steps_for(rec.h);
     let periods = grid.len() - 1;
     let board = Board::<B>::new(periods, dims.0, dims.1);
@@ -178,7 +176,7 @@ where
         }
         result
     })?;
-    Ok(rec.finish())
+    Ok(rec.finish().0)
 }
 
 /// The recursion's thread: every period from the board, or computed here.
