@@ -18,7 +18,8 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Mutex, MutexGuard, PoisonError};
 use std::time::{Duration, Instant};
 
-use super::Recursion;
+use super::{Recursion, uniform_period};
+use crate::continuous::validate_problem;
 use crate::error::SweepError;
 use crate::linalg::LinAlg;
 use crate::model::{StageModel, Terminal};
@@ -41,9 +42,18 @@ struct Slot<B: LinAlg> {
     err: Option<SweepError>,
 }
 
+/// A slot and, readable without its lock, the `period` it last received (the recursion's thread
+/// polls it while it waits; polling the lock moved the line between the cores at every poll).
+/// Aligned to two cache lines so that neighbouring slots do not share one.
+#[repr(align(128))]
+struct SlotCell<B: LinAlg> {
+    delivered: AtomicUsize,
+    slot: Mutex<Slot<B>>,
+}
+
 /// The periods shared by the recursion's thread and the helpers.
 struct Board<B: LinAlg> {
-    slots: Vec<Mutex<Slot<B>>>,
+    slots: Vec<SlotCell<B>>,
     /// Periods not claimed yet: `0 .. unclaimed`; the next claim is `unclaimed - 1`.
     unclaimed: AtomicUsize,
     /// The period the recursion needs next (all above it are consumed).
@@ -56,12 +66,13 @@ impl<B: LinAlg> Board<B> {
     fn new(periods: usize, n: usize, m: usize) -> Self {
         Self {
             slots: (0..BOARD.min(periods))
-                .map(|_| {
-                    Mutex::new(Slot {
+                .map(|_| SlotCell {
+                    delivered: AtomicUsize::new(0),
+                    slot: Mutex::new(Slot {
                         period: 0,
                         zoh: Box::new(Zoh::new(n, m)),
                         err: None,
-                    })
+                    }),
                 })
                 .collect(),
             unclaimed: AtomicUsize::new(periods),
@@ -74,8 +85,17 @@ impl<B: LinAlg> Board<B> {
         // A panic while a slot was held leaves valid matrices (at worst a period marked as not
         // delivered): the data stay usable.
         self.slots[j % self.slots.len()]
+            .slot
             .lock()
             .unwrap_or_else(PoisonError::into_inner)
+    }
+
+    /// Whether period `j` is on its slot (then [`Board::slot`] holds it).
+    fn delivered(&self, j: usize) -> bool {
+        self.slots[j % self.slots.len()]
+            .delivered
+            .load(Ordering::Acquire)
+            == j + 1
     }
 
     /// The next period to compute, if one is left whose slot the recursion has released (the
@@ -104,6 +124,9 @@ impl<B: LinAlg> Board<B> {
             Err(e) => slot.err = Some(e),
         }
         slot.period = j + 1;
+        self.slots[j % self.slots.len()]
+            .delivered
+            .store(j + 1, Ordering::Release);
     }
 }
 
@@ -153,8 +176,10 @@ where
             hm.dims()
         )));
     }
-    let mut rec = Recursion::<B>::new(model, terminal, grid, opts, false)?;
-    let steps = opts.steps_for(rec.h);
+    // The problem is checked before any thread starts; the recursion's state (the schedule's
+    // 2 x 2,001 matrices for the PUMA-560) is allocated while the helpers start.
+    validate_problem(&*model, terminal, grid, opts)?;
+    let steps = opts.steps_for(uniform_period(grid)?);
     let periods = grid.len() - 1;
     let board = Board::<B>::new(periods, dims.0, dims.1);
     std::thread::scope(|s| {
@@ -167,7 +192,10 @@ where
             .collect();
         let result = {
             let _finish = Finish(&board.done);
-            recurse(&mut rec, &board, Discretizer::new(model, grid, steps), grid)
+            Recursion::<B>::new(&*model, terminal, grid, opts, false).and_then(|mut rec| {
+                recurse(&mut rec, &board, Discretizer::new(model, grid, steps), grid)?;
+                Ok(rec.finish().0)
+            })
         };
         // A helper that panicked delivered nothing the recursion used: it computed those periods
         // itself (after the wait), so a panic there does not change the result.
@@ -175,8 +203,7 @@ where
             let _ = h.join();
         }
         result
-    })?;
-    Ok(rec.finish().0)
+    })
 }
 
 /// The recursion's thread: every period from the board, or computed here.
@@ -189,15 +216,13 @@ fn recurse<B: LinAlg, Mdl: StageModel + ?Sized>(
     for idx in (0..grid.len() - 1).rev() {
         let mut waiting_since: Option<Instant> = None;
         loop {
-            {
+            if board.delivered(idx) {
                 let mut slot = board.slot(idx);
-                if slot.period == idx + 1 {
-                    if let Some(e) = slot.err.take() {
-                        return Err(e);
-                    }
-                    rec.step(idx, grid[idx], &slot.zoh)?;
-                    break;
+                if let Some(e) = slot.err.take() {
+                    return Err(e);
                 }
+                rec.step(idx, grid[idx], &slot.zoh)?;
+                break;
             }
             // Work while the period is being discretized: first knots or the like that the
             // stage model will need later (no thread waits for them soon), then periods ahead.
