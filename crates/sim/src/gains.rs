@@ -368,15 +368,13 @@ fn schedule(
     let r_w = to_dmatrix(&scenario.cost_r(n)?);
     let phi = to_dmatrix(&scenario.phi(n)?);
     let grid = nominal.times();
-    // Eq. (19): L_x = Q (x0 - x_d) = 0 (the desired trajectory is the nominal),
+    // Eq. (19): L_x = Q (x0 - x_d) = 0 at every knot (the desired trajectory is the nominal),
     // lambda(tf) = phi_x + psi_x^T nu = H (x0(tf) - xf) + nu = 0 with nu = 0 on the nominal.
-    let lx = vec![DVector::zeros(nx); grid.len()];
     let lambda_f = DVector::zeros(nx);
-    // The linear homogeneous costate equation with zero terminal value: lambda = 0 exactly
-    // (what the integration would return), without the 2000 RK4 steps. Then the Hamiltonian
-    // blocks are the constant weights, H_xx = Q, H_xtau = 0, H_tautau = R.
-    let costate_zero =
-        lambda_f.iter().all(|v| *v == 0.0) && lx.iter().all(|v| v.iter().all(|x| *x == 0.0));
+    // With L_x = 0 the costate equation is linear homogeneous: a zero terminal value gives
+    // lambda = 0 exactly (what the integration would return), without the 2000 RK4 steps. Then
+    // the Hamiltonian blocks are the constant weights, H_xx = Q, H_xtau = 0, H_tautau = R.
+    let costate_zero = lambda_f.iter().all(|v| *v == 0.0);
 
     let terminal = if scenario.cost.terminal_constraint {
         Terminal::full_state(phi)
@@ -453,6 +451,7 @@ fn schedule(
             vec![DVector::zeros(nx); grid.len()]
         } else {
             let f_knots: Vec<DMatrix<f64>> = knots.iter().map(|st| st.f.clone()).collect();
+            let lx = vec![DVector::zeros(nx); grid.len()];
             costate_backward(&grid, &f_knots, &lx, &lambda_f)
         };
         // The stage evaluator of this path (its own workspace): the streamed path needs none.
