@@ -7,6 +7,7 @@
 //! | crate | what it does |
 //! | --- | --- |
 //! | [`dual`] | forward-mode dual numbers `Dual<T, N>`, nestable for exact second derivatives |
+//! | [`simd`] | run-time choice of AVX2 or the baseline for the hot kernels (the same bits) |
 //! | [`dynamics`] | robot-agnostic Newton-Euler dynamics, generic over the scalar |
 //! | [`sweep`] | the second-variation sweep method: time-varying optimal gains |
 //! | [`puma560`] | PUMA-560 parameters (one robot among possible ones) |
@@ -16,4 +17,5 @@ pub use dual;
 pub use dynamics;
 pub use puma560;
 pub use sim;
+pub use simd;
 pub use sweep;

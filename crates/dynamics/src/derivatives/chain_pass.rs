@@ -69,63 +69,66 @@ pub(crate) fn q_direction(i: usize, j0: usize) -> usize {
     }
 }
 
-/// `tau(q, qd, qdd)` on `Dual<f64, 12>` with the derivatives along the joints `j0 .. j0 + 6`
-/// (interleaved, see the module doc) into `buf.tau`. `motor` adds armature and friction.
-/// Requires [`applies`].
-pub(crate) fn chain_rnea(
-    model: &Model,
-    buf: &mut ChainBuffers,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-    j0: usize,
-) {
-    let g = Vec3::<Tangent>::from_f64(&model.gravity);
-    let a0 = Motion::new(Vec3::zeros(), -g);
-    let v0 = Motion::zeros();
-    for (i, (b, xf)) in model.bodies.iter().zip(&model.xf).enumerate() {
-        let kq = q_direction(i, j0);
-        let rot = OneHot::variable(q[i], kq).sin_cos();
-        buf.rot[i] = rot;
-        let qdi = OneHot::variable(qd[i], kq.saturating_add(1));
-        // Parents come first: split so the parent is read while body i is written in place.
-        let (v_done, v_rest) = buf.v.split_at_mut(i);
-        let (a_done, a_rest) = buf.a.split_at_mut(i);
-        let (vp, ap) = match b.parent {
-            Some(p) => (&v_done[p], &a_done[p]),
-            None => (&v0, &a0),
-        };
-        let out = Out {
-            v: &mut v_rest[0],
-            a: &mut a_rest[0],
-            f: &mut buf.f[i],
-        };
-        let args = (b, xf, rot, vp, ap, qdi, qdd[i], out);
-        // Width of body i: the directions of joints j0..=i; q_i is the second last of them
-        // unless body i lies past the chunk. Both are compile-time constants in the body code,
-        // so the one-hot index is a constant (a dynamic index would keep the duals in memory).
-        const NONE: usize = OneHot::NONE;
-        match (2 * (i + 1).saturating_sub(j0).min(CHUNK_JOINTS), kq) {
-            (0, _) => forward_body::<0, NONE>(args),
-            (2, _) => forward_body::<2, 0>(args),
-            (4, _) => forward_body::<4, 2>(args),
-            (6, _) => forward_body::<6, 4>(args),
-            (8, _) => forward_body::<8, 6>(args),
-            (10, _) => forward_body::<10, 8>(args),
-            (_, 10) => forward_body::<FIRST_WIDTH, 10>(args),
-            _ => forward_body::<FIRST_WIDTH, NONE>(args),
+simd::dispatched! {
+    /// `tau(q, qd, qdd)` on `Dual<f64, 12>` with the derivatives along the joints `j0 .. j0 + 6`
+    /// (interleaved, see the module doc) into `buf.tau`. `motor` adds armature and friction.
+    /// Requires [`applies`]. Built for each instruction set, run in the CPU's best ([`simd`]),
+    /// bit for bit the baseline's.
+    pub(crate) fn chain_rnea['a][](
+        model: &'a Model,
+        buf: &'a mut ChainBuffers,
+        q: &'a [f64],
+        qd: &'a [f64],
+        qdd: &'a [f64],
+        j0: usize,
+    ) {
+        let g = Vec3::<Tangent>::from_f64(&model.gravity);
+        let a0 = Motion::new(Vec3::zeros(), -g);
+        let v0 = Motion::zeros();
+        for (i, (b, xf)) in model.bodies.iter().zip(&model.xf).enumerate() {
+            let kq = q_direction(i, j0);
+            let rot = OneHot::variable(q[i], kq).sin_cos();
+            buf.rot[i] = rot;
+            let qdi = OneHot::variable(qd[i], kq.saturating_add(1));
+            // Parents come first: split so the parent is read while body i is written in place.
+            let (v_done, v_rest) = buf.v.split_at_mut(i);
+            let (a_done, a_rest) = buf.a.split_at_mut(i);
+            let (vp, ap) = match b.parent {
+                Some(p) => (&v_done[p], &a_done[p]),
+                None => (&v0, &a0),
+            };
+            let out = Out {
+                v: &mut v_rest[0],
+                a: &mut a_rest[0],
+                f: &mut buf.f[i],
+            };
+            let args = (b, xf, rot, vp, ap, qdi, qdd[i], out);
+            // Width of body i: the directions of joints j0..=i; q_i is the second last of them
+            // unless body i lies past the chunk. Both are compile-time constants in the body code,
+            // so the one-hot index is a constant (a dynamic index would keep the duals in memory).
+            const NONE: usize = OneHot::NONE;
+            match (2 * (i + 1).saturating_sub(j0).min(CHUNK_JOINTS), kq) {
+                (0, _) => forward_body::<0, NONE>(args),
+                (2, _) => forward_body::<2, 0>(args),
+                (4, _) => forward_body::<4, 2>(args),
+                (6, _) => forward_body::<6, 4>(args),
+                (8, _) => forward_body::<8, 6>(args),
+                (10, _) => forward_body::<10, 8>(args),
+                (_, 10) => forward_body::<FIRST_WIDTH, 10>(args),
+                _ => forward_body::<FIRST_WIDTH, NONE>(args),
+            }
         }
-    }
-    for i in (0..model.bodies.len()).rev() {
-        const NONE: usize = OneHot::NONE;
-        match q_direction(i, j0) {
-            0 => backward_body::<0>(model, buf, i, qd[i], qdd[i]),
-            2 => backward_body::<2>(model, buf, i, qd[i], qdd[i]),
-            4 => backward_body::<4>(model, buf, i, qd[i], qdd[i]),
-            6 => backward_body::<6>(model, buf, i, qd[i], qdd[i]),
-            8 => backward_body::<8>(model, buf, i, qd[i], qdd[i]),
-            10 => backward_body::<10>(model, buf, i, qd[i], qdd[i]),
-            _ => backward_body::<NONE>(model, buf, i, qd[i], qdd[i]),
+        for i in (0..model.bodies.len()).rev() {
+            const NONE: usize = OneHot::NONE;
+            match q_direction(i, j0) {
+                0 => backward_body::<0>(model, buf, i, qd[i], qdd[i]),
+                2 => backward_body::<2>(model, buf, i, qd[i], qdd[i]),
+                4 => backward_body::<4>(model, buf, i, qd[i], qdd[i]),
+                6 => backward_body::<6>(model, buf, i, qd[i], qdd[i]),
+                8 => backward_body::<8>(model, buf, i, qd[i], qdd[i]),
+                10 => backward_body::<10>(model, buf, i, qd[i], qdd[i]),
+                _ => backward_body::<NONE>(model, buf, i, qd[i], qdd[i]),
+            }
         }
     }
 }

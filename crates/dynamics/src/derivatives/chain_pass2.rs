@@ -383,58 +383,62 @@ fn inertia_mul<const W: usize, const H: usize>(b: &Body, v: &Sv<W, H>, o: &mut S
     }
 }
 
-/// `tau(q, qd, qdd)` with its gradient and Hessian in `(q, qd)` (interleaved directions, see
-/// the module doc) into `buf.tau`, armature and friction included. Requires [`applies`].
-pub(crate) fn chain_rnea2(
-    model: &Model,
-    buf: &mut Chain2Buffers,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-) {
-    for (i, b) in model.bodies.iter().enumerate() {
-        buf.xf[i] = Placement::new(b);
-        buf.rot[i] = OneHot2::sin_cos(q[i]);
-    }
-    for i in 0..model.bodies.len() {
-        let Chain2Buffers {
-            v,
-            a,
-            f,
-            scratch,
-            rot,
-            xf,
-            ..
-        } = &mut *buf;
-        let o = Forward {
-            model,
-            i,
-            qd: qd[i],
-            qdd: qdd[i],
-            xf: &xf[i],
-            rot: rot[i],
-            v,
-            a,
-            f: &mut f[i],
-        };
-        // Body i's width 2 (i + 1), `q_i` along 2 i: compile-time constants of the body code.
-        match i {
-            0 => forward_body::<2, 3, 0, 1>(o, &mut scratch.s2),
-            1 => forward_body::<4, 10, 2, 3>(o, &mut scratch.s4),
-            2 => forward_body::<6, 21, 4, 5>(o, &mut scratch.s6),
-            3 => forward_body::<8, 36, 6, 7>(o, &mut scratch.s8),
-            4 => forward_body::<10, 55, 8, 9>(o, &mut scratch.s10),
-            _ => forward_body::<12, 78, 10, 11>(o, &mut scratch.s12),
+simd::dispatched! {
+    /// `tau(q, qd, qdd)` with its gradient and Hessian in `(q, qd)` (interleaved directions, see
+    /// the module doc) into `buf.tau`, armature and friction included. Requires [`applies`].
+    /// Built for each instruction set, run in the CPU's best ([`simd`]), bit for bit the
+    /// baseline's.
+    pub(crate) fn chain_rnea2['a][](
+        model: &'a Model,
+        buf: &'a mut Chain2Buffers,
+        q: &'a [f64],
+        qd: &'a [f64],
+        qdd: &'a [f64],
+    ) {
+        for (i, b) in model.bodies.iter().enumerate() {
+            buf.xf[i] = Placement::new(b);
+            buf.rot[i] = OneHot2::sin_cos(q[i]);
         }
-    }
-    for i in (0..model.bodies.len()).rev() {
-        match i {
-            0 => backward_body::<0, 1>(model, buf, i, qd[i], qdd[i]),
-            1 => backward_body::<2, 3>(model, buf, i, qd[i], qdd[i]),
-            2 => backward_body::<4, 5>(model, buf, i, qd[i], qdd[i]),
-            3 => backward_body::<6, 7>(model, buf, i, qd[i], qdd[i]),
-            4 => backward_body::<8, 9>(model, buf, i, qd[i], qdd[i]),
-            _ => backward_body::<10, 11>(model, buf, i, qd[i], qdd[i]),
+        for i in 0..model.bodies.len() {
+            let Chain2Buffers {
+                v,
+                a,
+                f,
+                scratch,
+                rot,
+                xf,
+                ..
+            } = &mut *buf;
+            let o = Forward {
+                model,
+                i,
+                qd: qd[i],
+                qdd: qdd[i],
+                xf: &xf[i],
+                rot: rot[i],
+                v,
+                a,
+                f: &mut f[i],
+            };
+            // Body i's width 2 (i + 1), `q_i` along 2 i: compile-time constants of the body code.
+            match i {
+                0 => forward_body::<2, 3, 0, 1>(o, &mut scratch.s2),
+                1 => forward_body::<4, 10, 2, 3>(o, &mut scratch.s4),
+                2 => forward_body::<6, 21, 4, 5>(o, &mut scratch.s6),
+                3 => forward_body::<8, 36, 6, 7>(o, &mut scratch.s8),
+                4 => forward_body::<10, 55, 8, 9>(o, &mut scratch.s10),
+                _ => forward_body::<12, 78, 10, 11>(o, &mut scratch.s12),
+            }
+        }
+        for i in (0..model.bodies.len()).rev() {
+            match i {
+                0 => backward_body::<0, 1>(model, buf, i, qd[i], qdd[i]),
+                1 => backward_body::<2, 3>(model, buf, i, qd[i], qdd[i]),
+                2 => backward_body::<4, 5>(model, buf, i, qd[i], qdd[i]),
+                3 => backward_body::<6, 7>(model, buf, i, qd[i], qdd[i]),
+                4 => backward_body::<8, 9>(model, buf, i, qd[i], qdd[i]),
+                _ => backward_body::<10, 11>(model, buf, i, qd[i], qdd[i]),
+            }
         }
     }
 }

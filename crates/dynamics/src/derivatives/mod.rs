@@ -12,6 +12,8 @@ mod buffers;
 mod chain_pass;
 mod chain_pass2;
 mod costate;
+#[cfg(test)]
+mod dispatch_tests;
 mod first;
 mod motor;
 mod onehot;

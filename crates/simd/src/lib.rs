@@ -1,0 +1,115 @@
+//! Run-time choice of the instruction set for the hot kernels of the workspace.
+//!
+//! The workspace builds for the baseline target (x86-64: SSE2), so a binary runs on any CPU of
+//! its architecture. A kernel declared with [`dispatched!`] is built once more for each
+//! instruction set [`pulp`] knows (x86-64-v3: AVX2, four lanes and three-operand instructions)
+//! and each call runs the build of [`arch`]: the best this CPU has. Rust never fuses a multiply
+//! and an add by itself, and vectorizing independent lanes keeps every operation and its order,
+//! so every build gives the same bits (the crates that use it test this with [`with_arch`]).
+//!
+//! ```
+//! simd::dispatched! {
+//!     /// `y += a x`.
+//!     pub fn axpy['a][](y: &'a mut [f64], a: f64, x: &'a [f64]) {
+//!         for (yi, xi) in y.iter_mut().zip(x) {
+//!             *yi += a * xi;
+//!         }
+//!     }
+//! }
+//! let mut y = [1.0, 2.0];
+//! axpy(&mut y, 2.0, &[3.0, 4.0]);
+//! let mut z = [1.0, 2.0];
+//! simd::with_arch(simd::baseline(), || axpy(&mut z, 2.0, &[3.0, 4.0]));
+//! assert_eq!(y, [7.0, 10.0]);
+//! assert_eq!(y, z);
+//! ```
+
+use std::cell::Cell;
+use std::sync::OnceLock;
+
+pub use pulp;
+
+thread_local! {
+    /// [`with_arch`]'s choice on this thread, if any.
+    static OVERRIDE: Cell<Option<pulp::Arch>> = const { Cell::new(None) };
+}
+
+/// The instruction set of the dispatched kernels on this thread: [`with_arch`]'s if it is
+/// running, else the best this CPU has, or the baseline when the environment variable
+/// `DUALTRACK_SIMD` is `baseline` (read once; to compare the builds of whole programs).
+#[inline]
+pub fn arch() -> pulp::Arch {
+    if let Some(a) = OVERRIDE.with(Cell::get) {
+        return a;
+    }
+    static DETECTED: OnceLock<pulp::Arch> = OnceLock::new();
+    *DETECTED.get_or_init(|| {
+        if std::env::var_os("DUALTRACK_SIMD").is_some_and(|v| v == "baseline") {
+            baseline()
+        } else {
+            pulp::Arch::new()
+        }
+    })
+}
+
+/// The baseline instruction set (what the target is built for).
+pub fn baseline() -> pulp::Arch {
+    pulp::Arch::Scalar
+}
+
+/// Whether [`arch`] has chosen anything but the baseline.
+pub fn is_accelerated() -> bool {
+    !matches!(arch(), pulp::Arch::Scalar)
+}
+
+/// Runs `f` with the dispatched kernels on this thread built for `arch` (threads `f` starts
+/// keep the default); the previous choice is restored afterwards, also if `f` panics.
+pub fn with_arch<R>(arch: pulp::Arch, f: impl FnOnce() -> R) -> R {
+    struct Restore(Option<pulp::Arch>);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            OVERRIDE.with(|o| o.set(self.0));
+        }
+    }
+    let _restore = Restore(OVERRIDE.with(|o| o.replace(Some(arch))));
+    f()
+}
+
+/// Declares a function whose body is built for each instruction set and run in the build of
+/// [`arch`] (the call costs a thread-local read and a branch).
+///
+/// `fn name[lifetimes][const parameters](args) -> ret { body }`: the lifetimes the argument
+/// types borrow with (named: `&'a mut [f64]`), then the `const N: usize` parameters (no type
+/// parameters). Everything the body calls must be inlined into it (`#[inline(always)]`, or
+/// small) to take the instruction set; a function that is called instead runs its own baseline
+/// build.
+#[macro_export]
+macro_rules! dispatched {
+    (
+        $(#[$meta:meta])*
+        $vis:vis fn $name:ident[$($lt:lifetime),*][$(const $c:ident: $ct:ty),*](
+            $($arg:ident: $ty:ty),* $(,)?
+        ) $(-> $ret:ty)? $body:block
+    ) => {
+        $(#[$meta])*
+        #[allow(clippy::too_many_arguments)]
+        $vis fn $name<$($lt,)* $(const $c: $ct),*>($($arg: $ty),*) $(-> $ret)? {
+            #[inline(always)]
+            #[allow(clippy::too_many_arguments)]
+            fn body<$($lt,)* $(const $c: $ct),*>($($arg: $ty),*) $(-> $ret)? $body
+            struct Call<$($lt,)* $(const $c: $ct),*> {
+                $($arg: $ty,)*
+            }
+            impl<$($lt,)* $(const $c: $ct),*> $crate::pulp::WithSimd for Call<$($lt,)* $($c),*> {
+                type Output = $crate::dispatched!(@ret $($ret)?);
+                #[inline(always)]
+                fn with_simd<S: $crate::pulp::Simd>(self, _: S) -> Self::Output {
+                    body::<$($c),*>($(self.$arg),*)
+                }
+            }
+            $crate::arch().dispatch(Call::<$($c),*> { $($arg),* })
+        }
+    };
+    (@ret) => { () };
+    (@ret $ret:ty) => { $ret };
+}
