@@ -570,6 +570,38 @@ pub(crate) mod tests {
         }
     }
 
+    /// The kernels built for the CPU's best instruction set (`simd`: AVX2 here) give the
+    /// baseline build's gains, bit for bit, end to end (knot linearizations and both sweeps; on
+    /// the calling thread, where the choice is made).
+    #[test]
+    fn the_accelerated_build_gives_the_baseline_gains() {
+        let (s, robot, nominal) = builtin_at_100_hz();
+        for method in [SweepMethod::Continuous, SweepMethod::Discrete] {
+            let opts = sweep_options(method);
+            let run = || {
+                gain_schedule_threads(
+                    &robot.control,
+                    &s,
+                    &nominal,
+                    method,
+                    &opts,
+                    StageSource::CubicKnots,
+                    1,
+                )
+                .unwrap()
+            };
+            let base = simd::with_arch(simd::baseline(), run);
+            let best = run();
+            let bits = |ks: &[DMatrix<f64>]| -> Vec<u64> {
+                ks.iter()
+                    .flat_map(|k| k.iter().map(|v| v.to_bits()))
+                    .collect()
+            };
+            assert_eq!(bits(&best.k1), bits(&base.k1), "{method:?}: K1");
+            assert_eq!(bits(&best.k2), bits(&base.k2), "{method:?}: K2");
+        }
+    }
+
     /// A knot whose linearization fails ends the sweep with that knot's error, streamed or not,
     /// on any thread count (and the sweep's thread does not wait for it forever).
     #[test]

@@ -41,55 +41,57 @@ fn kern<const N: usize, const R: usize, const K: usize, const C: usize>(
     kern_cols::<N, 0, R, K>(&mut c.data.0[..C], beta, alpha, &a.data.0, &b.data.0[..C]);
 }
 
-/// Rows `R0 .. R0 + R` of `c_j = alpha Σ_k a_k b_kj + beta c_j` for the columns `cols` of `c`
-/// and `bcols` of `b` (side by side), `a_k` the columns of `a` (`K` of them). Each column of `c`
-/// is accumulated in a register-resident `[f64; R]`, so with compile-time `R0, R, K` the loops
-/// unroll and vectorize; two columns per pass, each loaded `a_k` serving both (the same sums,
-/// entry by entry, as one column at a time; half the loads of `a`).
-fn kern_cols<const N: usize, const R0: usize, const R: usize, const K: usize>(
-    cols: &mut [[f64; N]],
-    beta: f64,
-    alpha: f64,
-    acols: &[[f64; N]; N],
-    bcols: &[[f64; N]],
-) {
-    let store = |cj: &mut [f64; N], acc: &[f64; R]| {
-        let cj = &mut cj[R0..R0 + R];
-        if beta == 0.0 {
-            cj.copy_from_slice(acc);
-        } else {
-            for (x, &v) in cj.iter_mut().zip(acc) {
-                *x = beta * *x + v;
-            }
-        }
-    };
-    let mut pairs = cols.chunks_exact_mut(2);
-    let mut bpairs = bcols.chunks_exact(2);
-    for (cc, bb) in (&mut pairs).zip(&mut bpairs) {
-        let (mut acc0, mut acc1) = ([0.0_f64; R], [0.0_f64; R]);
-        for ((ak, &b0), &b1) in acols.iter().zip(&bb[0]).zip(&bb[1]).take(K) {
-            let (s0, s1) = (alpha * b0, alpha * b1);
-            for ((x0, x1), &aik) in acc0.iter_mut().zip(acc1.iter_mut()).zip(&ak[R0..]) {
-                *x0 += aik * s0;
-                *x1 += aik * s1;
-            }
-        }
-        let (c0, c1) = cc.split_at_mut(1);
-        store(&mut c0[0], &acc0);
-        store(&mut c1[0], &acc1);
-    }
-    if let (Some(cj), Some(bj)) = (
-        pairs.into_remainder().first_mut(),
-        bpairs.remainder().first(),
+simd::dispatched! {
+    /// Rows `R0 .. R0 + R` of `c_j = alpha Σ_k a_k b_kj + beta c_j` for the columns `cols` of `c`
+    /// and `bcols` of `b` (side by side), `a_k` the columns of `a` (`K` of them). Each column of
+    /// `c` is accumulated in a register-resident `[f64; R]`, so with compile-time `R0, R, K` the
+    /// loops unroll and vectorize; two columns per pass, each loaded `a_k` serving both (the same
+    /// sums, entry by entry, as one column at a time; half the loads of `a`).
+    fn kern_cols['a][const N: usize, const R0: usize, const R: usize, const K: usize](
+        cols: &'a mut [[f64; N]],
+        beta: f64,
+        alpha: f64,
+        acols: &'a [[f64; N]; N],
+        bcols: &'a [[f64; N]],
     ) {
-        let mut acc = [0.0_f64; R];
-        for (ak, &bkj) in acols.iter().zip(bj).take(K) {
-            let s = alpha * bkj;
-            for (x, &aik) in acc.iter_mut().zip(&ak[R0..]) {
-                *x += aik * s;
+        let store = |cj: &mut [f64; N], acc: &[f64; R]| {
+            let cj = &mut cj[R0..R0 + R];
+            if beta == 0.0 {
+                cj.copy_from_slice(acc);
+            } else {
+                for (x, &v) in cj.iter_mut().zip(acc) {
+                    *x = beta * *x + v;
+                }
             }
+        };
+        let mut pairs = cols.chunks_exact_mut(2);
+        let mut bpairs = bcols.chunks_exact(2);
+        for (cc, bb) in (&mut pairs).zip(&mut bpairs) {
+            let (mut acc0, mut acc1) = ([0.0_f64; R], [0.0_f64; R]);
+            for ((ak, &b0), &b1) in acols.iter().zip(&bb[0]).zip(&bb[1]).take(K) {
+                let (s0, s1) = (alpha * b0, alpha * b1);
+                for ((x0, x1), &aik) in acc0.iter_mut().zip(acc1.iter_mut()).zip(&ak[R0..]) {
+                    *x0 += aik * s0;
+                    *x1 += aik * s1;
+                }
+            }
+            let (c0, c1) = cc.split_at_mut(1);
+            store(&mut c0[0], &acc0);
+            store(&mut c1[0], &acc1);
         }
-        store(cj, &acc);
+        if let (Some(cj), Some(bj)) = (
+            pairs.into_remainder().first_mut(),
+            bpairs.remainder().first(),
+        ) {
+            let mut acc = [0.0_f64; R];
+            for (ak, &bkj) in acols.iter().zip(bj).take(K) {
+                let s = alpha * bkj;
+                for (x, &aik) in acc.iter_mut().zip(&ak[R0..]) {
+                    *x += aik * s;
+                }
+            }
+            store(cj, &acc);
+        }
     }
 }
 
@@ -117,109 +119,119 @@ fn kern_tn_symmetric<const N: usize, const M: usize, const K: usize>(
     }
 }
 
-/// `c = a b` for `a = [[0, I], [a₂₁, a₂₂]]` (`N = 2M`, `b` with `C` columns): the top `M`
-/// rows of `c` are the bottom rows of `b` (exactly what the general kernel's sums of `0·b` and
-/// `1·b` give), the bottom rows the general kernel's sums restricted to rows `M..N` of `a`.
-fn kern_shift<const N: usize, const M: usize, const C: usize>(
-    c: &mut SMatrix<f64, N, N>,
-    a: &SMatrix<f64, N, N>,
-    b: &SMatrix<f64, N, N>,
-) {
-    let acols = &a.data.0;
-    for (cj, bj) in c.data.0.iter_mut().zip(&b.data.0).take(C) {
-        let mut acc = [0.0_f64; M];
-        for (ak, &bkj) in acols.iter().zip(bj) {
-            for (x, &aik) in acc.iter_mut().zip(&ak[M..]) {
-                *x += aik * bkj;
-            }
-        }
-        cj[..M].copy_from_slice(&bj[M..]);
-        cj[M..].copy_from_slice(&acc);
-    }
-}
-
-/// `d = g y` for `g = [[0], [g₂]]` (`N × M`, `N = 2M`) and `y` (`M × N`) with its first `M`
-/// columns zero: only the lower-right `M × M` block is nonzero, each entry the general kernel's
-/// sum `Σ_k g_ik y_kj` in the same order.
-fn kern_gram_zero_top<const N: usize, const M: usize>(
-    d: &mut SMatrix<f64, N, N>,
-    g: &SMatrix<f64, N, N>,
-    y: &SMatrix<f64, N, N>,
-) {
-    let gcols = &g.data.0;
-    for (j, (dj, yj)) in d.data.0.iter_mut().zip(&y.data.0).enumerate() {
-        dj.fill(0.0);
-        if j < M {
-            continue;
-        }
-        let mut acc = [0.0_f64; M];
-        for (gk, &ykj) in gcols.iter().zip(yj).take(M) {
-            for (x, &gik) in acc.iter_mut().zip(&gk[M..]) {
-                *x += gik * ykj;
-            }
-        }
-        dj[M..].copy_from_slice(&acc);
-    }
-}
-
-/// Cholesky factorization of compile-time order `D`: the same operations in the same order as
-/// [`super::ops::cholesky_cols`] (identical results), unrolled.
-fn cholesky_fixed<const N: usize, const D: usize>(a: &mut SMatrix<f64, N, N>) -> Option<f64> {
-    let cols = &mut a.data.0;
-    let (mut dmin, mut dmax) = (f64::INFINITY, 0.0_f64);
-    for k in 0..D {
-        let (left, right) = cols.split_at_mut(k);
-        let ck = &mut right[0];
-        // Left-looking on column k: a[k.., k] -= sum_{j<k} L[k.., j] L[k, j].
-        for cj in left.iter() {
-            let lkj = cj[k];
-            if lkj != 0.0 {
-                for i in k..D {
-                    ck[i] -= cj[i] * lkj;
+simd::dispatched! {
+    /// `c = a b` for `a = [[0, I], [a₂₁, a₂₂]]` (`N = 2M`, `b` with `C` columns): the top `M`
+    /// rows of `c` are the bottom rows of `b` (exactly what the general kernel's sums of `0·b` and
+    /// `1·b` give), the bottom rows the general kernel's sums restricted to rows `M..N` of `a`.
+    fn kern_shift['a][const N: usize, const M: usize, const C: usize](
+        c: &'a mut SMatrix<f64, N, N>,
+        a: &'a SMatrix<f64, N, N>,
+        b: &'a SMatrix<f64, N, N>,
+    ) {
+        let acols = &a.data.0;
+        for (cj, bj) in c.data.0.iter_mut().zip(&b.data.0).take(C) {
+            let mut acc = [0.0_f64; M];
+            for (ak, &bkj) in acols.iter().zip(bj) {
+                for (x, &aik) in acc.iter_mut().zip(&ak[M..]) {
+                    *x += aik * bkj;
                 }
             }
-        }
-        let d = ck[k];
-        if !(d > 0.0 && d.is_finite()) {
-            return None;
-        }
-        let l = d.sqrt();
-        dmin = dmin.min(l);
-        dmax = dmax.max(l);
-        ck[k] = l;
-        for v in &mut ck[k + 1..D] {
-            *v /= l;
-        }
-        for v in &mut ck[..k] {
-            *v = 0.0;
+            cj[..M].copy_from_slice(&bj[M..]);
+            cj[M..].copy_from_slice(&acc);
         }
     }
-    Some(if D == 0 { 1.0 } else { (dmin / dmax).powi(2) })
 }
 
-/// Cholesky solve with a compile-time order `D` on columns `first..cols` of `b`: the same
-/// operations on every entry in the same order as [`super::ops::chol_solve_cols`] (identical
-/// results; where a forward row is all zeros it is skipped, the same values), unrolled. Columns
-/// are solved `LANES` at a time, transposed into lanes: one column's substitutions are a chain of
-/// dependent steps, so side by side the chains overlap.
-fn chol_solve_fixed<const N: usize, const D: usize>(
-    l: &SMatrix<f64, N, N>,
-    b: &mut SMatrix<f64, N, N>,
-    first: usize,
-    cols: usize,
-) {
-    let xs = &mut b.data.0[first..cols];
-    let mut chunks = xs.chunks_exact_mut(LANES);
-    for chunk in &mut chunks {
-        chol_solve_lanes::<N, D, LANES>(l, chunk);
+simd::dispatched! {
+    /// `d = g y` for `g = [[0], [g₂]]` (`N × M`, `N = 2M`) and `y` (`M × N`) with its first `M`
+    /// columns zero: only the lower-right `M × M` block is nonzero, each entry the general kernel's
+    /// sum `Σ_k g_ik y_kj` in the same order.
+    fn kern_gram_zero_top['a][const N: usize, const M: usize](
+        d: &'a mut SMatrix<f64, N, N>,
+        g: &'a SMatrix<f64, N, N>,
+        y: &'a SMatrix<f64, N, N>,
+    ) {
+        let gcols = &g.data.0;
+        for (j, (dj, yj)) in d.data.0.iter_mut().zip(&y.data.0).enumerate() {
+            dj.fill(0.0);
+            if j < M {
+                continue;
+            }
+            let mut acc = [0.0_f64; M];
+            for (gk, &ykj) in gcols.iter().zip(yj).take(M) {
+                for (x, &gik) in acc.iter_mut().zip(&gk[M..]) {
+                    *x += gik * ykj;
+                }
+            }
+            dj[M..].copy_from_slice(&acc);
+        }
     }
-    let rest = chunks.into_remainder();
-    let mut pairs = rest.chunks_exact_mut(2);
-    for pair in &mut pairs {
-        chol_solve_lanes::<N, D, 2>(l, pair);
+}
+
+simd::dispatched! {
+    /// Cholesky factorization of compile-time order `D`: the same operations in the same order as
+    /// [`super::ops::cholesky_cols`] (identical results), unrolled.
+    fn cholesky_fixed['a][const N: usize, const D: usize](
+        a: &'a mut SMatrix<f64, N, N>,
+    ) -> Option<f64> {
+        let cols = &mut a.data.0;
+        let (mut dmin, mut dmax) = (f64::INFINITY, 0.0_f64);
+        for k in 0..D {
+            let (left, right) = cols.split_at_mut(k);
+            let ck = &mut right[0];
+            // Left-looking on column k: a[k.., k] -= sum_{j<k} L[k.., j] L[k, j].
+            for cj in left.iter() {
+                let lkj = cj[k];
+                if lkj != 0.0 {
+                    for i in k..D {
+                        ck[i] -= cj[i] * lkj;
+                    }
+                }
+            }
+            let d = ck[k];
+            if !(d > 0.0 && d.is_finite()) {
+                return None;
+            }
+            let l = d.sqrt();
+            dmin = dmin.min(l);
+            dmax = dmax.max(l);
+            ck[k] = l;
+            for v in &mut ck[k + 1..D] {
+                *v /= l;
+            }
+            for v in &mut ck[..k] {
+                *v = 0.0;
+            }
+        }
+        Some(if D == 0 { 1.0 } else { (dmin / dmax).powi(2) })
     }
-    for x in pairs.into_remainder().chunks_exact_mut(1) {
-        chol_solve_lanes::<N, D, 1>(l, x);
+}
+
+simd::dispatched! {
+    /// Cholesky solve with a compile-time order `D` on columns `first..cols` of `b`: the same
+    /// operations on every entry in the same order as [`super::ops::chol_solve_cols`] (identical
+    /// results; where a forward row is all zeros it is skipped, the same values), unrolled. Columns
+    /// are solved `LANES` at a time, transposed into lanes: one column's substitutions are a chain
+    /// of dependent steps, so side by side the chains overlap.
+    fn chol_solve_fixed['a][const N: usize, const D: usize](
+        l: &'a SMatrix<f64, N, N>,
+        b: &'a mut SMatrix<f64, N, N>,
+        first: usize,
+        cols: usize,
+    ) {
+        let xs = &mut b.data.0[first..cols];
+        let mut chunks = xs.chunks_exact_mut(LANES);
+        for chunk in &mut chunks {
+            chol_solve_lanes::<N, D, LANES>(l, chunk);
+        }
+        let rest = chunks.into_remainder();
+        let mut pairs = rest.chunks_exact_mut(2);
+        for pair in &mut pairs {
+            chol_solve_lanes::<N, D, 2>(l, pair);
+        }
+        for x in pairs.into_remainder().chunks_exact_mut(1) {
+            chol_solve_lanes::<N, D, 1>(l, x);
+        }
     }
 }
 
@@ -252,6 +264,7 @@ const LANES: usize = 4;
 
 /// `L Lᵀ X = B` for the `W` columns of `xs` (each `N` long, first `D` entries used), entry
 /// `x[i][w]` of the lane array holding row `i` of column `w`.
+#[inline(always)]
 fn chol_solve_lanes<const N: usize, const D: usize, const W: usize>(
     l: &SMatrix<f64, N, N>,
     xs: &mut [[f64; N]],
