@@ -54,7 +54,7 @@ pub use error::{BoxError, SweepError};
 pub use model::{FnModel, Stage, StageModel, Terminal};
 pub use options::{Backend, FAER_CROSSOVER, Formulation, SweepOptions};
 pub use schedule::GainSchedule;
-pub use tabulated::{ConstantBlocks, Interpolation, KnotSource, Tabulated};
+pub use tabulated::{ConstantBlocks, Interpolation, KnotSource, MatrixRef, StageRef, Tabulated};
 
 /// Runs `$run` with the type alias `$B` set to the compile-time-sized backend
 /// [`linalg::Fixed`] when `(n, m)` is one of the compiled sizes (`n = 2m`, `m = 1..=6`: arms of

@@ -57,15 +57,27 @@ pub(crate) fn check_matrix(
     expected: (usize, usize),
     t: f64,
 ) -> Result<(), SweepError> {
-    if a.shape() != expected {
+    check_entries(what, a.shape(), a.as_slice(), expected, t)
+}
+
+/// [`check_matrix`] for a matrix given as its shape and column-major entries (`data` must hold
+/// exactly `rows · cols` of them).
+pub(crate) fn check_entries(
+    what: &'static str,
+    shape: (usize, usize),
+    data: &[f64],
+    expected: (usize, usize),
+    t: f64,
+) -> Result<(), SweepError> {
+    if shape != expected || data.len() != shape.0 * shape.1 {
         return Err(SweepError::DimensionMismatch {
             t,
             what,
             expected,
-            got: a.shape(),
+            got: shape,
         });
     }
-    if !all_finite(a.as_slice()) {
+    if !all_finite(data) {
         return Err(SweepError::NonFinite { t, what });
     }
     Ok(())
@@ -85,8 +97,16 @@ pub(crate) fn check_symmetric(
     a: &DMatrix<f64>,
     t: f64,
 ) -> Result<(), SweepError> {
-    let n = a.nrows();
-    let v = a.as_slice();
+    check_symmetric_entries(what, a.nrows(), a.as_slice(), t)
+}
+
+/// [`check_symmetric`] for the column-major entries of an `n × n` matrix.
+pub(crate) fn check_symmetric_entries(
+    what: &'static str,
+    n: usize,
+    v: &[f64],
+    t: f64,
+) -> Result<(), SweepError> {
     let scale = v.iter().fold(0.0_f64, |s, x| s.max(x.abs())).max(1.0);
     let mut asym: f64 = 0.0;
     for j in 0..n {

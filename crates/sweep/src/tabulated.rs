@@ -4,7 +4,9 @@
 //! down, so producers working in that order stay ahead of it).
 
 use crate::error::{BoxError, SweepError};
-use crate::model::{Stage, StageModel, bracket_from, check_grid, check_matrix, check_symmetric};
+use crate::model::{
+    Stage, StageModel, bracket_from, check_entries, check_grid, check_symmetric_entries,
+};
 use nalgebra::DMatrix;
 
 /// How [`Tabulated`] interpolates between knots.
@@ -20,13 +22,52 @@ pub enum Interpolation {
     Cubic,
 }
 
+/// One matrix of a borrowed stage: its shape and its entries in column-major order (nalgebra's
+/// layout), e.g. a block of a larger buffer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MatrixRef<'a> {
+    /// `(rows, columns)`.
+    pub shape: (usize, usize),
+    /// `rows · columns` entries, column after column.
+    pub data: &'a [f64],
+}
+
+impl MatrixRef<'_> {
+    /// A `0 × 0` matrix: a block a [`Tabulated`] table holds constant need not be given.
+    pub const EMPTY: MatrixRef<'static> = MatrixRef {
+        shape: (0, 0),
+        data: &[],
+    };
+}
+
+impl<'a> From<&'a DMatrix<f64>> for MatrixRef<'a> {
+    fn from(a: &'a DMatrix<f64>) -> Self {
+        MatrixRef {
+            shape: a.shape(),
+            data: a.as_slice(),
+        }
+    }
+}
+
+/// A knot's stage, borrowed: `F`, `G`, `H_xx`, `H_xτ`, `H_ττ` in that order (a [`Stage`]'s
+/// matrices, or blocks of one buffer holding many knots).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StageRef<'a>(pub [MatrixRef<'a>; 5]);
+
+impl<'a> From<&'a Stage> for StageRef<'a> {
+    fn from(s: &'a Stage) -> Self {
+        StageRef(PICK.map(|pick| pick(s).into()))
+    }
+}
+
 /// The knot stages a [`Tabulated`] model reads.
 pub trait KnotSource {
     /// Number of knots.
     fn knot_count(&self) -> usize;
     /// The stage at knot `k < knot_count()`. May wait until it is available; an error ends the
-    /// sweep with it. The matrices the table holds constant ([`ConstantBlocks`]) are not read.
-    fn knot(&self, k: usize) -> Result<&Stage, BoxError>;
+    /// sweep with it. The matrices the table holds constant ([`ConstantBlocks`]) are not read
+    /// (they may be [`MatrixRef::EMPTY`]).
+    fn knot(&self, k: usize) -> Result<StageRef<'_>, BoxError>;
     /// Computes one knot ahead of need, if the source computes its knots and one is left
     /// (`false` otherwise, the default): [`StageModel::work_ahead`] of a table on this source.
     fn work_ahead(&self) -> bool {
@@ -39,7 +80,7 @@ impl<S: KnotSource + ?Sized> KnotSource for &S {
     fn knot_count(&self) -> usize {
         (**self).knot_count()
     }
-    fn knot(&self, k: usize) -> Result<&Stage, BoxError> {
+    fn knot(&self, k: usize) -> Result<StageRef<'_>, BoxError> {
         (**self).knot(k)
     }
     fn work_ahead(&self) -> bool {
@@ -51,8 +92,8 @@ impl KnotSource for Vec<Stage> {
     fn knot_count(&self) -> usize {
         self.len()
     }
-    fn knot(&self, k: usize) -> Result<&Stage, BoxError> {
-        Ok(&self[k])
+    fn knot(&self, k: usize) -> Result<StageRef<'_>, BoxError> {
+        Ok((&self[k]).into())
     }
 }
 
@@ -169,7 +210,7 @@ impl<S: KnotSource> Tabulated<S> {
         let constant = [f, g, hxx, hxu, huu];
         for (i, block) in constant.iter().enumerate() {
             if let Some(a) = block {
-                check_block(i, a, n, m, t[0])?;
+                check_block(i, a.into(), n, m, t[0])?;
             }
         }
         let validated = vec![false; t.len()];
@@ -245,15 +286,15 @@ impl<S: KnotSource> StageModel for Tabulated<S> {
             t: ts,
             ..
         } = self;
-        let mut window: [&Stage; 4] = [src.knot(j0)?; 4];
+        let mut window: [StageRef<'_>; 4] = [src.knot(j0)?; 4];
         for (i, slot) in window.iter_mut().enumerate().take(len).skip(1) {
             *slot = src.knot((j0 + i).min(last))?;
         }
         for (j, st) in (j0..=last).zip(window) {
             if !validated[j] {
-                for (i, pick) in PICK.iter().enumerate() {
+                for (i, block) in st.0.iter().enumerate() {
                     if constant[i].is_none() {
-                        check_block(i, pick(st), n, m, ts[j])?;
+                        check_block(i, *block, n, m, ts[j])?;
                     }
                 }
                 validated[j] = true;
@@ -266,7 +307,7 @@ impl<S: KnotSource> StageModel for Tabulated<S> {
             &mut out.hxu,
             &mut out.huu,
         ];
-        for ((dst, pick), constant) in outs.into_iter().zip(PICK).zip(constant.iter()) {
+        for (i, (dst, constant)) in outs.into_iter().zip(constant.iter()).enumerate() {
             if let Some(c) = constant {
                 // One whole-slice copy (same shape, checked), not nalgebra's element-by-element
                 // `copy_from`.
@@ -274,16 +315,15 @@ impl<S: KnotSource> StageModel for Tabulated<S> {
                 continue;
             }
             if at_knot {
-                dst.as_mut_slice()
-                    .copy_from_slice(pick(window[0]).as_slice());
+                dst.as_mut_slice().copy_from_slice(window[0].0[i].data);
             } else if cubic {
-                let [a, b, c, d] = window.map(|st| pick(st).as_slice());
+                let [a, b, c, d] = window.map(|st| st.0[i].data);
                 let src = a.iter().zip(b).zip(c.iter().zip(d));
                 for (o, ((&ai, &bi), (&ci, &di))) in dst.as_mut_slice().iter_mut().zip(src) {
                     *o = wts[0] * ai + wts[1] * bi + wts[2] * ci + wts[3] * di;
                 }
             } else {
-                let (a, b) = (pick(window[0]).as_slice(), pick(window[1]).as_slice());
+                let (a, b) = (window[0].0[i].data, window[1].0[i].data);
                 for (o, (&xa, &yb)) in dst.as_mut_slice().iter_mut().zip(a.iter().zip(b)) {
                     *o = xa + wts[1] * (yb - xa);
                 }
@@ -327,10 +367,10 @@ fn check_knots(t: &[f64], stages: usize) -> Result<(), SweepError> {
 }
 
 /// Checks matrix `i` (in [`PICK`] order) as [`Stage::validate`] does.
-fn check_block(i: usize, a: &DMatrix<f64>, n: usize, m: usize, t: f64) -> Result<(), SweepError> {
-    check_matrix(NAMES[i], a, shapes(n, m)[i], t)?;
+fn check_block(i: usize, a: MatrixRef<'_>, n: usize, m: usize, t: f64) -> Result<(), SweepError> {
+    check_entries(NAMES[i], a.shape, a.data, shapes(n, m)[i], t)?;
     if i == 2 || i == 4 {
-        check_symmetric(NAMES[i], a, t)?;
+        check_symmetric_entries(NAMES[i], a.shape.0, a.data, t)?;
     }
     Ok(())
 }
@@ -397,12 +437,12 @@ mod cubic_tests {
         fn knot_count(&self) -> usize {
             self.stages.len()
         }
-        fn knot(&self, k: usize) -> Result<&Stage, BoxError> {
+        fn knot(&self, k: usize) -> Result<StageRef<'_>, BoxError> {
             self.reads.set(self.reads.get() + 1);
             if self.stages[k].f[(0, 0)].is_nan() {
                 return Err("knot not available".into());
             }
-            Ok(&self.stages[k])
+            Ok((&self.stages[k]).into())
         }
     }
 
