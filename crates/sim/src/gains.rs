@@ -388,7 +388,8 @@ fn schedule(
     let swept = if stream_knots && costate_zero && source == StageSource::CubicKnots {
         // F, G at the knots from the nominal's (q0, qd0, qdd0) (module `knots`), computed
         // while the sweep runs: it reads them from tf down, `threads - 1` helpers work ahead.
-        let queue = knots::KnotQueue::new(model, nominal);
+        let mut slab = knots::KnotSlab::new(nominal);
+        let queue = knots::KnotQueue::new(model, nominal, &mut slab);
         let constant = ConstantBlocks {
             hxx: Some(q_w),
             hxu: Some(DMatrix::zeros(nx, n)),

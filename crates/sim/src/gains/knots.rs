@@ -11,27 +11,30 @@
 //! never waits on a helper that has not started, and also one a helper has claimed but not
 //! finished within 50 µs, so a helper that lost its CPU on a busy machine delays it by no more).
 //! A reader with nothing to do (the discrete sweep's recursion waiting for a period) computes
-//! knots from the bottom ([`KnotSource::work_ahead`]), which no one needs soon.
+//! knots from the bottom ([`KnotSource::work_ahead`]), which no one needs soon. The queue's
+//! knots live in one buffer ([`KnotSlab`]), each written in place by the thread that computes
+//! it: no allocation per knot, and one free at the end instead of two per knot (dropping
+//! 4,002 matrices allocated on the helpers' threads took about 0.8 ms for the PUMA-560).
 
 use std::cell::{Cell, RefCell};
-use std::sync::OnceLock;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Mutex, OnceLock, PoisonError};
 use std::time::{Duration, Instant};
 
 use dynamics::{Model, Workspace};
 use nalgebra::DMatrix;
-use sweep::{BoxError, KnotSource, Stage};
+use sweep::{BoxError, KnotSource, MatrixRef, Stage, StageRef};
 
 use crate::error::{Result, SimError};
 use crate::nominal::Nominal;
 
-/// `F`, `G` at knot `k` into `st`.
+/// `F`, `G` at knot `k`, handed to `store`.
 fn linearize_knot(
     model: &Model,
     nominal: &Nominal,
     ws: &mut Workspace,
     k: usize,
-    st: &mut Stage,
+    store: impl FnOnce(&DMatrix<f64>, &DMatrix<f64>),
 ) -> Result<()> {
     let (q, qd, qdd) = (
         nominal.row(&nominal.q, k),
@@ -43,8 +46,7 @@ fn linearize_knot(
         .map_err(|e| {
             SimError::Dynamics(format!("state space at t = {}: {e}", k as f64 * nominal.h))
         })?;
-    st.f.copy_from(&ss.f);
-    st.g.copy_from(&ss.g);
+    store(&ss.f, &ss.g);
     Ok(())
 }
 
@@ -57,7 +59,10 @@ pub(super) fn knot_stages(model: &Model, nominal: &Nominal, threads: usize) -> R
     let run = |first: usize, chunk: &mut [Stage]| -> Result<()> {
         let mut ws = Workspace::new(model);
         for (i, st) in chunk.iter_mut().enumerate() {
-            linearize_knot(model, nominal, &mut ws, first + i, st)?;
+            linearize_knot(model, nominal, &mut ws, first + i, |f, g| {
+                st.f.copy_from(f);
+                st.g.copy_from(g);
+            })?;
         }
         Ok(())
     };
@@ -84,15 +89,63 @@ pub(super) fn knot_stages(model: &Model, nominal: &Nominal, threads: usize) -> R
     Ok(stages)
 }
 
+/// Every knot's `F` then `G` (column-major, `nx² + nx·n` values a knot) in one buffer: one
+/// allocation for all knots, each written in place by the thread that computes it.
+pub(super) struct KnotSlab {
+    values: Vec<f64>,
+    per_knot: usize,
+}
+
+impl KnotSlab {
+    pub(super) fn new(nominal: &Nominal) -> Self {
+        let (n, nx) = (nominal.n, 2 * nominal.n);
+        let per_knot = nx * nx + nx * n;
+        Self {
+            values: vec![0.0; (nominal.intervals + 1) * per_knot],
+            per_knot,
+        }
+    }
+}
+
+/// `F` then `G` into `out` (column-major).
+fn store_f_g(out: &mut [f64], f: &DMatrix<f64>, g: &DMatrix<f64>) {
+    let (out_f, out_g) = out.split_at_mut(f.len());
+    out_f.copy_from_slice(f.as_slice());
+    out_g.copy_from_slice(g.as_slice());
+}
+
+/// A computed knot's `F`, `G`: its place in the slab, or (when that place was taken by a
+/// thread that has not delivered) a buffer of its own.
+enum KnotValues<'a> {
+    Slab(&'a [f64]),
+    Own(Box<[f64]>),
+}
+
+impl KnotValues<'_> {
+    fn as_slice(&self) -> &[f64] {
+        match self {
+            KnotValues::Slab(v) => v,
+            KnotValues::Own(v) => v,
+        }
+    }
+}
+
+/// What a knot's slot holds once set: its values, or the error message.
+type KnotSlot<'a> = OnceLock<std::result::Result<KnotValues<'a>, String>>;
+
 /// The knot linearizations shared by the sweep's thread and helper threads; each knot is computed
 /// once, by whichever thread claims it (claims go from the last knot down, the order in which
-/// the backward sweep reads them).
+/// the backward sweep reads them), into its place in a [`KnotSlab`].
 pub(super) struct KnotQueue<'a> {
     model: &'a Model,
     nominal: &'a Nominal,
-    /// `F`, `G` of each knot once computed (the `H` blocks are empty: the table holds them
+    /// Each knot's `F`, `G` once computed (the `H` blocks are not stored: the table holds them
     /// constant), or the error message.
-    slots: Vec<OnceLock<std::result::Result<Stage, String>>>,
+    slots: Vec<KnotSlot<'a>>,
+    /// Each knot's place in the slab, until the first thread to compute the knot takes it.
+    places: Vec<Mutex<Option<&'a mut [f64]>>>,
+    /// Values a knot (`F`, `G`).
+    per_knot: usize,
     /// Knots not claimed yet: `bottom .. unclaimed`; the next claim is `unclaimed - 1`, the next
     /// claim from below ([`KnotQueue::claim_bottom`]) `bottom`. The two ends are separate
     /// atomics: where they meet, a knot may be claimed from both, and computed twice (the same
@@ -104,12 +157,18 @@ pub(super) struct KnotQueue<'a> {
 }
 
 impl<'a> KnotQueue<'a> {
-    pub(super) fn new(model: &'a Model, nominal: &'a Nominal) -> Self {
+    pub(super) fn new(model: &'a Model, nominal: &'a Nominal, slab: &'a mut KnotSlab) -> Self {
         let nk = nominal.intervals + 1;
         Self {
             model,
             nominal,
             slots: (0..nk).map(|_| OnceLock::new()).collect(),
+            places: slab
+                .values
+                .chunks_exact_mut(slab.per_knot)
+                .map(|place| Mutex::new(Some(place)))
+                .collect(),
+            per_knot: slab.per_knot,
             unclaimed: AtomicUsize::new(nk),
             bottom: AtomicUsize::new(0),
             done: AtomicBool::new(false),
@@ -143,28 +202,54 @@ impl<'a> KnotQueue<'a> {
         self.bottom.load(Ordering::Acquire) <= k && k < self.unclaimed.load(Ordering::Acquire)
     }
 
-    /// Computes claimed knot `k` into its slot.
+    /// Computes claimed knot `k` into its place and sets its slot.
     fn compute(&self, k: usize, ws: &mut Workspace) {
         // Should the linearization panic, the slot still gets an error (set on unwinding), so
         // the sweep's thread does not wait for it forever.
         let _filled = FillOnUnwind(&self.slots[k]);
-        let n = self.nominal.n;
-        let mut st = Stage {
-            f: DMatrix::zeros(2 * n, 2 * n),
-            g: DMatrix::zeros(2 * n, n),
-            hxx: DMatrix::zeros(0, 0),
-            hxu: DMatrix::zeros(0, 0),
-            huu: DMatrix::zeros(0, 0),
-        };
-        let r = linearize_knot(self.model, self.nominal, ws, k, &mut st)
-            .map(|()| st)
-            .map_err(|e| match e {
-                SimError::Dynamics(msg) => msg,
-                other => other.to_string(),
-            });
         // The claimant, or the sweep's thread when it stopped waiting for the claimant: both
-        // compute the same bits, the first to finish sets the slot.
-        let _ = self.slots[k].set(r);
+        // compute the same bits. The first to start takes the knot's place in the slab, the
+        // second computes into a buffer of its own; whichever finishes first sets the slot.
+        let place = self.places[k]
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .take();
+        let r = match place {
+            Some(place) => linearize_knot(self.model, self.nominal, ws, k, |f, g| {
+                store_f_g(place, f, g)
+            })
+            .map(|()| KnotValues::Slab(place)),
+            None => {
+                let mut own = vec![0.0; self.per_knot].into_boxed_slice();
+                linearize_knot(self.model, self.nominal, ws, k, |f, g| {
+                    store_f_g(&mut own, f, g)
+                })
+                .map(|()| KnotValues::Own(own))
+            }
+        };
+        let _ = self.slots[k].set(r.map_err(|e| match e {
+            SimError::Dynamics(msg) => msg,
+            other => other.to_string(),
+        }));
+    }
+
+    /// Knot `k`'s `F`, `G` as a stage (its `H` blocks empty: the table holds them constant).
+    fn stage<'v>(&self, values: &'v [f64]) -> StageRef<'v> {
+        let nx = 2 * self.nominal.n;
+        let (f, g) = values.split_at(nx * nx);
+        StageRef([
+            MatrixRef {
+                shape: (nx, nx),
+                data: f,
+            },
+            MatrixRef {
+                shape: (nx, self.nominal.n),
+                data: g,
+            },
+            MatrixRef::EMPTY,
+            MatrixRef::EMPTY,
+            MatrixRef::EMPTY,
+        ])
     }
 
     /// A helper thread's loop: claims and computes knots until none is left or the sweep is over.
@@ -202,9 +287,9 @@ impl<'a> KnotQueue<'a> {
 }
 
 /// Sets its slot to an error when dropped empty (a panic between claim and store).
-struct FillOnUnwind<'s>(&'s OnceLock<std::result::Result<Stage, String>>);
+struct FillOnUnwind<'s, 'a>(&'s KnotSlot<'a>);
 
-impl Drop for FillOnUnwind<'_> {
+impl Drop for FillOnUnwind<'_, '_> {
     fn drop(&mut self) {
         let _ = self.0.set(Err("the knot linearization panicked".into()));
     }
@@ -231,15 +316,18 @@ impl KnotSource for KnotReader<'_, '_> {
         self.queue.slots.len()
     }
 
-    fn knot(&self, k: usize) -> std::result::Result<&Stage, BoxError> {
+    fn knot(&self, k: usize) -> std::result::Result<StageRef<'_>, BoxError> {
         let q = self.queue;
         let mut waiting_since: Option<Instant> = None;
         loop {
             if let Some(r) = q.slots[k].get() {
-                return r.as_ref().map_err(|msg| {
-                    self.failed.set(Some(k));
-                    msg.clone().into()
-                });
+                return match r {
+                    Ok(values) => Ok(q.stage(values.as_slice())),
+                    Err(msg) => {
+                        self.failed.set(Some(k));
+                        Err(msg.clone().into())
+                    }
+                };
             }
             if q.unclaimed(k) {
                 // Not claimed yet: compute the next claims here until `k` is taken.
@@ -282,26 +370,33 @@ mod tests {
     use super::*;
     use crate::gains::tests::builtin_at_100_hz;
 
-    /// The sweep's thread gets every knot: one no helper has claimed (computed on demand), and
-    /// one a helper claimed but never stores (computed after the wait); both equal the batch
+    /// The sweep's thread gets every knot: one no helper has claimed (computed on demand, in its
+    /// place in the slab), and one a helper claimed but never stores (computed after the wait,
+    /// into a buffer of its own: the helper holds the knot's place); both equal the batch
     /// linearization bit for bit.
     #[test]
     fn the_reader_computes_unclaimed_knots_and_those_of_a_stalled_helper() {
         let (_, robot, nominal) = builtin_at_100_hz();
         let batch = knot_stages(&robot.control, &nominal, 1).unwrap();
-        let queue = KnotQueue::new(&robot.control, &nominal);
-        // A "helper" claims the last knot and stalls.
+        let mut slab = KnotSlab::new(&nominal);
+        let queue = KnotQueue::new(&robot.control, &nominal, &mut slab);
+        let same = |st: StageRef<'_>, b: &Stage| {
+            st.0[0].data == b.f.as_slice() && st.0[1].data == b.g.as_slice()
+        };
+        // A "helper" claims the last knot, takes its place in the slab and stalls.
         let last = queue.claim().unwrap();
         assert_eq!(last, nominal.intervals);
+        let taken = queue.places[last].lock().unwrap().take();
+        assert!(taken.is_some());
         let reader = queue.reader();
         let start = Instant::now();
         let st = reader.knot(last).unwrap();
         assert!(start.elapsed() >= STOP_WAITING);
-        assert_eq!((&st.f, &st.g), (&batch[last].f, &batch[last].g));
+        assert!(same(st, &batch[last]));
         // Knots below are unclaimed: the reader claims down to the one it needs.
         let k = last - 3;
         let st = reader.knot(k).unwrap();
-        assert_eq!((&st.f, &st.g), (&batch[k].f, &batch[k].g));
+        assert!(same(st, &batch[k]));
         assert_eq!(queue.unclaimed.load(Ordering::Acquire), k);
         assert_eq!(reader.failed_knot(), None);
         assert_eq!(reader.knot_count(), nominal.intervals + 1);
@@ -313,7 +408,7 @@ mod tests {
         assert_eq!(ahead, k);
         for j in 0..k {
             let st = reader.knot(j).unwrap();
-            assert_eq!((&st.f, &st.g), (&batch[j].f, &batch[j].g), "knot {j}");
+            assert!(same(st, &batch[j]), "knot {j}");
         }
         assert!(!reader.work_ahead());
     }
