@@ -543,7 +543,7 @@ pub(crate) mod tests {
 
     /// The knots handed to the sweep while it runs, on 1, 2 or 3 threads, give the gains of the
     /// knots computed first, bit for bit (each knot is the same pure computation whichever
-    /// thread does it).
+    /// thread does it), and so does the baseline build of the kernels.
     #[test]
     fn streamed_knots_give_the_batch_gains_for_every_thread_count() {
         let (s, robot, nominal) = builtin_at_100_hz();
@@ -563,43 +563,22 @@ pub(crate) mod tests {
                 .unwrap()
             };
             let batch = run(1, false);
-            for threads in [1, 2, 3] {
-                let streamed = run(threads, true);
-                assert_eq!(streamed.k1, batch.k1, "{method:?}, {threads} threads");
-                assert_eq!(streamed.k2, batch.k2, "{method:?}, {threads} threads");
-            }
-        }
-    }
-
-    /// The kernels built for the CPU's best instruction set (`simd`: AVX2 here) give the
-    /// baseline build's gains, bit for bit, end to end (knot linearizations and both sweeps; on
-    /// the calling thread, where the choice is made).
-    #[test]
-    fn the_accelerated_build_gives_the_baseline_gains() {
-        let (s, robot, nominal) = builtin_at_100_hz();
-        for method in [SweepMethod::Continuous, SweepMethod::Discrete] {
-            let opts = sweep_options(method);
-            let run = || {
-                gain_schedule_threads(
-                    &robot.control,
-                    &s,
-                    &nominal,
-                    method,
-                    &opts,
-                    StageSource::CubicKnots,
-                    1,
-                )
-                .unwrap()
-            };
-            let base = simd::with_arch(simd::baseline(), run);
-            let best = run();
+            // The kernels built for the CPU's best instruction set (`simd`: AVX2 where present)
+            // give the baseline build's gains bit for bit, end to end (knot linearizations and
+            // sweep; the choice is made on the calling thread).
+            let base = simd::with_arch(simd::baseline(), || run(1, false));
             let bits = |ks: &[DMatrix<f64>]| -> Vec<u64> {
                 ks.iter()
                     .flat_map(|k| k.iter().map(|v| v.to_bits()))
                     .collect()
             };
-            assert_eq!(bits(&best.k1), bits(&base.k1), "{method:?}: K1");
-            assert_eq!(bits(&best.k2), bits(&base.k2), "{method:?}: K2");
+            assert_eq!(bits(&base.k1), bits(&batch.k1), "{method:?}: baseline K1");
+            assert_eq!(bits(&base.k2), bits(&batch.k2), "{method:?}: baseline K2");
+            for threads in [1, 2, 3] {
+                let streamed = run(threads, true);
+                assert_eq!(streamed.k1, batch.k1, "{method:?}, {threads} threads");
+                assert_eq!(streamed.k2, batch.k2, "{method:?}, {threads} threads");
+            }
         }
     }
 
