@@ -321,8 +321,8 @@ pub fn knot_linearizations(model: &Model, nominal: &Nominal, threads: usize) -> 
 /// Threads of [`gain_schedule`]: the sweep's own plus one helper (the gains do not depend on
 /// the thread count, bit for bit). Measured on the built-in scenario (BENCHMARKS.md, idle 2-core
 /// machine): continuous, the helper linearizes knots ahead of the sweep, 33.0 -> 18.4 ms;
-/// discrete, it discretizes whole periods ahead of the recursion (knots included), 41.9 ->
-/// 24.1 ms. On one CPU the sweep's thread computes whatever the helper has not claimed, so
+/// discrete, it discretizes whole periods ahead of the recursion (knots included), 39.0 ->
+/// 22.7 ms. On one CPU the sweep's thread computes whatever the helper has not claimed, so
 /// nothing is lost but the helper's start.
 pub const DEFAULT_LINEARIZATION_THREADS: usize = 2;
 
