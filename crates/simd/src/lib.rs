@@ -76,7 +76,8 @@ pub fn with_arch<R>(arch: pulp::Arch, f: impl FnOnce() -> R) -> R {
 }
 
 /// Declares a function whose body is built for each instruction set and run in the build of
-/// [`arch`] (the call costs a thread-local read and a branch).
+/// [`arch`] (a call costs a thread-local read, a load of the detected choice and a call that is
+/// not inlined: a few nanoseconds, too much for kernels of a few dozen operations).
 ///
 /// `fn name[lifetimes][const parameters](args) -> ret { body }`: the lifetimes the argument
 /// types borrow with (named: `&'a mut [f64]`), then the `const N: usize` parameters (no type
@@ -112,4 +113,33 @@ macro_rules! dispatched {
     };
     (@ret) => { () };
     (@ret $ret:ty) => { $ret };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `with_arch` sets the choice on this thread only, nests, and restores the previous one
+    /// when its closure returns or panics.
+    #[test]
+    fn with_arch_is_scoped_to_its_closure_and_thread() {
+        let default = arch();
+        with_arch(baseline(), || {
+            assert!(!is_accelerated());
+            let other = std::thread::spawn(|| matches!(arch(), pulp::Arch::Scalar))
+                .join()
+                .unwrap();
+            assert_eq!(other, matches!(default, pulp::Arch::Scalar));
+            with_arch(default, || {
+                assert_eq!(is_accelerated(), !matches!(default, pulp::Arch::Scalar))
+            });
+            assert!(!is_accelerated());
+        });
+        let caught = std::panic::catch_unwind(|| with_arch(baseline(), || panic!("inside")));
+        assert!(caught.is_err());
+        assert_eq!(
+            matches!(arch(), pulp::Arch::Scalar),
+            matches!(default, pulp::Arch::Scalar)
+        );
+    }
 }
