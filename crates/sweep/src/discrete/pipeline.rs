@@ -34,17 +34,17 @@ const BOARD: usize = 32;
 /// claim itself) before computing it too.
 const STOP_WAITING: Duration = Duration::from_micros(50);
 
-/// One board slot: the discretization of period `period - 1` (`period = 0`: none yet), or the
-/// error its stage evaluation gave.
+/// One board slot: the discretization of the period its cell says was delivered, or the error
+/// its stage evaluation gave.
 struct Slot<B: LinAlg> {
-    period: usize,
     zoh: Box<Zoh<B>>,
     err: Option<SweepError>,
 }
 
-/// A slot and, readable without its lock, the `period` it last received (the recursion's thread
-/// polls it while it waits; polling the lock moved the line between the cores at every poll).
-/// Aligned to two cache lines so that neighbouring slots do not share one.
+/// A slot and, readable without its lock, `j + 1` for the period `j` it last received (`0`:
+/// none yet). The recursion's thread polls it while it waits (polling the lock moved the line
+/// between the cores at every poll). Aligned to two cache lines so that neighbouring slots do
+/// not share one.
 #[repr(align(128))]
 struct SlotCell<B: LinAlg> {
     delivered: AtomicUsize,
@@ -69,7 +69,6 @@ impl<B: LinAlg> Board<B> {
                 .map(|_| SlotCell {
                     delivered: AtomicUsize::new(0),
                     slot: Mutex::new(Slot {
-                        period: 0,
                         zoh: Box::new(Zoh::new(n, m)),
                         err: None,
                     }),
@@ -123,7 +122,6 @@ impl<B: LinAlg> Board<B> {
             }
             Err(e) => slot.err = Some(e),
         }
-        slot.period = j + 1;
         self.slots[j % self.slots.len()]
             .delivered
             .store(j + 1, Ordering::Release);
