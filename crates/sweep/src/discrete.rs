@@ -86,8 +86,9 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
     opts: &SweepOptions,
     keep_trace: bool,
 ) -> Result<(GainSchedule, Option<RiccatiTrace>), SweepError> {
-    let mut rec = Recursion::<B>::new(model, terminal, grid, opts, keep_trace)?;
-    let mut periods = Discretizer::<B, _>::new(model, grid, opts.steps_for(rec.h));
+    let problem = Checked::new(model, terminal, grid, opts)?;
+    let mut rec = Recursion::<B>::new(problem, terminal, grid, opts, keep_trace);
+    let mut periods = Discretizer::<B, _>::new(model, grid, opts.steps_for(problem.h));
     for idx in (0..grid.len() - 1).rev() {
         periods.period(idx)?;
         rec.step(idx, grid[idx], &periods.zoh.out)?;
@@ -103,8 +104,6 @@ pub(crate) struct Recursion<'o, B: LinAlg> {
     sched: GainSchedule,
     trace: Option<RiccatiTrace>,
     opts: &'o SweepOptions,
-    /// The period `h` of the uniform grid.
-    pub h: f64,
     n: usize,
     p: usize,
     nk: usize,
@@ -112,17 +111,40 @@ pub(crate) struct Recursion<'o, B: LinAlg> {
     in_window: bool,
 }
 
-impl<'o, B: LinAlg> Recursion<'o, B> {
-    /// Checks the problem and sets the terminal values `S_N = S_f`, `R_N = ψ_xᵀ`, `Q_N = 0`.
+/// A discrete problem that passed its checks: dimensions `(n, m, p)` and the grid's period.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Checked {
+    n: usize,
+    m: usize,
+    p: usize,
+    /// The period of the uniform grid.
+    pub h: f64,
+}
+
+impl Checked {
+    /// Checks the model, terminal data, grid (uniform) and options.
     pub fn new<Mdl: StageModel + ?Sized>(
         model: &Mdl,
         terminal: &Terminal,
         grid: &[f64],
-        opts: &'o SweepOptions,
-        keep_trace: bool,
+        opts: &SweepOptions,
     ) -> Result<Self, SweepError> {
         let (n, m, p) = validate_problem(model, terminal, grid, opts)?;
         let h = uniform_period(grid)?;
+        Ok(Self { n, m, p, h })
+    }
+}
+
+impl<'o, B: LinAlg> Recursion<'o, B> {
+    /// The terminal values `S_N = S_f`, `R_N = ψ_xᵀ`, `Q_N = 0` of a checked problem.
+    pub fn new(
+        problem: Checked,
+        terminal: &Terminal,
+        grid: &[f64],
+        opts: &'o SweepOptions,
+        keep_trace: bool,
+    ) -> Self {
+        let Checked { n, m, p, .. } = problem;
         let nk = grid.len();
         let mut w = Work::<B> {
             s: B::zeros(n, n),
@@ -150,14 +172,13 @@ impl<'o, B: LinAlg> Recursion<'o, B> {
             sched: GainSchedule::zeros(grid, m, n, p),
             trace: keep_trace.then(|| RiccatiTrace::zeros(grid, n, p)),
             opts,
-            h,
             n,
             p,
             nk,
             in_window: p > 0,
         };
         rec.record(nk - 1);
-        Ok(rec)
+        rec
     }
 
     fn record(&mut self, idx: usize) {

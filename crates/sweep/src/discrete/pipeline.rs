@@ -18,8 +18,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Mutex, MutexGuard, PoisonError};
 use std::time::{Duration, Instant};
 
-use super::{Recursion, uniform_period};
-use crate::continuous::validate_problem;
+use super::{Checked, Recursion};
 use crate::error::SweepError;
 use crate::linalg::LinAlg;
 use crate::model::{StageModel, Terminal};
@@ -176,8 +175,8 @@ where
     }
     // The problem is checked before any thread starts; the recursion's state (the schedule's
     // 2 x 2,001 matrices for the PUMA-560) is allocated while the helpers start.
-    validate_problem(&*model, terminal, grid, opts)?;
-    let steps = opts.steps_for(uniform_period(grid)?);
+    let problem = Checked::new(&*model, terminal, grid, opts)?;
+    let steps = opts.steps_for(problem.h);
     let periods = grid.len() - 1;
     let board = Board::<B>::new(periods, dims.0, dims.1);
     std::thread::scope(|s| {
@@ -190,10 +189,9 @@ where
             .collect();
         let result = {
             let _finish = Finish(&board.done);
-            Recursion::<B>::new(&*model, terminal, grid, opts, false).and_then(|mut rec| {
-                recurse(&mut rec, &board, Discretizer::new(model, grid, steps), grid)?;
-                Ok(rec.finish().0)
-            })
+            let mut rec = Recursion::<B>::new(problem, terminal, grid, opts, false);
+            recurse(&mut rec, &board, Discretizer::new(model, grid, steps), grid)
+                .map(|()| rec.finish().0)
         };
         // A helper that panicked delivered nothing the recursion used: it computed those periods
         // itself (after the wait), so a panic there does not change the result.
