@@ -64,6 +64,8 @@ struct Work<B: LinAlg> {
     q: B::Mat,
     sphi: B::Mat,
     sgam: B::Mat,
+    /// `Γᵀ` of the period (used three times).
+    gt: B::Mat,
     w: B::Mat,
     l: B::Mat,
     kx: B::Mat,
@@ -71,7 +73,8 @@ struct Work<B: LinAlg> {
     kv: B::Mat,
     acl: B::Mat,
     qn: B::Mat,
-    z: B::Mat,
+    /// `R kvt` (the transpose of `K1 - K_x`).
+    rk: B::Mat,
     zt: B::Mat,
     kvt: B::Mat,
     k1: B::Mat,
@@ -152,6 +155,7 @@ impl<'o, B: LinAlg> Recursion<'o, B> {
             q: B::zeros(p, p),
             sphi: B::zeros(n, n),
             sgam: B::zeros(n, m),
+            gt: B::zeros(m, n),
             w: B::zeros(m, m),
             l: B::zeros(m, n),
             kx: B::zeros(m, n),
@@ -159,7 +163,7 @@ impl<'o, B: LinAlg> Recursion<'o, B> {
             kv: B::zeros(m, p),
             acl: B::zeros(n, n),
             qn: B::zeros(p, p),
-            z: B::zeros(p, n),
+            rk: B::zeros(n, m),
             zt: B::zeros(n, p),
             kvt: B::zeros(p, m),
             k1: B::zeros(m, n),
@@ -195,13 +199,14 @@ impl<'o, B: LinAlg> Recursion<'o, B> {
         let (n, p, nk, opts) = (self.n, self.p, self.nk, self.opts);
         let w = &mut self.w;
         // W = R_d + ΓᵀS'Γ, L = N_dᵀ + ΓᵀS'Φ.
+        la::transpose_into::<B>(&mut w.gt, &d.gam);
         B::mul(&mut w.sgam, false, 1.0, &w.s, false, &d.gam);
         B::mul(&mut w.sphi, false, 1.0, &w.s, false, &d.phi);
         la::copy::<B>(&mut w.w, &d.rd);
-        B::mul(&mut w.w, true, 1.0, &d.gam, true, &w.sgam);
+        B::mul(&mut w.w, true, 1.0, &w.gt, false, &w.sgam);
         la::symmetrize::<B>(&mut w.w);
         la::transpose_into::<B>(&mut w.l, &d.nd);
-        B::mul(&mut w.l, true, 1.0, &d.gam, true, &w.sphi);
+        B::mul(&mut w.l, true, 1.0, &w.gt, false, &w.sphi);
         if la::cholesky::<B>(&mut w.w).is_none() {
             return Err(SweepError::NotPositiveDefinite {
                 t: tk,
@@ -218,7 +223,7 @@ impl<'o, B: LinAlg> Recursion<'o, B> {
         B::mul_tn_symmetric(&mut w.s, true, -1.0, &w.l, &w.kx);
         debug_assert!(la::is_symmetric::<B>(&w.s));
         if p > 0 {
-            B::mul(&mut w.gtr, false, 1.0, &d.gam, true, &w.r);
+            B::mul(&mut w.gtr, false, 1.0, &w.gt, false, &w.r);
             la::copy::<B>(&mut w.kv, &w.gtr);
             la::chol_solve::<B>(&w.w, &mut w.kv);
             // Q_k = Q' - (ΓᵀR')ᵀK_ν.
@@ -260,8 +265,9 @@ impl<'o, B: LinAlg> Recursion<'o, B> {
                     rcond: rc.unwrap_or(0.0),
                 });
             }
-            la::transpose_into::<B>(&mut w.z, &w.r);
-            B::mul(&mut w.k1, true, 1.0, &w.kvt, true, &w.z);
+            // kvtᵀRᵀ as the transpose of R kvt (no transposed operands).
+            B::mul(&mut w.rk, false, 1.0, &w.r, false, &w.kvt);
+            la::add_transposed::<B>(&mut w.k1, &w.rk);
             la::transpose_into::<B>(&mut w.k2, &w.kvt);
             la::scale::<B>(&mut w.k2, -1.0);
         }

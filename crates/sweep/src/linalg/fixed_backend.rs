@@ -411,7 +411,13 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
     fn transpose_into(dst: &mut Self::Mat, src: &Self::Mat) {
         // The whole buffer: the logical `c × r` block of `dst` is the transposed logical block
         // of `src`; entries outside the logical shapes are never read.
-        dst.m = src.m.transpose();
+        // In place, by fixed-size moves (no temporary matrix to build and copy).
+        let (d, s) = (&mut dst.m.data.0, &src.m.data.0);
+        for (i, di) in d.iter_mut().enumerate() {
+            for (j, v) in di.iter_mut().enumerate() {
+                *v = s[j][i];
+            }
+        }
     }
     fn symmetrize(a: &mut Self::Mat) {
         symmetrize_block(&mut a.m.data.0, 0, a.r);
@@ -532,6 +538,21 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
             }
         } else {
             super::ops::load_packed_cols::<Self>(dst, src);
+        }
+    }
+    fn store_packed(src: &Self::Mat, dst: &mut [f64]) {
+        // Fixed-length column moves (the gains, `M × N`, at every discrete step), not one
+        // `memcpy` call per column.
+        let (r, c) = (src.r, src.c);
+        if r == N {
+            dst[..N * c].copy_from_slice(&src.m.as_slice()[..N * c]);
+        } else if r == M {
+            for (d, s) in dst.chunks_exact_mut(M).zip(&src.m.data.0).take(c) {
+                let s: &[f64; M] = s[..M].try_into().expect("M <= N");
+                d.copy_from_slice(s);
+            }
+        } else {
+            super::ops::store_packed_cols::<Self>(src, dst);
         }
     }
     fn load_packed_transposed(dst: &mut Self::Mat, src: &[f64]) {

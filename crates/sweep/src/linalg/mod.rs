@@ -121,4 +121,8 @@ pub(crate) trait LinAlg {
     fn load_packed_transposed(dst: &mut Self::Mat, src: &[f64]) {
         ops::load_packed_transposed_elems::<Self>(dst, src)
     }
+    /// `dst = src` into packed column-major data of `src`'s shape (leading dimension = rows).
+    fn store_packed(src: &Self::Mat, dst: &mut [f64]) {
+        ops::store_packed_cols::<Self>(src, dst)
+    }
 }

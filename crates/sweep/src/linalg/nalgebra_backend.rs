@@ -93,6 +93,10 @@ impl<S: Buffer> LinAlg for Nalgebra<S> {
         let len = dst.r * dst.c;
         dst.buf.data_mut()[..len].copy_from_slice(&src[..len]);
     }
+    fn store_packed(src: &Self::Mat, dst: &mut [f64]) {
+        let len = src.r * src.c;
+        dst[..len].copy_from_slice(&src.buf.data()[..len]);
+    }
     fn mul(c: &mut Self::Mat, acc: bool, alpha: f64, a: &Self::Mat, ta: bool, b: &Self::Mat) {
         let (ar, ac) = if ta { (a.c, a.r) } else { (a.r, a.c) };
         debug_assert_eq!((c.r, c.c, ac), (ar, b.c, b.r));

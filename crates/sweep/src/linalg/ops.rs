@@ -118,6 +118,18 @@ pub(crate) fn transpose_into_elems<B: LinAlg + ?Sized>(dst: &mut B::Mat, src: &B
     }
 }
 
+/// `dst += srcᵀ` (`dst` of the transposed shape).
+pub(crate) fn add_transposed<B: LinAlg>(dst: &mut B::Mat, src: &B::Mat) {
+    let (r, c) = B::shape(src);
+    for j in 0..c {
+        let s = B::col(src, j);
+        for i in 0..r {
+            let v = get::<B>(dst, j, i) + s[i];
+            set::<B>(dst, j, i, v);
+        }
+    }
+}
+
 /// `y += a₁k₁ + a₂k₂ + a₃k₃ + a₄k₄`, the four terms added in that order (the RK4 update).
 pub(crate) fn axpy4<B: LinAlg>(y: &mut B::Mat, a: [f64; 4], k: [&B::Mat; 4]) {
     B::axpy4(y, a, k)
@@ -127,15 +139,27 @@ pub(crate) fn axpy4<B: LinAlg>(y: &mut B::Mat, a: [f64; 4], k: [&B::Mat; 4]) {
 pub(crate) fn max_abs<B: LinAlg>(a: &B::Mat) -> f64 {
     // For f64 without its sign bit the bit patterns order as the magnitudes, and every
     // non-finite value (inf, NaN) lies at or above the exponent mask: one branch-free integer
-    // max over the entries (this runs after every RK4 step).
+    // max over the entries (this runs after every RK4 step and every discrete step), in four
+    // independent lanes so that the compare-and-select chains overlap; the patterns stay below
+    // 2^63, so signed and unsigned order agree.
     const SIGN: u64 = 1 << 63;
     const EXP: u64 = 0x7ff0_0000_0000_0000;
+    let magnitude = |v: &f64| (v.to_bits() & !SIGN) as i64;
     let (_, c) = B::shape(a);
-    let top = (0..c).fold(0_u64, |acc, j| {
-        B::col(a, j)
-            .iter()
-            .fold(acc, |acc, v| acc.max(v.to_bits() & !SIGN))
-    });
+    let mut lanes = [0_i64; 4];
+    for j in 0..c {
+        let col = B::col(a, j);
+        let mut quads = col.chunks_exact(4);
+        for q in &mut quads {
+            for (top, v) in lanes.iter_mut().zip(q) {
+                *top = (*top).max(magnitude(v));
+            }
+        }
+        for (top, v) in lanes.iter_mut().zip(quads.remainder()) {
+            *top = (*top).max(magnitude(v));
+        }
+    }
+    let top = lanes.into_iter().fold(0, i64::max) as u64;
     if top >= EXP {
         f64::NAN
     } else {
@@ -176,9 +200,15 @@ pub(crate) fn load_packed_transposed_elems<B: LinAlg + ?Sized>(dst: &mut B::Mat,
 
 /// Copies `src` into an nalgebra matrix of the same shape.
 pub(crate) fn store<B: LinAlg>(src: &B::Mat, dst: &mut DMatrix<f64>) {
-    let r = dst.nrows();
-    for j in 0..dst.ncols() {
-        dst.as_mut_slice()[j * r..(j + 1) * r].copy_from_slice(B::col(src, j));
+    debug_assert_eq!(B::shape(src), dst.shape());
+    B::store_packed(src, dst.as_mut_slice())
+}
+
+/// [`LinAlg::store_packed`] column by column (the default).
+pub(crate) fn store_packed_cols<B: LinAlg + ?Sized>(src: &B::Mat, dst: &mut [f64]) {
+    let (r, c) = B::shape(src);
+    for (j, d) in dst.chunks_exact_mut(r.max(1)).take(c).enumerate() {
+        d.copy_from_slice(B::col(src, j));
     }
 }
 

@@ -22,12 +22,19 @@ pub(crate) fn is_shift_top<B: LinAlg>(a: &B::Mat) -> bool {
         return false;
     }
     let m = r / 2;
-    (0..c).all(|j| {
+    // Branch-free, as an OR of bit patterns (this runs on every stage load, and the answer is
+    // nearly always yes): `v - e` is `±0` exactly when `v == e` (also for NaN and infinities),
+    // and shifting out the sign bit leaves 0 for both zeros.
+    let miss = (0..c).fold(0_u64, |acc, j| {
         B::col(a, j)[..m]
             .iter()
             .enumerate()
-            .all(|(i, &v)| v == if j == m + i { 1.0 } else { 0.0 })
-    })
+            .fold(acc, |acc, (i, &v)| {
+                let e = if i + m == j { 1.0 } else { 0.0 };
+                acc | ((v - e).to_bits() << 1)
+            })
+    });
+    miss == 0
 }
 
 /// `g` (n×m, `n = 2m`) has its top `m` rows exactly zero.
@@ -36,7 +43,9 @@ pub(crate) fn is_zero_top<B: LinAlg>(g: &B::Mat) -> bool {
     if r != 2 * c || c == 0 {
         return false;
     }
-    (0..c).all(|j| B::col(g, j)[..c].iter().all(|&v| v == 0.0))
+    (0..c).fold(true, |ok, j| {
+        B::col(g, j)[..c].iter().fold(ok, |ok, &v| ok & (v == 0.0))
+    })
 }
 
 /// Default of [`LinAlg::mul_shift_top`]: the general product.
@@ -55,4 +64,79 @@ pub(crate) fn gram_zero_top_general<B: LinAlg + ?Sized>(
     super::ops::solve_factor::<B>(l, l_diag, y);
     B::mul(d, false, 1.0, g, false, y);
     B::symmetrize(d);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linalg::{Fixed, NalgebraStack, ops};
+    use nalgebra::DMatrix;
+
+    /// `[[0, I], [X, Y]]` (n = 4) with `X`, `Y` arbitrary.
+    fn shift(n: usize) -> DMatrix<f64> {
+        let m = n / 2;
+        DMatrix::from_fn(n, n, |i, j| match i < m {
+            true if j == i + m => 1.0,
+            true => 0.0,
+            false => 0.5 + (i * n + j) as f64,
+        })
+    }
+
+    fn detected<B: LinAlg>(a: &DMatrix<f64>) -> bool {
+        let mut x = B::zeros(a.nrows(), a.ncols());
+        ops::load::<B>(&mut x, a);
+        is_shift_top::<B>(&x)
+    }
+
+    /// Exactly `[0 | I]` on top, `-0.0` counting as zero; anything else (a one's neighbour,
+    /// `-1`, NaN, an infinity, a tiny entry) is not.
+    #[test]
+    fn shift_top_is_an_exact_test() {
+        for n in [2, 4] {
+            let a = shift(n);
+            assert!(detected::<NalgebraStack>(&a) && detected::<Fixed<4, 2>>(&a));
+            let mut z = a.clone();
+            z[(0, 0)] = -0.0;
+            assert!(detected::<NalgebraStack>(&z) && detected::<Fixed<4, 2>>(&z));
+            let m = n / 2;
+            for (i, j, v) in [
+                (0, m, 1.0 + f64::EPSILON),
+                (0, m, -1.0),
+                (0, m, f64::NAN),
+                (0, 0, f64::INFINITY),
+                (m - 1, 0, f64::from_bits(1)),
+                (0, m, 0.0),
+            ] {
+                let mut b = a.clone();
+                b[(i, j)] = v;
+                assert!(!detected::<NalgebraStack>(&b), "n = {n}, ({i}, {j}) = {v}");
+                assert!(!detected::<Fixed<4, 2>>(&b), "n = {n}, ({i}, {j}) = {v}");
+            }
+        }
+        assert!(!detected::<NalgebraStack>(&DMatrix::zeros(3, 3)));
+    }
+
+    /// The fixed backend's packed store and `add_transposed` equal the column-wise defaults.
+    #[test]
+    fn packed_store_and_transposed_add_match_the_defaults() {
+        type F = Fixed<4, 2>;
+        for (r, c) in [(4, 2), (2, 4), (3, 3), (2, 2)] {
+            let a = DMatrix::from_fn(r, c, |i, j| 1.0 + (i * 7 + j) as f64 / 3.0);
+            let mut x = F::zeros(r, c);
+            ops::load::<F>(&mut x, &a);
+            let mut fixed = vec![0.0; r * c];
+            F::store_packed(&x, &mut fixed);
+            let mut default = vec![0.0; r * c];
+            ops::store_packed_cols::<F>(&x, &mut default);
+            assert_eq!(fixed, a.as_slice());
+            assert_eq!(default, a.as_slice());
+            let b = DMatrix::from_fn(c, r, |i, j| -2.0 + (i + 3 * j) as f64);
+            let mut y = F::zeros(c, r);
+            ops::load::<F>(&mut y, &b);
+            ops::add_transposed::<F>(&mut y, &x);
+            let mut got = DMatrix::zeros(c, r);
+            ops::store::<F>(&y, &mut got);
+            assert_eq!(got, &b + a.transpose());
+        }
+    }
 }
