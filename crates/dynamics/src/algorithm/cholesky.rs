@@ -72,6 +72,23 @@ pub fn cholesky_solve_in_place<S: Real>(l: &[S], n: usize, b: &mut [S]) {
 /// order as [`cholesky_solve_in_place`] on each column, so the same bits.
 pub fn cholesky_solve_rows_in_place(l: &[f64], n: usize, x: &mut [f64]) {
     let w = x.len() / n.max(1);
+    // The state space of common arms (`[-C | -B | I]`, `w = 3n`, at every knot of a gain
+    // schedule): with constant trip counts the loops unroll.
+    match (n, w) {
+        (6, 18) => solve_block::<6, 18>(l, x),
+        (7, 21) => solve_block::<7, 21>(l, x),
+        _ => solve_block_dyn(l, n, w, x),
+    }
+}
+
+#[inline(always)]
+fn solve_block<const N: usize, const W: usize>(l: &[f64], x: &mut [f64]) {
+    solve_block_dyn(l, N, W, x)
+}
+
+#[inline(always)]
+fn solve_block_dyn(l: &[f64], n: usize, w: usize, x: &mut [f64]) {
+    let (l, x) = (&l[..n * n], &mut x[..n * w]);
     for i in 0..n {
         let (done, rest) = x.split_at_mut(i * w);
         let xi = &mut rest[..w];
@@ -210,6 +227,36 @@ mod row_solve_tests {
             cholesky_solve_in_place(&l, n, &mut col);
             for i in 0..n {
                 assert_eq!(x[i * w + j].to_bits(), col[i].to_bits(), "({i}, {j})");
+            }
+        }
+    }
+
+    /// The fixed-size blocks (`n = 6, 7` with `3n` right-hand sides) are the column solve too.
+    #[test]
+    fn fixed_size_row_solves_match_the_column_solve() {
+        for n in [5, 6, 7] {
+            let a: Vec<f64> = (0..n * n)
+                .map(|k| {
+                    let (i, j) = (k / n, k % n);
+                    if i == j {
+                        3.0 + (i as f64).sqrt()
+                    } else {
+                        0.3 / (1.0 + (i + j) as f64)
+                    }
+                })
+                .collect();
+            let mut l = a.clone();
+            cholesky_in_place(&mut l, n).unwrap();
+            let w = 3 * n;
+            let b: Vec<f64> = (0..n * w).map(|k| (k as f64 * 0.61).cos()).collect();
+            let mut x = b.clone();
+            cholesky_solve_rows_in_place(&l, n, &mut x);
+            for j in 0..w {
+                let mut col: Vec<f64> = (0..n).map(|i| b[i * w + j]).collect();
+                cholesky_solve_in_place(&l, n, &mut col);
+                for i in 0..n {
+                    assert_eq!(x[i * w + j].to_bits(), col[i].to_bits(), "n {n} ({i}, {j})");
+                }
             }
         }
     }

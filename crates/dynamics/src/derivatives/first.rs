@@ -174,33 +174,49 @@ impl Workspace {
             }
         }
         cholesky_solve_rows_in_place(&self.data.chol, n, &mut d.ss_rhs);
-        // Column-major F (2n x 2n) and G (2n x n): rows n.. of column j are column j of the
-        // solution block.
-        let nx = 2 * n;
         let x = &d.ss_rhs;
         let ss = &mut d.ss;
-        let f = ss.f.as_mut_slice();
-        f.fill(0.0);
-        for (j, col) in f.chunks_exact_mut(nx).enumerate() {
-            if j >= n {
-                col[j - n] = 1.0;
-            }
-            for (i, v) in col[n..].iter_mut().enumerate() {
-                *v = x[i * w + j];
-            }
-        }
-        for (j, col) in ss.g.as_mut_slice().chunks_exact_mut(nx).enumerate() {
-            col[..n].fill(0.0);
-            for (i, v) in col[n..].iter_mut().enumerate() {
-                *v = x[i * w + 2 * n + j];
-            }
+        let (f, g) = (ss.f.as_mut_slice(), ss.g.as_mut_slice());
+        match n {
+            6 => assemble_state_space_fixed::<6>(x, f, g),
+            _ => assemble_state_space(n, x, f, g),
         }
         // F, G are finite when the solution block is (the rest are the constants 0 and 1).
-        if !x.iter().all(|v| v.is_finite()) {
+        // Branch-free (every knot of a gain schedule passes here).
+        if !x.iter().fold(true, |ok, v| ok & v.is_finite()) {
             return Err(DynamicsError::NonFiniteOutput {
                 what: "state_space",
             });
         }
         Ok(&self.deriv.ss)
     }
+}
+
+/// Column-major `F` (2n x 2n) and `G` (2n x n) from the row-major solution block
+/// `x = [-A⁻¹C | -A⁻¹B | A⁻¹]` (`n x 3n`): rows `n..` of column `j` are column `j` of the block.
+#[inline(always)]
+fn assemble_state_space(n: usize, x: &[f64], f: &mut [f64], g: &mut [f64]) {
+    let (nx, w) = (2 * n, 3 * n);
+    f.fill(0.0);
+    for (j, col) in f.chunks_exact_mut(nx).enumerate() {
+        if j >= n {
+            col[j - n] = 1.0;
+        }
+        for (i, v) in col[n..].iter_mut().enumerate() {
+            *v = x[i * w + j];
+        }
+    }
+    for (j, col) in g.chunks_exact_mut(nx).enumerate() {
+        col[..n].fill(0.0);
+        for (i, v) in col[n..].iter_mut().enumerate() {
+            *v = x[i * w + 2 * n + j];
+        }
+    }
+}
+
+/// [`assemble_state_space`] with a compile-time `n` (the loops unroll; every knot of a 6-joint
+/// arm's gain schedule passes here).
+#[inline(always)]
+fn assemble_state_space_fixed<const N: usize>(x: &[f64], f: &mut [f64], g: &mut [f64]) {
+    assemble_state_space(N, x, f, g)
 }
