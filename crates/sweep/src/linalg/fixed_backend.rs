@@ -103,10 +103,9 @@ fn kern_tn_symmetric<const N: usize, const M: usize, const K: usize>(
     c: &mut SMatrix<f64, N, N>,
     beta: f64,
     alpha: f64,
-    a: &SMatrix<f64, N, N>,
+    at: &SMatrix<f64, N, N>,
     b: &SMatrix<f64, N, N>,
 ) {
-    let at = a.transpose();
     let (acols, bcols) = (&at.data.0, &b.data.0);
     let cols = &mut c.data.0;
     let (left, right) = cols.split_at_mut(M);
@@ -320,6 +319,15 @@ fn chol_solve_lanes<const N: usize, const D: usize, const W: usize>(
     }
 }
 
+/// `aᵀ` of the whole buffer (logical shape transposed).
+fn transposed<const N: usize>(a: &Fx<N>) -> Fx<N> {
+    Fx {
+        r: a.c,
+        c: a.r,
+        m: a.m.transpose(),
+    }
+}
+
 impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
     type Mat = Fx<N>;
 
@@ -345,12 +353,41 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
         &mut a.m.as_mut_slice()[j * N..j * N + r]
     }
     fn mul_tn_symmetric(c: &mut Self::Mat, acc: bool, alpha: f64, a: &Self::Mat, b: &Self::Mat) {
+        Self::mul_tn_symmetric_given(c, acc, alpha, a, &transposed(a), b);
+    }
+    const USES_GIVEN_TRANSPOSE: bool = true;
+    fn mul_tn_given(
+        c: &mut Self::Mat,
+        acc: bool,
+        alpha: f64,
+        a: &Self::Mat,
+        at: &Self::Mat,
+        b: &Self::Mat,
+    ) {
+        // The fixed kernels transpose a transposed operand first: with `aᵀ` at hand they run on
+        // it directly (the same kernel, the same sums). Other shapes keep their own path.
+        let fixed = |d: usize| d == N || d == M;
+        debug_assert_eq!((at.r, at.c), (a.c, a.r));
+        if fixed(at.r) && fixed(at.c) && fixed(b.c) {
+            Self::mul(c, acc, alpha, at, false, b);
+        } else {
+            Self::mul(c, acc, alpha, a, true, b);
+        }
+    }
+    fn mul_tn_symmetric_given(
+        c: &mut Self::Mat,
+        acc: bool,
+        alpha: f64,
+        a: &Self::Mat,
+        at: &Self::Mat,
+        b: &Self::Mat,
+    ) {
         let beta = if acc { 1.0 } else { 0.0 };
         let square = (c.r, c.c) == (N, N) && a.c == N && b.c == N && a.r == b.r;
         if N == 2 * M && square && a.r == N {
-            kern_tn_symmetric::<N, M, N>(&mut c.m, beta, alpha, &a.m, &b.m);
+            kern_tn_symmetric::<N, M, N>(&mut c.m, beta, alpha, &at.m, &b.m);
         } else if N == 2 * M && square && a.r == M {
-            kern_tn_symmetric::<N, M, M>(&mut c.m, beta, alpha, &a.m, &b.m);
+            kern_tn_symmetric::<N, M, M>(&mut c.m, beta, alpha, &at.m, &b.m);
         } else {
             super::ops::mul_tn_symmetric_general::<Self>(c, acc, alpha, a, b);
         }

@@ -42,6 +42,35 @@ pub(crate) trait LinAlg {
     fn mul_tn_symmetric(c: &mut Self::Mat, acc: bool, alpha: f64, a: &Self::Mat, b: &Self::Mat) {
         ops::mul_tn_symmetric_general::<Self>(c, acc, alpha, a, b)
     }
+    /// Whether [`LinAlg::mul_tn_given`] and [`LinAlg::mul_tn_symmetric_given`] use the
+    /// transpose their caller formed (then worth forming once for several products).
+    const USES_GIVEN_TRANSPOSE: bool = false;
+    /// [`LinAlg::mul`] of `aᵀ b` with `at = aᵀ` also at hand (valid only when
+    /// [`LinAlg::USES_GIVEN_TRANSPOSE`]; otherwise it may be stale and is not read): the same
+    /// result, bit for bit.
+    fn mul_tn_given(
+        c: &mut Self::Mat,
+        acc: bool,
+        alpha: f64,
+        a: &Self::Mat,
+        at: &Self::Mat,
+        b: &Self::Mat,
+    ) {
+        let _ = at;
+        Self::mul(c, acc, alpha, a, true, b)
+    }
+    /// [`LinAlg::mul_tn_symmetric`] with `at = aᵀ` at hand (as for [`LinAlg::mul_tn_given`]).
+    fn mul_tn_symmetric_given(
+        c: &mut Self::Mat,
+        acc: bool,
+        alpha: f64,
+        a: &Self::Mat,
+        at: &Self::Mat,
+        b: &Self::Mat,
+    ) {
+        let _ = at;
+        Self::mul_tn_symmetric(c, acc, alpha, a, b)
+    }
     /// `dst = x + alpha k` (same shapes).
     fn add_scaled(dst: &mut Self::Mat, x: &Self::Mat, alpha: f64, k: &Self::Mat) {
         ops::add_scaled_cols::<Self>(dst, x, alpha, k)
