@@ -202,53 +202,24 @@ fn solve_rows_dyn(l: &[f64], n: usize, b: &mut [f64]) {
 mod row_solve_tests {
     use super::*;
 
-    /// The blocked row solve is the column solve, bit for bit.
+    /// The blocked row solve is the column solve, bit for bit: the run-time sizes and the
+    /// fixed-size blocks of 6- and 7-joint arms (`3n` right-hand sides).
     #[test]
     fn row_solve_matches_the_column_solve() {
-        let n = 4;
-        let a: Vec<f64> = (0..n * n)
-            .map(|k| {
-                let (i, j) = (k / n, k % n);
-                if i == j {
-                    5.0 + i as f64
-                } else {
-                    1.0 / (1.0 + (i + j) as f64)
-                }
-            })
-            .collect();
-        let mut l = a.clone();
-        cholesky_in_place(&mut l, n).unwrap();
-        let w = 3;
-        let b: Vec<f64> = (0..n * w).map(|k| (k as f64 * 0.37).sin()).collect();
-        let mut x = b.clone();
-        cholesky_solve_rows_in_place(&l, n, &mut x);
-        for j in 0..w {
-            let mut col: Vec<f64> = (0..n).map(|i| b[i * w + j]).collect();
-            cholesky_solve_in_place(&l, n, &mut col);
-            for i in 0..n {
-                assert_eq!(x[i * w + j].to_bits(), col[i].to_bits(), "({i}, {j})");
-            }
-        }
-    }
-
-    /// The fixed-size blocks (`n = 6, 7` with `3n` right-hand sides) are the column solve too.
-    #[test]
-    fn fixed_size_row_solves_match_the_column_solve() {
-        for n in [5, 6, 7] {
+        for (n, w) in [(4, 3), (5, 15), (6, 18), (7, 21), (6, 4)] {
             let a: Vec<f64> = (0..n * n)
                 .map(|k| {
                     let (i, j) = (k / n, k % n);
                     if i == j {
-                        3.0 + (i as f64).sqrt()
+                        5.0 + i as f64
                     } else {
-                        0.3 / (1.0 + (i + j) as f64)
+                        1.0 / (1.0 + (i + j) as f64)
                     }
                 })
                 .collect();
             let mut l = a.clone();
             cholesky_in_place(&mut l, n).unwrap();
-            let w = 3 * n;
-            let b: Vec<f64> = (0..n * w).map(|k| (k as f64 * 0.61).cos()).collect();
+            let b: Vec<f64> = (0..n * w).map(|k| (k as f64 * 0.37).sin()).collect();
             let mut x = b.clone();
             cholesky_solve_rows_in_place(&l, n, &mut x);
             for j in 0..w {
