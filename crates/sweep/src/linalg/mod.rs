@@ -45,9 +45,9 @@ pub(crate) trait LinAlg {
     /// Whether [`LinAlg::mul_tn_given`] and [`LinAlg::mul_tn_symmetric_given`] use the
     /// transpose their caller formed (then worth forming once for several products).
     const USES_GIVEN_TRANSPOSE: bool = false;
-    /// [`LinAlg::mul`] of `aᵀ b` with `at = aᵀ` also at hand (valid only when
-    /// [`LinAlg::USES_GIVEN_TRANSPOSE`]; otherwise it may be stale and is not read): the same
-    /// result, bit for bit.
+    /// `c = alpha aᵀb` (or `c += ...`), bit for bit [`LinAlg::mul`] with `a` transposed, where
+    /// `at` holds `aᵀ` if [`LinAlg::USES_GIVEN_TRANSPOSE`] (otherwise `at` is not read and may be
+    /// stale).
     fn mul_tn_given(
         c: &mut Self::Mat,
         acc: bool,
