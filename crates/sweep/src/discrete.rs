@@ -66,6 +66,11 @@ struct Work<B: LinAlg> {
     sgam: B::Mat,
     /// `Γᵀ` of the period (used three times).
     gt: B::Mat,
+    /// `Φᵀ`, `Lᵀ`, `(ΓᵀR')ᵀ`, `(Φ - ΓK_x)ᵀ` for a backend that uses given transposes.
+    phit: B::Mat,
+    lt: B::Mat,
+    gtrt: B::Mat,
+    aclt: B::Mat,
     w: B::Mat,
     l: B::Mat,
     kx: B::Mat,
@@ -156,6 +161,10 @@ impl<'o, B: LinAlg> Recursion<'o, B> {
             sphi: B::zeros(n, n),
             sgam: B::zeros(n, m),
             gt: B::zeros(m, n),
+            phit: B::zeros(n, n),
+            lt: B::zeros(n, m),
+            gtrt: B::zeros(p, m),
+            aclt: B::zeros(n, n),
             w: B::zeros(m, m),
             l: B::zeros(m, n),
             kx: B::zeros(m, n),
@@ -218,21 +227,33 @@ impl<'o, B: LinAlg> Recursion<'o, B> {
         // S_k = Q_d + ΦᵀS'Φ - LᵀK_x (S' is overwritten: sphi holds S'Φ).
         // Each term exactly symmetric (Q_d by construction, the products by mul_tn_symmetric),
         // so is S_k.
+        // Transposes formed once here only where the backend reads them (`USES_GIVEN_TRANSPOSE`).
+        let given = B::USES_GIVEN_TRANSPOSE;
         la::copy::<B>(&mut w.s, &d.qd);
-        B::mul_tn_symmetric(&mut w.s, true, 1.0, &d.phi, &w.sphi);
-        B::mul_tn_symmetric(&mut w.s, true, -1.0, &w.l, &w.kx);
+        if given {
+            la::transpose_into::<B>(&mut w.phit, &d.phi);
+            la::transpose_into::<B>(&mut w.lt, &w.l);
+        }
+        B::mul_tn_symmetric_given(&mut w.s, true, 1.0, &d.phi, &w.phit, &w.sphi);
+        B::mul_tn_symmetric_given(&mut w.s, true, -1.0, &w.l, &w.lt, &w.kx);
         debug_assert!(la::is_symmetric::<B>(&w.s));
         if p > 0 {
             B::mul(&mut w.gtr, false, 1.0, &w.gt, false, &w.r);
             la::copy::<B>(&mut w.kv, &w.gtr);
             la::chol_solve::<B>(&w.w, &mut w.kv);
             // Q_k = Q' - (ΓᵀR')ᵀK_ν.
-            B::mul_tn_symmetric(&mut w.q, true, -1.0, &w.gtr, &w.kv);
+            if given {
+                la::transpose_into::<B>(&mut w.gtrt, &w.gtr);
+            }
+            B::mul_tn_symmetric_given(&mut w.q, true, -1.0, &w.gtr, &w.gtrt, &w.kv);
             // R_k = (Φ - ΓK_x)ᵀR'.
             la::copy::<B>(&mut w.acl, &d.phi);
             B::mul(&mut w.acl, true, -1.0, &d.gam, false, &w.kx);
             la::copy::<B>(&mut w.zt, &w.r);
-            B::mul(&mut w.r, false, 1.0, &w.acl, true, &w.zt);
+            if given {
+                la::transpose_into::<B>(&mut w.aclt, &w.acl);
+            }
+            B::mul_tn_given(&mut w.r, false, 1.0, &w.acl, &w.aclt, &w.zt);
         }
         let norm = la::max_abs::<B>(&w.s)
             .max(la::max_abs::<B>(&w.r))
