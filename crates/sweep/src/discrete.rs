@@ -64,9 +64,9 @@ struct Work<B: LinAlg> {
     q: B::Mat,
     sphi: B::Mat,
     sgam: B::Mat,
-    /// `Γᵀ` of the period (used three times).
+    /// `Γᵀ` (three products), `Φᵀ`, `Lᵀ`, `(ΓᵀR')ᵀ`, `(Φ - ΓK_x)ᵀ`, formed for a backend that
+    /// uses given transposes (`LinAlg::USES_GIVEN_TRANSPOSE`).
     gt: B::Mat,
-    /// `Φᵀ`, `Lᵀ`, `(ΓᵀR')ᵀ`, `(Φ - ΓK_x)ᵀ` for a backend that uses given transposes.
     phit: B::Mat,
     lt: B::Mat,
     gtrt: B::Mat,
@@ -207,15 +207,19 @@ impl<'o, B: LinAlg> Recursion<'o, B> {
     pub fn step(&mut self, idx: usize, tk: f64, d: &Zoh<B>) -> Result<(), SweepError> {
         let (n, p, nk, opts) = (self.n, self.p, self.nk, self.opts);
         let w = &mut self.w;
+        // Transposes formed once here only where the backend reads them.
+        let given = B::USES_GIVEN_TRANSPOSE;
         // W = R_d + ΓᵀS'Γ, L = N_dᵀ + ΓᵀS'Φ.
-        la::transpose_into::<B>(&mut w.gt, &d.gam);
+        if given {
+            la::transpose_into::<B>(&mut w.gt, &d.gam);
+        }
         B::mul(&mut w.sgam, false, 1.0, &w.s, false, &d.gam);
         B::mul(&mut w.sphi, false, 1.0, &w.s, false, &d.phi);
         la::copy::<B>(&mut w.w, &d.rd);
-        B::mul(&mut w.w, true, 1.0, &w.gt, false, &w.sgam);
+        B::mul_tn_given(&mut w.w, true, 1.0, &d.gam, &w.gt, &w.sgam);
         la::symmetrize::<B>(&mut w.w);
         la::transpose_into::<B>(&mut w.l, &d.nd);
-        B::mul(&mut w.l, true, 1.0, &w.gt, false, &w.sphi);
+        B::mul_tn_given(&mut w.l, true, 1.0, &d.gam, &w.gt, &w.sphi);
         if la::cholesky::<B>(&mut w.w).is_none() {
             return Err(SweepError::NotPositiveDefinite {
                 t: tk,
@@ -227,8 +231,6 @@ impl<'o, B: LinAlg> Recursion<'o, B> {
         // S_k = Q_d + ΦᵀS'Φ - LᵀK_x (S' is overwritten: sphi holds S'Φ).
         // Each term exactly symmetric (Q_d by construction, the products by mul_tn_symmetric),
         // so is S_k.
-        // Transposes formed once here only where the backend reads them (`USES_GIVEN_TRANSPOSE`).
-        let given = B::USES_GIVEN_TRANSPOSE;
         la::copy::<B>(&mut w.s, &d.qd);
         if given {
             la::transpose_into::<B>(&mut w.phit, &d.phi);
@@ -238,7 +240,7 @@ impl<'o, B: LinAlg> Recursion<'o, B> {
         B::mul_tn_symmetric_given(&mut w.s, true, -1.0, &w.l, &w.lt, &w.kx);
         debug_assert!(la::is_symmetric::<B>(&w.s));
         if p > 0 {
-            B::mul(&mut w.gtr, false, 1.0, &w.gt, false, &w.r);
+            B::mul_tn_given(&mut w.gtr, false, 1.0, &d.gam, &w.gt, &w.r);
             la::copy::<B>(&mut w.kv, &w.gtr);
             la::chol_solve::<B>(&w.w, &mut w.kv);
             // Q_k = Q' - (ΓᵀR')ᵀK_ν.
