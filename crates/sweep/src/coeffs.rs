@@ -54,6 +54,8 @@ pub(crate) struct Coeffs<B: LinAlg> {
     /// `e`, `e_diag` are `E = H_xx` of the current `hxx` with no cross weight (a later load with
     /// the same `H_xx` bits and no cross weight reuses them).
     e_current: bool,
+    /// The last load succeeded (see `load`'s `cost_unchanged`).
+    cost_loaded: bool,
     /// Loads serve the ZOH discretization only (`f`, `g`, `hxx`, `hxu`, `huu`, `hxx_diag`; the
     /// `H_ττ` factor is still formed, as the positive-definiteness check): `M`, `D`, `E` and
     /// their factors are not formed. Otherwise `f` is not loaded (the continuous sweep uses `M`).
@@ -105,6 +107,7 @@ impl<B: LinAlg> Coeffs<B> {
             l_current: false,
             l_diag: false,
             e_current: false,
+            cost_loaded: false,
             zoh_only: false,
         }
     }
@@ -126,11 +129,23 @@ impl<B: LinAlg> Coeffs<B> {
     /// load of this `Coeffs` (constant weights `H_ττ`, `H_xx`) keeps its derived quantities (the
     /// Cholesky factor of `H_ττ`; `E`, its diagonality), which are then bit-identical to a
     /// recomputation.
-    pub fn load(&mut self, st: &Stage, t: f64) -> Result<(), SweepError> {
+    ///
+    /// `cost_unchanged`: `H_xx`, `H_xτ`, `H_ττ` have the bits of this `Coeffs`' last load, if
+    /// that load succeeded (a model whose cost blocks are constant,
+    /// [`StageModel::constant_blocks`]): they are neither compared nor loaded again.
+    pub fn load(&mut self, st: &Stage, t: f64, cost_unchanged: bool) -> Result<(), SweepError> {
         self.t = t;
-        let huu_same = self.l_current && same_bits::<B>(&self.huu, st.huu.as_slice());
-        let hxx_same = self.hxx_current && same_bits::<B>(&self.hxx, st.hxx.as_slice());
-        let cross_zero = all_zero(st.hxu.as_slice());
+        let keep = cost_unchanged && self.cost_loaded;
+        self.cost_loaded = false;
+        let (huu_same, hxx_same, cross_zero) = if keep {
+            (true, true, self.hxu_zero)
+        } else {
+            (
+                self.l_current && same_bits::<B>(&self.huu, st.huu.as_slice()),
+                self.hxx_current && same_bits::<B>(&self.hxx, st.hxx.as_slice()),
+                all_zero(st.hxu.as_slice()),
+            )
+        };
         self.hxu_zero = cross_zero;
         if self.zoh_only {
             la::load::<B>(&mut self.f, &st.f);
@@ -138,7 +153,9 @@ impl<B: LinAlg> Coeffs<B> {
             la::load::<B>(&mut self.mm, &st.f);
         }
         la::load::<B>(&mut self.g, &st.g);
-        la::load::<B>(&mut self.hxu, &st.hxu);
+        if !keep {
+            la::load::<B>(&mut self.hxu, &st.hxu);
+        }
         if !hxx_same {
             // `e` no longer belongs to `hxx` (even if this load fails below).
             self.e_current = false;
@@ -161,9 +178,12 @@ impl<B: LinAlg> Coeffs<B> {
         }
         if self.zoh_only {
             self.shift_top = la::is_shift_top::<B>(&self.f);
+            self.cost_loaded = true;
             return Ok(());
         }
-        la::load_transposed::<B>(&mut self.hxu_t, &st.hxu);
+        if !keep {
+            la::load_transposed::<B>(&mut self.hxu_t, &st.hxu);
+        }
         la::load_transposed::<B>(&mut self.y, &st.g);
         if la::is_zero_top::<B>(&self.g) {
             // G = [[0], [A⁻¹]]: D has only its lower-right block (same bits), symmetrized.
@@ -187,6 +207,7 @@ impl<B: LinAlg> Coeffs<B> {
                 self.e_current = true;
             }
             self.shift_top = la::is_shift_top::<B>(&self.mm);
+            self.cost_loaded = true;
             return Ok(());
         }
         self.e_current = false;
@@ -199,6 +220,7 @@ impl<B: LinAlg> Coeffs<B> {
         la::symmetrize::<B>(&mut self.e);
         self.e_diag = la::is_diagonal::<B>(&self.e);
         self.shift_top = la::is_shift_top::<B>(&self.mm);
+        self.cost_loaded = true;
         Ok(())
     }
 }
@@ -209,6 +231,10 @@ pub(crate) struct Evaluator<'a, Mdl: StageModel + ?Sized> {
     pub stage: Stage,
     pub n: usize,
     pub m: usize,
+    /// The model's `H_xx`, `H_xτ`, `H_ττ` are constant ([`StageModel::constant_blocks`]).
+    cost_constant: bool,
+    /// `stage` holds an evaluation of the model (later ones are updates).
+    primed: bool,
 }
 
 impl<Mdl: StageModel + ?Sized> std::fmt::Debug for Evaluator<'_, Mdl> {
@@ -223,23 +249,32 @@ impl<Mdl: StageModel + ?Sized> std::fmt::Debug for Evaluator<'_, Mdl> {
 impl<'a, Mdl: StageModel + ?Sized> Evaluator<'a, Mdl> {
     pub fn new(model: &'a mut Mdl) -> Self {
         let (n, m) = model.dims();
+        let [.., hxx, hxu, huu] = model.constant_blocks();
         Self {
             model,
             stage: Stage::zeros(n, m),
             n,
             m,
+            cost_constant: hxx && hxu && huu,
+            primed: false,
         }
     }
 
-    /// Evaluates the model at `t` into `c`.
+    /// Evaluates the model at `t` into `c` (every `Coeffs` loaded from one evaluator only: a
+    /// load may reuse what the `Coeffs` derived from the model's constant cost blocks).
     pub fn eval<B: LinAlg>(&mut self, t: f64, c: &mut Coeffs<B>) -> Result<(), SweepError> {
-        self.model
-            .stage(t, &mut self.stage)
-            .map_err(|source| SweepError::Model { t, source })?;
+        let written = if self.primed {
+            self.model.stage_update(t, &mut self.stage)
+        } else {
+            self.model.stage(t, &mut self.stage)
+        };
+        // After an error `stage` may be partly written: the next evaluation writes it all.
+        self.primed = written.is_ok();
+        written.map_err(|source| SweepError::Model { t, source })?;
         if !self.model.prevalidated() {
             self.stage.validate(self.n, self.m, t)?;
         }
-        c.load(&self.stage, t)
+        c.load(&self.stage, t, self.cost_constant)
     }
 }
 
@@ -273,16 +308,59 @@ mod cache_tests {
     #[test]
     fn reused_weights_match_a_fresh_load_also_after_a_failed_load() {
         let mut c = Coeffs::<B>::new(2, 1);
-        c.load(&stage(3.0, 0.5), 0.0).unwrap();
-        c.load(&stage(3.0, 0.5), 0.1).unwrap();
+        c.load(&stage(3.0, 0.5), 0.0, false).unwrap();
+        c.load(&stage(3.0, 0.5), 0.1, false).unwrap();
         let mut fresh = Coeffs::<B>::new(2, 1);
-        fresh.load(&stage(3.0, 0.5), 0.1).unwrap();
+        fresh.load(&stage(3.0, 0.5), 0.1, false).unwrap();
         assert_eq!(bits(&c), bits(&fresh));
-        assert!(c.load(&stage(5.0, -1.0), 0.2).is_err());
-        c.load(&stage(5.0, 0.5), 0.3).unwrap();
+        assert!(c.load(&stage(5.0, -1.0), 0.2, false).is_err());
+        c.load(&stage(5.0, 0.5), 0.3, false).unwrap();
         let mut fresh = Coeffs::<B>::new(2, 1);
-        fresh.load(&stage(5.0, 0.5), 0.3).unwrap();
+        fresh.load(&stage(5.0, 0.5), 0.3, false).unwrap();
         assert_eq!(bits(&c), bits(&fresh));
         assert_eq!((c.e_diag, c.hxx_diag), (fresh.e_diag, fresh.hxx_diag));
+    }
+
+    /// With the cost blocks declared unchanged, a load reads only `F`, `G` and gives the bits of a
+    /// full load; after a failed load it loads them all again (no stale factor is kept).
+    #[test]
+    fn unchanged_cost_blocks_are_not_reloaded_and_give_a_full_load_bits() {
+        for zoh in [false, true] {
+            let new = || {
+                if zoh {
+                    Coeffs::<B>::new_zoh(2, 1)
+                } else {
+                    Coeffs::<B>::new(2, 1)
+                }
+            };
+            let mut c = new();
+            c.load(&stage(3.0, 0.5), 0.0, true).unwrap();
+            let mut next = stage(3.0, 0.5);
+            next.f[(1, 0)] = -4.0;
+            next.g[(1, 0)] = 0.25;
+            // The cost blocks of `next` are garbled: an unchanged-cost load must not read them.
+            let mut garbled = next.clone();
+            garbled.hxx[(0, 0)] = f64::NAN;
+            garbled.huu[(0, 0)] = -1.0;
+            c.load(&garbled, 0.1, true).unwrap();
+            let mut fresh = new();
+            fresh.load(&next, 0.1, false).unwrap();
+            assert_eq!(bits(&c), bits(&fresh), "zoh {zoh}");
+            assert_eq!(c.shift_top, fresh.shift_top);
+            let both = |a: &Coeffs<B>| {
+                [&a.f, &a.mm, &a.g]
+                    .iter()
+                    .flat_map(|m| (0..2).flat_map(|j| B::col(m, j).to_vec()))
+                    .map(f64::to_bits)
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(both(&c), both(&fresh));
+            // A failed load (H_ττ not positive) is followed by a full one.
+            assert!(c.load(&stage(3.0, -1.0), 0.2, false).is_err());
+            c.load(&stage(5.0, 0.5), 0.3, true).unwrap();
+            let mut fresh = new();
+            fresh.load(&stage(5.0, 0.5), 0.3, false).unwrap();
+            assert_eq!(bits(&c), bits(&fresh), "zoh {zoh}, after a failed load");
+        }
     }
 }

@@ -195,6 +195,20 @@ pub trait StageModel {
     fn work_ahead(&mut self) -> bool {
         false
     }
+    /// Which of the stage matrices (`F`, `G`, `H_xx`, `H_xτ`, `H_ττ`, in that order) are the
+    /// same at every `t` (e.g. constant cost weights): the sweep then reuses what it derived
+    /// from them at its first evaluation (the factor of `H_ττ`, `H_xx`'s diagonality, ...)
+    /// instead of checking at every evaluation that they did not change. A block marked here
+    /// must have the same bits at every call. The default marks none.
+    fn constant_blocks(&self) -> [bool; 5] {
+        [false; 5]
+    }
+    /// [`StageModel::stage`] into an `out` that already holds this model's stage at an earlier
+    /// `t` (the sweep's evaluations after its first): the blocks marked by
+    /// [`StageModel::constant_blocks`] may be left as they are. The default writes them all.
+    fn stage_update(&mut self, t: f64, out: &mut Stage) -> Result<(), BoxError> {
+        self.stage(t, out)
+    }
 }
 
 /// A [`StageModel`] from a closure `FnMut(t, &mut Stage) -> Result<(), BoxError>`.

@@ -237,11 +237,10 @@ impl<S: KnotSource> Tabulated<S> {
     }
 }
 
-impl<S: KnotSource> StageModel for Tabulated<S> {
-    fn dims(&self) -> (usize, usize) {
-        (self.n, self.m)
-    }
-    fn stage(&mut self, t: f64, out: &mut Stage) -> Result<(), BoxError> {
+impl<S: KnotSource> Tabulated<S> {
+    /// The stage at `t` into `out`; `update`: `out` holds this table's stage at an earlier
+    /// time, so the constant blocks are already there.
+    fn write(&mut self, t: f64, out: &mut Stage, update: bool) -> Result<(), BoxError> {
         if t.is_nan() {
             return Err(Box::new(SweepError::InvalidGrid(
                 "tabulated model evaluated at t = NaN".into(),
@@ -311,7 +310,9 @@ impl<S: KnotSource> StageModel for Tabulated<S> {
             if let Some(c) = constant {
                 // One whole-slice copy (same shape, checked), not nalgebra's element-by-element
                 // `copy_from`.
-                dst.as_mut_slice().copy_from_slice(c.as_slice());
+                if !update {
+                    dst.as_mut_slice().copy_from_slice(c.as_slice());
+                }
                 continue;
             }
             if at_knot {
@@ -330,6 +331,21 @@ impl<S: KnotSource> StageModel for Tabulated<S> {
             }
         }
         Ok(())
+    }
+}
+
+impl<S: KnotSource> StageModel for Tabulated<S> {
+    fn dims(&self) -> (usize, usize) {
+        (self.n, self.m)
+    }
+    fn stage(&mut self, t: f64, out: &mut Stage) -> Result<(), BoxError> {
+        self.write(t, out, false)
+    }
+    fn stage_update(&mut self, t: f64, out: &mut Stage) -> Result<(), BoxError> {
+        self.write(t, out, true)
+    }
+    fn constant_blocks(&self) -> [bool; 5] {
+        self.constant.each_ref().map(Option::is_some)
     }
 
     fn prevalidated(&self) -> bool {
@@ -475,6 +491,15 @@ mod cubic_tests {
                 assert_eq!(a, b, "{interp:?} at t = {tq}");
             }
             assert!(streamed.stages.reads.get() > 0);
+            // An update writes only the blocks read from the knots: the given ones are left.
+            assert_eq!(streamed.constant_blocks(), [false, true, true, true, true]);
+            assert_eq!(table.constant_blocks(), [false, true, true, true, true]);
+            let mut kept = b.clone();
+            kept.g[(0, 0)] = 7.0;
+            streamed.stage_update(0.6, &mut kept).unwrap();
+            table.stage(0.6, &mut a).unwrap();
+            assert_eq!(kept.f, a.f, "{interp:?}: the varying block is written");
+            assert_eq!(kept.g[(0, 0)], 7.0, "{interp:?}: a constant block is not");
         }
         // A knot with a wrong shape, or one the source cannot give, is an error when read.
         let mut bad = stages.clone();
