@@ -61,6 +61,23 @@ proptest! {
         }
     }
 
+    /// `state_space_at_acceleration_into` writes the bits of `state_space_at_acceleration`
+    /// into the caller's slices, and refuses slices of the wrong length.
+    #[test]
+    fn state_space_into_slices_is_the_workspace_state_space(((modified, links), q, qd, qdd) in inputs()) {
+        let m = model_of(modified, &links);
+        let n = m.dof();
+        let mut ws = Workspace::new(&m);
+        let ss = ws.state_space_at_acceleration(&m, &q, &qd, &qdd).unwrap().clone();
+        let (mut f, mut g) = (vec![f64::NAN; 4 * n * n], vec![f64::NAN; 2 * n * n]);
+        ws.state_space_at_acceleration_into(&m, &q, &qd, &qdd, &mut f, &mut g).unwrap();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        prop_assert_eq!(bits(&f), bits(ss.f.as_slice()));
+        prop_assert_eq!(bits(&g), bits(ss.g.as_slice()));
+        let short = ws.state_space_at_acceleration_into(&m, &q, &qd, &qdd, &mut f[1..], &mut g);
+        prop_assert!(short.is_err());
+    }
+
     /// Second-order tensors vs central differences of the (exact) first derivatives.
     #[test]
     fn second_order_matches_differences_of_first(((modified, links), q, qd, qdd) in inputs()) {

@@ -153,10 +153,74 @@ impl Workspace {
         self.finish_state_space()
     }
 
+    /// [`Workspace::state_space_at_acceleration`] with `F` (`2n x 2n`) and `G` (`2n x n`)
+    /// written column-major into `f` and `g` (e.g. one knot's place in a buffer of many),
+    /// not into the workspace's [`StateSpace`]: the same bits, without the copy.
+    ///
+    /// ```
+    /// use dynamics::{DhLink, DhModelBuilder, Workspace};
+    /// let m = DhModelBuilder::standard()
+    ///     .gravity([0.0, -9.81, 0.0])
+    ///     .link(DhLink::revolute(1.0, 0.0, 0.0).inertial(2.0, [0.0; 3], [[0.0; 3]; 3]))
+    ///     .build()
+    ///     .unwrap();
+    /// let mut ws = Workspace::new(&m);
+    /// let (mut f, mut g) = ([0.0; 4], [0.0; 2]);
+    /// ws.state_space_at_acceleration_into(&m, &[0.3], &[0.0], &[0.0], &mut f, &mut g)
+    ///     .unwrap();
+    /// // A point mass 2 at radius 1: tau = 2 qdd + 19.62 cos(q), so
+    /// // F = [[0, 1], [19.62 sin(q) / 2, 0]], G = [[0], [1/2]].
+    /// assert_eq!(f[2], 1.0);
+    /// assert!((f[1] - 19.62 * 0.3f64.sin() / 2.0).abs() < 1e-12);
+    /// assert!((g[1] - 0.5).abs() < 1e-15);
+    /// assert!(ws.state_space_at_acceleration_into(&m, &[0.3], &[0.0], &[0.0], &mut f, &mut [0.0])
+    ///     .is_err());
+    /// ```
+    pub fn state_space_at_acceleration_into(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        f: &mut [f64],
+        g: &mut [f64],
+    ) -> Result<(), DynamicsError> {
+        self.check(model)?;
+        let n = self.n;
+        check_state(n, q, qd, "qdd", qdd)?;
+        for (what, out, expected) in [("F", &*f, 4 * n * n), ("G", &*g, 2 * n * n)] {
+            if out.len() != expected {
+                return Err(DynamicsError::Dimension {
+                    what,
+                    expected,
+                    got: out.len(),
+                });
+            }
+        }
+        self.linearize_unchecked(model, q, qd, qdd)?;
+        self.solve_state_space()?;
+        assemble(n, &self.deriv.ss_rhs, f, g);
+        Ok(())
+    }
+
     /// `F`, `G` from the linearization in the buffers (`A = M` also in `data.mass`): `A = L Lᵀ`
     /// factored once, `[-A⁻¹C | -A⁻¹B | A⁻¹]` as one blocked solve of the `3n` right-hand sides
     /// `[-C | -B | I]`.
     fn finish_state_space(&mut self) -> Result<&StateSpace, DynamicsError> {
+        self.solve_state_space()?;
+        let ss = &mut self.deriv.ss;
+        assemble(
+            self.n,
+            &self.deriv.ss_rhs,
+            ss.f.as_mut_slice(),
+            ss.g.as_mut_slice(),
+        );
+        Ok(&self.deriv.ss)
+    }
+
+    /// The solution block `[-A⁻¹C | -A⁻¹B | A⁻¹]` into `ss_rhs` (row-major, `n x 3n`), checked
+    /// finite.
+    fn solve_state_space(&mut self) -> Result<(), DynamicsError> {
         let n = self.n;
         let w = 3 * n;
         self.data.chol.copy_from_slice(&self.data.mass);
@@ -174,21 +238,22 @@ impl Workspace {
             }
         }
         cholesky_solve_rows_in_place(&self.data.chol, n, &mut d.ss_rhs);
-        let x = &d.ss_rhs;
-        let ss = &mut d.ss;
-        let (f, g) = (ss.f.as_mut_slice(), ss.g.as_mut_slice());
-        match n {
-            6 => assemble_state_space_fixed::<6>(x, f, g),
-            _ => assemble_state_space(n, x, f, g),
-        }
         // F, G are finite when the solution block is (the rest are the constants 0 and 1).
         // Branch-free (every knot of a gain schedule passes here).
-        if !x.iter().fold(true, |ok, v| ok & v.is_finite()) {
+        if !d.ss_rhs.iter().fold(true, |ok, v| ok & v.is_finite()) {
             return Err(DynamicsError::NonFiniteOutput {
                 what: "state_space",
             });
         }
-        Ok(&self.deriv.ss)
+        Ok(())
+    }
+}
+
+/// Column-major `F`, `G` from the solution block `x` (compile-time loops for 6 joints).
+fn assemble(n: usize, x: &[f64], f: &mut [f64], g: &mut [f64]) {
+    match n {
+        6 => assemble_state_space_fixed::<6>(x, f, g),
+        _ => assemble_state_space(n, x, f, g),
     }
 }
 

@@ -43,9 +43,7 @@ fn linearize_knot(
     );
     let ss = ws
         .state_space_at_acceleration(model, q, qd, qdd)
-        .map_err(|e| {
-            SimError::Dynamics(format!("state space at t = {}: {e}", k as f64 * nominal.h))
-        })?;
+        .map_err(|e| knot_error(nominal, k, &e))?;
     store(&ss.f, &ss.g);
     Ok(())
 }
@@ -107,11 +105,30 @@ impl KnotSlab {
     }
 }
 
-/// `F` then `G` into `out` (column-major).
-fn store_f_g(out: &mut [f64], f: &DMatrix<f64>, g: &DMatrix<f64>) {
-    let (out_f, out_g) = out.split_at_mut(f.len());
-    out_f.copy_from_slice(f.as_slice());
-    out_g.copy_from_slice(g.as_slice());
+/// [`linearize_knot`] with `F` then `G` written straight into `out` (column-major).
+fn linearize_knot_into(
+    model: &Model,
+    nominal: &Nominal,
+    ws: &mut Workspace,
+    k: usize,
+    out: &mut [f64],
+) -> Result<()> {
+    let nx = 2 * nominal.n;
+    let (f, g) = out.split_at_mut(nx * nx);
+    ws.state_space_at_acceleration_into(
+        model,
+        nominal.row(&nominal.q, k),
+        nominal.row(&nominal.qd, k),
+        nominal.row(&nominal.qdd, k),
+        f,
+        g,
+    )
+    .map_err(|e| knot_error(nominal, k, &e))
+}
+
+/// The error of a failed knot linearization (the same from either path).
+fn knot_error(nominal: &Nominal, k: usize, e: &dynamics::DynamicsError) -> SimError {
+    SimError::Dynamics(format!("state space at t = {}: {e}", k as f64 * nominal.h))
 }
 
 /// A computed knot's `F`, `G`: its place in the slab, or (when that place was taken by a
@@ -215,16 +232,12 @@ impl<'a> KnotQueue<'a> {
             .unwrap_or_else(PoisonError::into_inner)
             .take();
         let r = match place {
-            Some(place) => linearize_knot(self.model, self.nominal, ws, k, |f, g| {
-                store_f_g(place, f, g)
-            })
-            .map(|()| KnotValues::Slab(place)),
+            Some(place) => linearize_knot_into(self.model, self.nominal, ws, k, place)
+                .map(|()| KnotValues::Slab(place)),
             None => {
                 let mut own = vec![0.0; self.per_knot].into_boxed_slice();
-                linearize_knot(self.model, self.nominal, ws, k, |f, g| {
-                    store_f_g(&mut own, f, g)
-                })
-                .map(|()| KnotValues::Own(own))
+                linearize_knot_into(self.model, self.nominal, ws, k, &mut own)
+                    .map(|()| KnotValues::Own(own))
             }
         };
         let _ = self.slots[k].set(r.map_err(|e| match e {
