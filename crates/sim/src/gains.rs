@@ -408,6 +408,10 @@ fn schedule(
             for _ in 0..knot_helpers {
                 s.spawn(|| queue.help());
             }
+            // The schedule's x0, tau0 (4,002 vectors, about 0.17 ms for the PUMA-560) on a
+            // thread of their own: the CPUs have idle moments during the sweep (a helper that
+            // has no period left while the recursion finishes), not after it.
+            let nominal_vectors = s.spawn(|| nominal_vectors(nominal));
             let table = |reader| {
                 Tabulated::streamed(
                     grid.clone(),
@@ -443,7 +447,10 @@ fn schedule(
                 })
             });
             queue.finish();
-            result
+            let vectors = nominal_vectors.join().map_err(|_| {
+                SimError::Sweep("the thread forming the nominal vectors panicked".into())
+            })?;
+            result.map(|sched| (sched, vectors))
         })
     } else {
         // F, G at every knot first (the costate equation needs them all).
@@ -488,8 +495,19 @@ fn schedule(
             }
         }
         .map_err(|e| SimError::Sweep(e.to_string()))
+        .map(|sched| (sched, nominal_vectors(nominal)))
     }?;
-    let mut sched = swept;
+    let (mut sched, (x0, tau0)) = swept;
+    sched
+        .set_nominal(x0, tau0)
+        .map_err(|e| SimError::Sweep(e.to_string()))?;
+    Ok(sched)
+}
+
+/// The nominal state `x0 = (q0, qd0)` and torque `tau0` at every knot, as the schedule keeps
+/// them.
+fn nominal_vectors(nominal: &Nominal) -> (Vec<DVector<f64>>, Vec<DVector<f64>>) {
+    let nx = 2 * nominal.n;
     let x0 = (0..=nominal.intervals)
         .map(|k| {
             DVector::from_iterator(
@@ -505,10 +523,7 @@ fn schedule(
     let tau0 = (0..=nominal.intervals)
         .map(|k| DVector::from_column_slice(nominal.row(&nominal.tau0, k)))
         .collect();
-    sched
-        .set_nominal(x0, tau0)
-        .map_err(|e| SimError::Sweep(e.to_string()))?;
-    Ok(sched)
+    (x0, tau0)
 }
 
 /// [`gain_schedule`] with the scenario's method, timed, as the optimal controller's gains.
