@@ -291,20 +291,28 @@ fn chol_solve_lanes<const N: usize, const D: usize, const W: usize>(
             *v *= inv[k];
         }
         x[k] = xk;
-        for i in k + 1..D {
-            let lik = lc[k][i];
-            for (v, &vk) in x[i].iter_mut().zip(&xk) {
-                *v -= lik * vk;
+        // Loops over the constant range `0..D` with the triangle as a condition (here and
+        // below): they unroll and `x` stays in registers; ranges starting at `k` kept it in
+        // memory (6 x 6 factor, 12 columns: about 380 -> 170 ns a solve).
+        for i in 0..D {
+            if i > k {
+                let lik = lc[k][i];
+                for (v, &vk) in x[i].iter_mut().zip(&xk) {
+                    *v -= lik * vk;
+                }
             }
         }
     }
     // Backward: Lᵀ x = y.
-    for i in (0..D).rev() {
+    for ii in 0..D {
+        let i = D - 1 - ii;
         let mut s = x[i];
-        for k in i + 1..D {
-            let lki = lc[i][k];
-            for (v, &vk) in s.iter_mut().zip(&x[k]) {
-                *v -= lki * vk;
+        for k in 0..D {
+            if k > i {
+                let lki = lc[i][k];
+                for (v, &vk) in s.iter_mut().zip(&x[k]) {
+                    *v -= lki * vk;
+                }
             }
         }
         for v in &mut s {
