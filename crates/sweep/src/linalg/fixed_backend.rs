@@ -212,13 +212,20 @@ simd::dispatched! {
     /// results; where a forward row is all zeros it is skipped, the same values), unrolled. Columns
     /// are solved `LANES` at a time, transposed into lanes: one column's substitutions are a chain
     /// of dependent steps, so side by side the chains overlap.
-    fn chol_solve_fixed['a][const N: usize, const D: usize](
+    fn chol_solve_fixed['a][const N: usize, const M: usize, const D: usize](
         l: &'a SMatrix<f64, N, N>,
         b: &'a mut SMatrix<f64, N, N>,
         first: usize,
         cols: usize,
     ) {
         let xs = &mut b.data.0[first..cols];
+        // The `N x N` factor (`-Q` of the discrete step) with `M` columns (`K_νᵀ`): one chunk
+        // of `M` lanes (six for the PUMA-560: 640 -> 480 ns a solve, where four and two lanes
+        // ran one after the other; for the `M x M` factor four lanes stay faster).
+        if D == N && xs.len() == M && M <= 8 {
+            chol_solve_lanes::<N, D, M>(l, xs);
+            return;
+        }
         let mut chunks = xs.chunks_exact_mut(LANES);
         for chunk in &mut chunks {
             chol_solve_lanes::<N, D, LANES>(l, chunk);
@@ -478,9 +485,9 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
     }
     fn chol_solve(l: &Self::Mat, b: &mut Self::Mat) {
         if l.r == M && b.r == M {
-            chol_solve_fixed::<N, M>(&l.m, &mut b.m, 0, b.c);
+            chol_solve_fixed::<N, M, M>(&l.m, &mut b.m, 0, b.c);
         } else if l.r == N && b.r == N {
-            chol_solve_fixed::<N, N>(&l.m, &mut b.m, 0, b.c);
+            chol_solve_fixed::<N, M, N>(&l.m, &mut b.m, 0, b.c);
         } else {
             super::ops::chol_solve_cols::<Self>(l, b);
         }
@@ -507,7 +514,7 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
             if l_diag {
                 diag_solve_fixed::<N, M>(&l.m, &mut y.m.data.0[M..]);
             } else {
-                chol_solve_fixed::<N, M>(&l.m, &mut y.m, M, N);
+                chol_solve_fixed::<N, M, M>(&l.m, &mut y.m, M, N);
             }
             kern_gram_zero_top::<N, M>(&mut d.m, &g.m, &y.m);
             // Symmetrized as `symmetrize` does, on the only nonzero block.
@@ -721,12 +728,12 @@ mod tests {
     /// where it skips zero rows.
     #[test]
     fn lane_solve_is_bit_identical_to_the_column_solve() {
-        fn check<const N: usize, const D: usize>(seed: u64) {
+        fn check<const N: usize, const M: usize, const D: usize>(seed: u64) {
             for first in 0..3 {
                 for cols in first..=N {
                     let (l, b) = factor_and_rhs::<N>(D, seed + cols as u64);
                     let mut fast = b;
-                    chol_solve_fixed::<N, D>(&l, &mut fast, first, cols);
+                    chol_solve_fixed::<N, M, D>(&l, &mut fast, first, cols);
                     let lv = l.view((0, 0), (D, D)).into_owned();
                     let mut reference = b;
                     for j in first..cols {
@@ -750,9 +757,12 @@ mod tests {
                 }
             }
         }
-        check::<12, 12>(1);
-        check::<12, 6>(2);
-        check::<4, 2>(3);
+        // `M` columns on the `N x N` factor take one chunk of `M` lanes.
+        check::<12, 6, 12>(1);
+        check::<12, 6, 6>(2);
+        check::<4, 2, 2>(3);
+        check::<4, 2, 4>(5);
+        check::<8, 4, 8>(6);
         // Leading zero rows (as in `P⁻¹ G` for `G = [[0], [A⁻¹]]`) are skipped: the same values.
         let (l, mut b) = factor_and_rhs::<12>(12, 4);
         for j in 0..12 {
@@ -761,7 +771,7 @@ mod tests {
             }
         }
         let mut fast = b;
-        chol_solve_fixed::<12, 12>(&l, &mut fast, 0, 6);
+        chol_solve_fixed::<12, 6, 12>(&l, &mut fast, 0, 6);
         let mut reference = b;
         let lv = nalgebra::DMatrix::from_iterator(12, 12, l.iter().copied());
         for j in 0..6 {
@@ -865,7 +875,7 @@ mod tests {
         let mut b = <B as LinAlg>::zeros(6, 12);
         b.m = rhs;
         let mut reference = b.clone();
-        chol_solve_fixed::<12, 6>(&l.m, &mut reference.m, 0, 12);
+        chol_solve_fixed::<12, 6, 6>(&l.m, &mut reference.m, 0, 12);
         let mut fixed = b.clone();
         B::chol_solve_diag(&l, &mut fixed);
         let mut generic = b.clone();
