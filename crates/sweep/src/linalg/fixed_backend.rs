@@ -415,6 +415,17 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
             *d = *s;
         }
     }
+    fn scale(a: &mut Self::Mat, s: f64) {
+        if a.r == N {
+            for col in a.m.data.0.iter_mut().take(a.c) {
+                for v in col {
+                    *v *= s;
+                }
+            }
+        } else {
+            super::ops::scale_cols::<Self>(a, s);
+        }
+    }
     // Element-wise operations on whole fixed-length columns when the logical rows fill them
     // (`r = N`: the state-sized matrices and `Γ`, `N_d`); same operations, same order, same bits
     // as the column-wise defaults.

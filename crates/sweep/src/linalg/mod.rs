@@ -35,6 +35,10 @@ pub(crate) trait LinAlg {
     fn copy(dst: &mut Self::Mat, src: &Self::Mat) {
         ops::copy_cols::<Self>(dst, src)
     }
+    /// `a = s a` element-wise.
+    fn scale(a: &mut Self::Mat, s: f64) {
+        ops::scale_cols::<Self>(a, s)
+    }
     /// `c = alpha aᵀb` (`acc = false`) or `c += alpha aᵀb` (`acc = true`, `c` exactly symmetric)
     /// for a product known to be symmetric (square `c`, e.g. `ΦᵀSΦ` as `Φᵀ(SΦ)`): the result is
     /// exactly symmetric. The default is [`LinAlg::mul`] then [`LinAlg::symmetrize`]; a backend

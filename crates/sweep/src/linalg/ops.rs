@@ -212,8 +212,13 @@ pub(crate) fn store_packed_cols<B: LinAlg + ?Sized>(src: &B::Mat, dst: &mut [f64
     }
 }
 
-/// `a = sign * a` element-wise scaling.
+/// `a = s a` element-wise.
 pub(crate) fn scale<B: LinAlg>(a: &mut B::Mat, s: f64) {
+    B::scale(a, s)
+}
+
+/// [`LinAlg::scale`] column by column (the default).
+pub(crate) fn scale_cols<B: LinAlg + ?Sized>(a: &mut B::Mat, s: f64) {
     let (_, c) = B::shape(a);
     for j in 0..c {
         for v in B::col_mut(a, j) {

@@ -116,7 +116,8 @@ mod tests {
         assert!(!detected::<NalgebraStack>(&DMatrix::zeros(3, 3)));
     }
 
-    /// The fixed backend's packed store and `add_transposed` equal the column-wise defaults.
+    /// The fixed backend's packed store, `add_transposed` and `scale` equal the column-wise
+    /// defaults.
     #[test]
     fn packed_store_and_transposed_add_match_the_defaults() {
         type F = Fixed<4, 2>;
@@ -137,6 +138,16 @@ mod tests {
             let mut got = DMatrix::zeros(c, r);
             ops::store::<F>(&y, &mut got);
             assert_eq!(got, &b + a.transpose());
+            for s in [-1.0, 0.0, 0.37] {
+                let (mut fixed, mut default) = (x.clone(), x.clone());
+                F::scale(&mut fixed, s);
+                ops::scale_cols::<F>(&mut default, s);
+                let (mut fv, mut dv) = (DMatrix::zeros(r, c), DMatrix::zeros(r, c));
+                ops::store::<F>(&fixed, &mut fv);
+                ops::store::<F>(&default, &mut dv);
+                assert_eq!(fv.map(f64::to_bits), dv.map(f64::to_bits));
+                assert_eq!(fv, &a * s);
+            }
         }
     }
 }
