@@ -210,8 +210,9 @@ simd::dispatched! {
     /// Cholesky solve with a compile-time order `D` on columns `first..cols` of `b`: the same
     /// operations on every entry in the same order as [`super::ops::chol_solve_cols`] (identical
     /// results; where a forward row is all zeros it is skipped, the same values), unrolled. Columns
-    /// are solved `LANES` at a time, transposed into lanes: one column's substitutions are a chain
-    /// of dependent steps, so side by side the chains overlap.
+    /// are solved `LANES` at a time (`M` at once on the `N x N` factor), transposed into lanes:
+    /// one column's substitutions are a chain of dependent steps, so side by side the chains
+    /// overlap.
     fn chol_solve_fixed['a][const N: usize, const M: usize, const D: usize](
         l: &'a SMatrix<f64, N, N>,
         b: &'a mut SMatrix<f64, N, N>,
@@ -220,8 +221,8 @@ simd::dispatched! {
     ) {
         let xs = &mut b.data.0[first..cols];
         // The `N x N` factor (`-Q` of the discrete step) with `M` columns (`K_νᵀ`): one chunk
-        // of `M` lanes (six for the PUMA-560: 640 -> 480 ns a solve, where four and two lanes
-        // ran one after the other; for the `M x M` factor four lanes stay faster).
+        // of `M` lanes (six for the PUMA-560: about 540 -> 380 ns a solve, where four and two
+        // lanes ran one after the other; for the `M x M` factor four lanes stay faster).
         if D == N && xs.len() == M && M <= 8 {
             chol_solve_lanes::<N, D, M>(l, xs);
             return;

@@ -119,7 +119,7 @@ mod tests {
     /// The fixed backend's packed store, `add_transposed` and `scale` equal the column-wise
     /// defaults.
     #[test]
-    fn packed_store_and_transposed_add_match_the_defaults() {
+    fn packed_store_transposed_add_and_scale_match_the_defaults() {
         type F = Fixed<4, 2>;
         for (r, c) in [(4, 2), (2, 4), (3, 3), (2, 2)] {
             let a = DMatrix::from_fn(r, c, |i, j| 1.0 + (i * 7 + j) as f64 / 3.0);
