@@ -22,30 +22,29 @@ use std::sync::{Mutex, OnceLock, PoisonError};
 use std::time::{Duration, Instant};
 
 use dynamics::{Model, Workspace};
-use nalgebra::DMatrix;
 use sweep::{BoxError, KnotSource, MatrixRef, Stage, StageRef};
 
 use crate::error::{Result, SimError};
 use crate::nominal::Nominal;
 
-/// `F`, `G` at knot `k`, handed to `store`.
+/// `F`, `G` at knot `k`, written column-major into `f`, `g`.
 fn linearize_knot(
     model: &Model,
     nominal: &Nominal,
     ws: &mut Workspace,
     k: usize,
-    store: impl FnOnce(&DMatrix<f64>, &DMatrix<f64>),
+    f: &mut [f64],
+    g: &mut [f64],
 ) -> Result<()> {
-    let (q, qd, qdd) = (
+    ws.state_space_at_acceleration_into(
+        model,
         nominal.row(&nominal.q, k),
         nominal.row(&nominal.qd, k),
         nominal.row(&nominal.qdd, k),
-    );
-    let ss = ws
-        .state_space_at_acceleration(model, q, qd, qdd)
-        .map_err(|e| knot_error(nominal, k, &e))?;
-    store(&ss.f, &ss.g);
-    Ok(())
+        f,
+        g,
+    )
+    .map_err(|e| SimError::Dynamics(format!("state space at t = {}: {e}", k as f64 * nominal.h)))
 }
 
 /// Stages with `F`, `G` at every knot of `nominal` (`H` blocks zero), on `threads` threads
@@ -57,10 +56,8 @@ pub(super) fn knot_stages(model: &Model, nominal: &Nominal, threads: usize) -> R
     let run = |first: usize, chunk: &mut [Stage]| -> Result<()> {
         let mut ws = Workspace::new(model);
         for (i, st) in chunk.iter_mut().enumerate() {
-            linearize_knot(model, nominal, &mut ws, first + i, |f, g| {
-                st.f.copy_from(f);
-                st.g.copy_from(g);
-            })?;
+            let (f, g) = (st.f.as_mut_slice(), st.g.as_mut_slice());
+            linearize_knot(model, nominal, &mut ws, first + i, f, g)?;
         }
         Ok(())
     };
@@ -105,7 +102,7 @@ impl KnotSlab {
     }
 }
 
-/// [`linearize_knot`] with `F` then `G` written straight into `out` (column-major).
+/// [`linearize_knot`] into one knot's buffer, `F` then `G`.
 fn linearize_knot_into(
     model: &Model,
     nominal: &Nominal,
@@ -115,20 +112,7 @@ fn linearize_knot_into(
 ) -> Result<()> {
     let nx = 2 * nominal.n;
     let (f, g) = out.split_at_mut(nx * nx);
-    ws.state_space_at_acceleration_into(
-        model,
-        nominal.row(&nominal.q, k),
-        nominal.row(&nominal.qd, k),
-        nominal.row(&nominal.qdd, k),
-        f,
-        g,
-    )
-    .map_err(|e| knot_error(nominal, k, &e))
-}
-
-/// The error of a failed knot linearization (the same from either path).
-fn knot_error(nominal: &Nominal, k: usize, e: &dynamics::DynamicsError) -> SimError {
-    SimError::Dynamics(format!("state space at t = {}: {e}", k as f64 * nominal.h))
+    linearize_knot(model, nominal, ws, k, f, g)
 }
 
 /// A computed knot's `F`, `G`: its place in the slab, or (when that place was taken by a
