@@ -64,10 +64,8 @@ struct Work<B: LinAlg> {
     q: B::Mat,
     sphi: B::Mat,
     sgam: B::Mat,
-    /// `Γᵀ` (three products), `Φᵀ`, `Lᵀ`, `(ΓᵀR')ᵀ`, `(Φ - ΓK_x)ᵀ`, formed for a backend that
-    /// uses given transposes (`LinAlg::USES_GIVEN_TRANSPOSE`).
-    gt: B::Mat,
-    phit: B::Mat,
+    /// `Lᵀ`, `(ΓᵀR')ᵀ`, `(Φ - ΓK_x)ᵀ`, formed for a backend that uses given transposes
+    /// (`LinAlg::USES_GIVEN_TRANSPOSE`; `Φᵀ`, `Γᵀ` come with the period, `Zoh::phit`, `gamt`).
     lt: B::Mat,
     gtrt: B::Mat,
     aclt: B::Mat,
@@ -160,8 +158,6 @@ impl<'o, B: LinAlg> Recursion<'o, B> {
             q: B::zeros(p, p),
             sphi: B::zeros(n, n),
             sgam: B::zeros(n, m),
-            gt: B::zeros(m, n),
-            phit: B::zeros(n, n),
             lt: B::zeros(n, m),
             gtrt: B::zeros(p, m),
             aclt: B::zeros(n, n),
@@ -203,23 +199,21 @@ impl<'o, B: LinAlg> Recursion<'o, B> {
     }
 
     /// One step back over period `idx` (`[t_idx, t_idx+1]`, discretized in `d`): `S`, `R`, `Q`
-    /// at `t_idx` and the gains `K1[idx]`, `K2[idx]`. Periods must come from `N-1` down to 0.
+    /// at `t_idx` and the gains `K1[idx]`, `K2[idx]`. Periods must come from `N-1` down to 0,
+    /// each as the ZOH integrator leaves it (`Φᵀ`, `Γᵀ` formed with it).
     pub fn step(&mut self, idx: usize, tk: f64, d: &Zoh<B>) -> Result<(), SweepError> {
         let (n, p, nk, opts) = (self.n, self.p, self.nk, self.opts);
         let w = &mut self.w;
         // Transposes formed once here only where the backend reads them.
         let given = B::USES_GIVEN_TRANSPOSE;
         // W = R_d + ΓᵀS'Γ, L = N_dᵀ + ΓᵀS'Φ.
-        if given {
-            la::transpose_into::<B>(&mut w.gt, &d.gam);
-        }
         B::mul(&mut w.sgam, false, 1.0, &w.s, false, &d.gam);
         B::mul(&mut w.sphi, false, 1.0, &w.s, false, &d.phi);
         la::copy::<B>(&mut w.w, &d.rd);
-        B::mul_tn_given(&mut w.w, true, 1.0, &d.gam, &w.gt, &w.sgam);
+        B::mul_tn_given(&mut w.w, true, 1.0, &d.gam, &d.gamt, &w.sgam);
         la::symmetrize::<B>(&mut w.w);
         la::transpose_into::<B>(&mut w.l, &d.nd);
-        B::mul_tn_given(&mut w.l, true, 1.0, &d.gam, &w.gt, &w.sphi);
+        B::mul_tn_given(&mut w.l, true, 1.0, &d.gam, &d.gamt, &w.sphi);
         if la::cholesky::<B>(&mut w.w).is_none() {
             return Err(SweepError::NotPositiveDefinite {
                 t: tk,
@@ -233,14 +227,13 @@ impl<'o, B: LinAlg> Recursion<'o, B> {
         // so is S_k.
         la::copy::<B>(&mut w.s, &d.qd);
         if given {
-            la::transpose_into::<B>(&mut w.phit, &d.phi);
             la::transpose_into::<B>(&mut w.lt, &w.l);
         }
-        B::mul_tn_symmetric_given(&mut w.s, true, 1.0, &d.phi, &w.phit, &w.sphi);
+        B::mul_tn_symmetric_given(&mut w.s, true, 1.0, &d.phi, &d.phit, &w.sphi);
         B::mul_tn_symmetric_given(&mut w.s, true, -1.0, &w.l, &w.lt, &w.kx);
         debug_assert!(la::is_symmetric::<B>(&w.s));
         if p > 0 {
-            B::mul_tn_given(&mut w.gtr, false, 1.0, &d.gam, &w.gt, &w.r);
+            B::mul_tn_given(&mut w.gtr, false, 1.0, &d.gam, &d.gamt, &w.r);
             la::copy::<B>(&mut w.kv, &w.gtr);
             la::chol_solve::<B>(&w.w, &mut w.kv);
             // Q_k = Q' - (ΓᵀR')ᵀK_ν.

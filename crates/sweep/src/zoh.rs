@@ -25,6 +25,11 @@ pub(crate) struct Zoh<B: LinAlg> {
     pub qd: B::Mat,
     pub nd: B::Mat,
     pub rd: B::Mat,
+    /// `Φᵀ`, `Γᵀ`, formed (see [`Zoh::form_transposes`]) only for a backend that uses given
+    /// transposes ([`LinAlg::USES_GIVEN_TRANSPOSE`]): by the cost rates of a period's midpoint
+    /// and end, so a discretized period hands them to the discrete step as well.
+    pub phit: B::Mat,
+    pub gamt: B::Mat,
 }
 
 impl<B: LinAlg> Zoh<B> {
@@ -35,6 +40,15 @@ impl<B: LinAlg> Zoh<B> {
             qd: B::zeros(n, n),
             nd: B::zeros(n, m),
             rd: B::zeros(m, m),
+            phit: B::zeros(n, n),
+            gamt: B::zeros(m, n),
+        }
+    }
+    /// `Φᵀ`, `Γᵀ` of the current `Φ`, `Γ`, where the backend reads them.
+    fn form_transposes(&mut self) {
+        if B::USES_GIVEN_TRANSPOSE {
+            la::transpose_into::<B>(&mut self.phit, &self.phi);
+            la::transpose_into::<B>(&mut self.gamt, &self.gam);
         }
     }
     /// `(Φ, Γ) = y + a k` (the cost blocks are not touched).
@@ -86,9 +100,6 @@ pub(crate) struct ZohIntegrator<B: LinAlg> {
     r_end: usize,
     hphi: B::Mat,
     hgam: B::Mat,
-    /// `Φᵀ`, `Γᵀ` of the cost rates (see [`LinAlg::USES_GIVEN_TRANSPOSE`]).
-    phit: B::Mat,
-    gamt: B::Mat,
 }
 
 /// `k = (FΦ, FΓ + G)` at stage `c`, for `y = (Φ, Γ)` (the other blocks of `k` are not used).
@@ -105,25 +116,22 @@ fn rhs<B: LinAlg>(c: &Coeffs<B>, y: &Zoh<B>, k: &mut Zoh<B>) {
 }
 
 /// The cost rates `(ΦᵀH_xxΦ, Φᵀ(H_xxΓ + H_xτ), ΓᵀH_xxΓ + ΓᵀH_xτ + H_xτᵀΓ + H_ττ)` at stage `c`
-/// for `y = (Φ, Γ)`, into the `qd`, `nd`, `rd` blocks of `d` (symmetrized).
+/// for `y = (Φ, Γ)` with its transposes formed ([`Zoh::form_transposes`]), into the `qd`, `nd`,
+/// `rd` blocks of `d` (symmetrized).
 fn cost_rate<B: LinAlg>(
     c: &Coeffs<B>,
     y: &Zoh<B>,
-    [hphi, hgam, phit, gamt]: [&mut B::Mat; 4],
+    hphi: &mut B::Mat,
+    hgam: &mut B::Mat,
     d: &mut Zoh<B>,
 ) {
-    // Φᵀ (two products) and Γᵀ formed once, where the backend reads them.
-    if B::USES_GIVEN_TRANSPOSE {
-        la::transpose_into::<B>(phit, &y.phi);
-        la::transpose_into::<B>(gamt, &y.gam);
-    }
     // A diagonal H_xx (tracking cost) scales rows instead of a dense product.
     if c.hxx_diag {
         la::mul_diag_left::<B>(hphi, &c.hxx, &y.phi);
     } else {
         B::mul(hphi, false, 1.0, &c.hxx, false, &y.phi);
     }
-    B::mul_tn_symmetric_given(&mut d.qd, false, 1.0, &y.phi, phit, hphi);
+    B::mul_tn_symmetric_given(&mut d.qd, false, 1.0, &y.phi, &y.phit, hphi);
     if c.hxx_diag {
         la::mul_diag_left::<B>(hgam, &c.hxx, &y.gam);
     } else {
@@ -132,8 +140,8 @@ fn cost_rate<B: LinAlg>(
     if !c.hxu_zero {
         la::axpy::<B>(hgam, 1.0, &c.hxu);
     }
-    B::mul_tn_given(&mut d.nd, false, 1.0, &y.phi, phit, hgam);
-    B::mul_tn_given(&mut d.rd, false, 1.0, &y.gam, gamt, hgam);
+    B::mul_tn_given(&mut d.nd, false, 1.0, &y.phi, &y.phit, hgam);
+    B::mul_tn_given(&mut d.rd, false, 1.0, &y.gam, &y.gamt, hgam);
     if !c.hxu_zero {
         B::mul(&mut d.rd, true, 1.0, &c.hxu, true, &y.gam);
     }
@@ -166,8 +174,6 @@ impl<B: LinAlg> ZohIntegrator<B> {
             r_end: 2,
             hphi: B::zeros(n, n),
             hgam: B::zeros(n, m),
-            phit: B::zeros(n, n),
-            gamt: B::zeros(m, n),
         }
     }
 
@@ -230,12 +236,7 @@ impl<B: LinAlg> ZohIntegrator<B> {
             let (c0, c1, c2) = (&self.c[self.i_start], &self.c[1], &self.c[self.i_end]);
             let y = &mut *self.out;
             let [k1, k2, k3, k4] = &mut self.k;
-            let mut scratch = [
-                &mut self.hphi,
-                &mut self.hgam,
-                &mut self.phit,
-                &mut self.gamt,
-            ];
+            let (hphi, hgam) = (&mut self.hphi, &mut self.hgam);
             let (rates, r_start, r_end) = (&mut self.rates, self.r_start, self.r_end);
             // The cost rate at the start: (H_xx, H_xτ, H_ττ) at Φ = I, Γ = 0, else the previous
             // substep's end.
@@ -260,10 +261,11 @@ impl<B: LinAlg> ZohIntegrator<B> {
             let mid = [5.0 * hh / 24.0, hh / 6.0, hh / 6.0, -hh / 24.0];
             la::axpy4::<B>(&mut self.tmp.phi, mid, ks.map(|k| &k.phi));
             la::axpy4::<B>(&mut self.tmp.gam, mid, ks.map(|k| &k.gam));
-            let [hphi, hgam, phit, gamt] = &mut scratch;
-            cost_rate(c1, &self.tmp, [hphi, hgam, phit, gamt], &mut rates[1]);
+            self.tmp.form_transposes();
+            cost_rate(c1, &self.tmp, hphi, hgam, &mut rates[1]);
             y.add_stages([hh / 6.0, hh / 3.0, hh / 3.0, hh / 6.0], &self.k);
-            cost_rate(c2, y, [hphi, hgam, phit, gamt], &mut rates[r_end]);
+            y.form_transposes();
+            cost_rate(c2, y, hphi, hgam, &mut rates[r_end]);
             // Simpson: sums of exactly symmetric rates, so Q_d and R_d stay exactly symmetric.
             y.add_cost(hh / 6.0, &rates[r_start]);
             y.add_cost(4.0 * hh / 6.0, &rates[1]);
