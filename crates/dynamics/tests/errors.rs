@@ -392,3 +392,33 @@ fn dynamics_errors() {
         DynamicsError::SingularMassMatrix { .. }
     ));
 }
+
+/// Finite inputs whose derivatives overflow are an error, not an infinity in `B` or `C`, on the
+/// revolute-z chain pass (the PUMA-560's) and on the generic dual RNEA (a prismatic joint).
+#[test]
+fn linearize_reports_an_overflow() {
+    let chain = DhModelBuilder::standard()
+        .link(good())
+        .link(good())
+        .build()
+        .unwrap();
+    let generic = DhModelBuilder::standard()
+        .link(good())
+        .link(DhLink::prismatic(0.0, 0.2, 0.0).inertial(1.0, [0.1, 0.0, 0.0], diag(0.01)))
+        .build()
+        .unwrap();
+    for model in [chain, generic] {
+        let mut ws = Workspace::new(&model);
+        // qd^2 overflows (the Coriolis terms, their q-derivatives in C); qd itself is finite.
+        let big = [1e160, -1e160];
+        assert!(
+            ws.linearize(&model, &[0.1, 0.2], &[0.3, 0.4], &[0.0; 2])
+                .is_ok()
+        );
+        assert_eq!(
+            ws.linearize(&model, &[0.1, 0.2], &big, &[0.0; 2])
+                .unwrap_err(),
+            DynamicsError::NonFiniteOutput { what: "linearize" }
+        );
+    }
+}
