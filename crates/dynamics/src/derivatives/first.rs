@@ -57,7 +57,7 @@ impl Workspace {
             for j0 in chunks(n, CHUNK_JOINTS) {
                 chain_rnea(model, &mut d.chain, q, qd, qdd, j0);
                 // Column-major stores: direction 2 (j - j0) is column j of C, the next one of B
-                // (slices of whole columns, so the loops carry no index arithmetic or checks).
+                // (a whole column per inner loop: no index arithmetic per entry).
                 let cols = j0 * n..n.min(j0 + CHUNK_JOINTS) * n;
                 let c = &mut d.lin.c.as_mut_slice()[cols.clone()];
                 let b = &mut d.lin.b.as_mut_slice()[cols];
@@ -110,8 +110,7 @@ impl Workspace {
         d.lin.a.as_mut_slice().copy_from_slice(&self.data.mass);
         let l = &d.lin;
         // Branch-free over the storage slices: nalgebra's element iterator with a short-circuit
-        // per entry and the per-entry indexed stores of B, C took 5.8 % of a PUMA-560
-        // linearization (perf), the two rewritten 2.5 %.
+        // per entry cost a few percent of a PUMA-560 linearization (BENCHMARKS.md, `fca93ee`).
         let finite = |v: &[f64]| v.iter().fold(true, |ok, x| ok & x.is_finite());
         if !(finite(&l.tau) & finite(l.b.as_slice()) & finite(l.c.as_slice())) {
             return Err(DynamicsError::NonFiniteOutput { what: "linearize" });
