@@ -416,6 +416,9 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
             *d = *s;
         }
     }
+    // Element-wise operations on whole fixed-length columns when the logical rows fill them
+    // (`r = N`: the state-sized matrices and `Γ`, `N_d`); same operations, same order, same bits
+    // as the column-wise defaults.
     fn scale(a: &mut Self::Mat, s: f64) {
         if a.r == N {
             for col in a.m.data.0.iter_mut().take(a.c) {
@@ -427,9 +430,6 @@ impl<const N: usize, const M: usize> LinAlg for Fixed<N, M> {
             super::ops::scale_cols::<Self>(a, s);
         }
     }
-    // Element-wise operations on whole fixed-length columns when the logical rows fill them
-    // (`r = N`: the state-sized matrices and `Γ`, `N_d`); same operations, same order, same bits
-    // as the column-wise defaults.
     fn add_scaled(dst: &mut Self::Mat, x: &Self::Mat, alpha: f64, k: &Self::Mat) {
         if x.r == N {
             let cols = dst.m.data.0.iter_mut().zip(&x.m.data.0).zip(&k.m.data.0);
