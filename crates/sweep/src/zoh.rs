@@ -26,8 +26,8 @@ pub(crate) struct Zoh<B: LinAlg> {
     pub nd: B::Mat,
     pub rd: B::Mat,
     /// `Φᵀ`, `Γᵀ`, formed (see [`Zoh::form_transposes`]) only for a backend that uses given
-    /// transposes ([`LinAlg::USES_GIVEN_TRANSPOSE`]): by the cost rates of a period's midpoint
-    /// and end, so a discretized period hands them to the discrete step as well.
+    /// transposes ([`LinAlg::USES_GIVEN_TRANSPOSE`]; empty otherwise): by the cost rates of a
+    /// period's midpoint and end, so a discretized period hands them to the discrete step as well.
     pub phit: B::Mat,
     pub gamt: B::Mat,
 }
@@ -40,8 +40,8 @@ impl<B: LinAlg> Zoh<B> {
             qd: B::zeros(n, n),
             nd: B::zeros(n, m),
             rd: B::zeros(m, m),
-            phit: B::zeros(n, n),
-            gamt: B::zeros(m, n),
+            phit: la::given_transpose_zeros::<B>(n, n),
+            gamt: la::given_transpose_zeros::<B>(m, n),
         }
     }
     /// `Φᵀ`, `Γᵀ` of the current `Φ`, `Γ`, where the backend reads them.

@@ -51,7 +51,7 @@ pub(crate) trait LinAlg {
     const USES_GIVEN_TRANSPOSE: bool = false;
     /// `c = alpha aᵀb` (or `c += ...`), bit for bit [`LinAlg::mul`] with `a` transposed, where
     /// `at` holds `aᵀ` if [`LinAlg::USES_GIVEN_TRANSPOSE`] (otherwise `at` is not read and may be
-    /// stale).
+    /// stale or empty, [`given_transpose_zeros`]).
     fn mul_tn_given(
         c: &mut Self::Mat,
         acc: bool,

@@ -212,6 +212,16 @@ pub(crate) fn store_packed_cols<B: LinAlg + ?Sized>(src: &B::Mat, dst: &mut [f64
     }
 }
 
+/// Storage for a transpose handed to [`LinAlg::mul_tn_given`]: `r x c` where the backend reads
+/// it ([`LinAlg::USES_GIVEN_TRANSPOSE`]), else empty (it is never formed nor read).
+pub(crate) fn given_transpose_zeros<B: LinAlg>(r: usize, c: usize) -> B::Mat {
+    if B::USES_GIVEN_TRANSPOSE {
+        B::zeros(r, c)
+    } else {
+        B::zeros(0, 0)
+    }
+}
+
 /// `a = s a` element-wise.
 pub(crate) fn scale<B: LinAlg>(a: &mut B::Mat, s: f64) {
     B::scale(a, s)
