@@ -218,7 +218,8 @@ fn forward_body<const W: usize, const K: usize>(
     pad6(&f.angular, &f.linear, &mut out.f.angular, &mut out.f.linear);
 }
 
-/// `I v = (I_o w + h x u, m u - h x w)` for the body's constant inertia.
+/// `I v = (I_o w + h x u, m u - h x w)` for the body's constant inertia (the zero diagonal of
+/// `[h]x` is left out of the sums: a structural zero, not a parameter's).
 #[inline(always)]
 fn inertia_mul<const W: usize>(b: &Body, v: &Motion<D<W>>) -> Force<D<W>> {
     let y = &b.inertia;
@@ -230,14 +231,19 @@ fn inertia_mul<const W: usize>(b: &Body, v: &Motion<D<W>>) -> Force<D<W>> {
     let mut angular = [D::<W>::constant(0.0); 3];
     let mut linear = [D::<W>::constant(0.0); 3];
     for r in 0..3 {
+        // The two columns of row `r` off the diagonal, in order.
+        let (s, t) = if r == 0 {
+            (1, 2)
+        } else if r == 1 {
+            (0, 2)
+        } else {
+            (0, 1)
+        };
         angular[r] = dot_c(
-            [io[r][0], io[r][1], io[r][2], hx[r][0], hx[r][1], hx[r][2]],
-            [&w[0], &w[1], &w[2], &u[0], &u[1], &u[2]],
+            [io[r][0], io[r][1], io[r][2], hx[r][s], hx[r][t]],
+            [&w[0], &w[1], &w[2], &u[s], &u[t]],
         );
-        linear[r] = dot_c(
-            [y.mass, -hx[r][0], -hx[r][1], -hx[r][2]],
-            [&u[r], &w[0], &w[1], &w[2]],
-        );
+        linear[r] = dot_c([y.mass, -hx[r][s], -hx[r][t]], [&u[r], &w[s], &w[t]]);
     }
     Force::new(Vec3(angular), Vec3(linear))
 }
