@@ -20,7 +20,7 @@ use super::onehot::OneHot;
 use super::seed::{FIRST_WIDTH, Tangent};
 use crate::model::{Body, JointKind, Model};
 use crate::scalar::Real;
-use crate::spatial::{ConstXf, Force, Motion, Vec3};
+use crate::spatial::{ConstXf, Force, Motion, Vec3, cross_c};
 use dual::Dual;
 
 /// Joints per chunk: two directions (`q_j`, `qd_j`) each.
@@ -200,8 +200,8 @@ fn forward_body<const W: usize, const K: usize>(
         k: K.saturating_add(1),
         ..qd
     };
-    let vp = xf.act_inv_motion(&narrow_motion::<W>(vp));
-    let ap = xf.act_inv_motion(&narrow_motion::<W>(ap));
+    let vp = act_inv_narrow::<W>(xf, vp);
+    let ap = act_inv_narrow::<W>(xf, ap);
     let mut v = Motion::new(rz_t(c, s, &vp.angular), rz_t(c, s, &vp.linear));
     v.angular.0[2] = qd.add_to(v.angular.0[2]);
     let mut a = Motion::new(rz_t(c, s, &ap.angular), rz_t(c, s, &ap.linear));
@@ -271,6 +271,25 @@ fn rz<const W: usize>(c: OneHot, s: OneHot, v: &Vec3<D<W>>) -> Vec3<D<W>> {
 fn rz_t<const W: usize>(c: OneHot, s: OneHot, v: &Vec3<D<W>>) -> Vec3<D<W>> {
     let [x, y, z] = v.0;
     Vec3([c.mul(x) + s.mul(y), c.mul(y) - s.mul(x), z])
+}
+
+/// The parent's motion `m` in the joint frame before the joint rotation, `X^-1 m`, narrowed to
+/// `W`; for a signed-permutation placement gathered from `m` in place (no permuted copy).
+#[inline(always)]
+fn act_inv_narrow<const W: usize>(xf: &ConstXf, m: &Motion<Tangent>) -> Motion<D<W>> {
+    match xf.tr_gather() {
+        Some(g) => {
+            let take = |v: &Vec3<Tangent>| {
+                Vec3::<D<W>>(core::array::from_fn(|j| {
+                    narrow::<W>(&v.0[g.src[j]]).mul_f64(g.sign[j])
+                }))
+            };
+            let w = take(&m.angular);
+            let u = take(&m.linear) - cross_c(&g.p, &w);
+            Motion::new(w, u)
+        }
+        None => xf.act_inv_motion(&narrow_motion::<W>(m)),
+    }
 }
 
 /// The first `W` directions (the rest are zero by the chain structure).

@@ -36,6 +36,17 @@ pub(crate) struct ConstXf {
     /// For a signed permutation: the row `a` with `col[a] = 2` (see [`z_row`](Self::z_row));
     /// `3` for a general rotation.
     z_row: u8,
+    /// For a signed permutation, `R^T` as a gather: `(R^T v)_j = tr_sign[j] v[tr_src[j]]`, and
+    /// `tr_p = R^T p` (see [`tr_gather`](Self::tr_gather)).
+    tr_gather: Option<TrGather>,
+}
+
+/// `R^T` of a signed permutation as a gather, with `R^T p`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct TrGather {
+    pub(crate) src: [usize; 3],
+    pub(crate) sign: [f64; 3],
+    pub(crate) p: [f64; 3],
 }
 
 /// The column patterns `col` of the six permutations of `0, 1, 2`, in the order of
@@ -204,6 +215,15 @@ impl ConstXf {
         (self.z_row < 3).then_some(self.z_row as usize)
     }
 
+    /// For a signed permutation, `R^T` as a gather and `R^T p`: then the motion from a to b is
+    /// `w' = R^T w`, `v' = R^T v - (R^T p) x w'` (a rotation commutes with the cross product;
+    /// every product and sum is one of [`act_inv_motion`](Self::act_inv_motion)'s up to sign),
+    /// read entry by entry from where `w`, `v` are.
+    #[inline(always)]
+    pub(crate) fn tr_gather(&self) -> Option<&TrGather> {
+        self.tr_gather.as_ref()
+    }
+
     /// Prepares `t` (rotation detected as a signed permutation when it is one up to round-off).
     pub(crate) fn new(t: &super::Transform<f64>) -> Self {
         let mut p = t.translation.0;
@@ -223,9 +243,26 @@ impl ConstXf {
             ConstRot::Perm { col, .. } => col.iter().position(|&c| c == 2).unwrap_or(3) as u8,
             ConstRot::General(_) => 3,
         };
+        let tr_gather = match rot {
+            ConstRot::Perm { col, .. } => {
+                let (mut src, mut tr_sign, mut tr_p) = ([0; 3], [1.0; 3], [0.0; 3]);
+                for (i, &j) in col.iter().enumerate() {
+                    src[j] = i;
+                    tr_sign[j] = sign[i];
+                    tr_p[j] = sign[i] * p[i];
+                }
+                Some(TrGather {
+                    src,
+                    sign: tr_sign,
+                    p: tr_p,
+                })
+            }
+            ConstRot::General(_) => None,
+        };
         ConstXf {
             rot,
             z_row,
+            tr_gather,
             dense: t.rotation,
             p,
             pattern,
