@@ -4,16 +4,20 @@
 //! Directions are interleaved per joint, `q_j -> 2 (j - j0)`, `qd_j -> 2 (j - j0) + 1`, for the
 //! chunk of joints `j0 .. j0 + 6`. Body `i`'s velocity, acceleration and force of the forward pass
 //! depend on its ancestors' joints only, all `<= i` (parents come first), so their derivative
-//! parts beyond `w_i = 2 (i + 1 - j0)` are exactly zero: the forward pass of body `i` runs on
-//! `Dual<f64, w_i>` (widths 2, 4, ..., 12, and 0 = plain values for bodies before the chunk),
-//! about 7/12 of the dense work for six joints. The backward pass accumulates the subtree forces
-//! and needs every direction (`Dual<f64, 12>`).
+//! parts beyond `2 (i + 1 - j0)` are exactly zero: the forward pass of body `i` runs on
+//! `Dual<f64, w_i>` with that width rounded up to 4, 8 or 12 (0 = plain values for bodies before
+//! the chunk), 48 of the 72 dense body-widths for six joints. The exact widths 2, 4, ..., 12 do
+//! less arithmetic (42) but need six builds of the body code instead of three, and measured
+//! slower: the pass is bound by the size of its code, not by its arithmetic (BENCHMARKS.md).
+//! The backward pass accumulates the subtree forces and needs every direction
+//! (`Dual<f64, 12>`), one build for all bodies.
 //!
 //! Joint rotations and joint rates are [`OneHot`] duals (`cos q_i`, `sin q_i`, `qd_i` have one
-//! nonzero derivative), so `Rz(q_i)` and `v x S qd_i` cost a constant product each; constant
-//! inertias multiply by `f64` (dense: branching on their zero entries measured slower), constant
-//! placements by the signed permutations of `ConstXf`. All derivatives
-//! are those of dual arithmetic on the same recursion as [`crate::algorithm::rnea`].
+//! nonzero derivative, on a lane chosen at run time), so `Rz(q_i)` and `v x S qd_i` cost a
+//! constant product each; constant inertias multiply by `f64` (dense: branching on their zero
+//! entries measured slower), constant placements by the signed permutations of `ConstXf`, read
+//! in place from the parent's buffers. All derivatives are those of dual arithmetic on the same
+//! recursion as [`crate::algorithm::rnea`].
 
 use super::motor::motor_torque;
 use super::onehot::OneHot;
@@ -103,61 +107,33 @@ simd::dispatched! {
                 f: &mut buf.f[i],
             };
             let args = (b, xf, rot, vp, ap, qdi, qdd[i], out);
-            // Width of body i: the directions of joints j0..=i; q_i is the second last of them
-            // unless body i lies past the chunk. Both are compile-time constants in the body code,
-            // so the one-hot index is a constant (a dynamic index would keep the duals in memory).
-            const NONE: usize = OneHot::NONE;
-            match (2 * (i + 1).saturating_sub(j0).min(CHUNK_JOINTS), kq) {
-                (0, _) => forward_body::<0, NONE>(args),
-                (2, _) => forward_body::<2, 0>(args),
-                (4, _) => forward_body::<4, 2>(args),
-                (6, _) => forward_body::<6, 4>(args),
-                (8, _) => forward_body::<8, 6>(args),
-                (10, _) => forward_body::<10, 8>(args),
-                (_, 10) => forward_body::<FIRST_WIDTH, 10>(args),
-                _ => forward_body::<FIRST_WIDTH, NONE>(args),
+            // Width of body i: the directions of joints j0..=i.
+            match 2 * (i + 1).saturating_sub(j0).min(CHUNK_JOINTS) {
+                0 => forward_body::<0>(args),
+                2 | 4 => forward_body::<4>(args),
+                6 | 8 => forward_body::<8>(args),
+                _ => forward_body::<FIRST_WIDTH>(args),
             }
         }
         for i in (0..model.bodies.len()).rev() {
-            const NONE: usize = OneHot::NONE;
-            match q_direction(i, j0) {
-                0 => backward_body::<0>(model, buf, i, qd[i], qdd[i]),
-                2 => backward_body::<2>(model, buf, i, qd[i], qdd[i]),
-                4 => backward_body::<4>(model, buf, i, qd[i], qdd[i]),
-                6 => backward_body::<6>(model, buf, i, qd[i], qdd[i]),
-                8 => backward_body::<8>(model, buf, i, qd[i], qdd[i]),
-                10 => backward_body::<10>(model, buf, i, qd[i], qdd[i]),
-                _ => backward_body::<NONE>(model, buf, i, qd[i], qdd[i]),
-            }
+            backward_body(model, buf, i, qd[i], qdd[i]);
         }
     }
 }
 
-/// `OneHot` `h` with its direction fixed to the compile-time `K`.
+/// Backward pass of body `i` (full width): `tau_i = S . f_i` plus the motor terms,
+/// `f_p += pX_i^* f_i`.
 #[inline(always)]
-fn at<const K: usize>(h: OneHot) -> OneHot {
-    OneHot { k: K, ..h }
-}
-
-/// Backward pass of body `i` (full width; `q_i` along direction `K`): `tau_i = S . f_i` plus
-/// the motor terms, `f_p += pX_i^* f_i`.
-#[inline(always)]
-fn backward_body<const K: usize>(
-    model: &Model,
-    buf: &mut ChainBuffers,
-    i: usize,
-    qd: f64,
-    qdd: f64,
-) {
+fn backward_body(model: &Model, buf: &mut ChainBuffers, i: usize, qd: f64, qdd: f64) {
     let b = &model.bodies[i];
     let (f_done, f_rest) = buf.f.split_at_mut(i);
     let fi = &f_rest[0];
-    let qdi = OneHot::variable(qd, K.saturating_add(1)).to_dual::<FIRST_WIDTH>();
+    let (s, c) = buf.rot[i];
+    // `qd_i` follows `q_i`.
+    let qdi = OneHot::variable(qd, s.k.saturating_add(1)).to_dual::<FIRST_WIDTH>();
     // S . f with S = (z, 0).
     buf.tau[i] = fi.angular.0[2] + motor_torque(model, &b.actuator, qdi, qdd);
     if let Some(p) = b.parent {
-        let (s, c) = buf.rot[i];
-        let (s, c) = (at::<K>(s), at::<K>(c));
         f_done[p] += model.xf[i].act_force(&Force {
             angular: rz(c, s, &fi.angular),
             linear: rz(c, s, &fi.linear),
@@ -187,19 +163,10 @@ struct Out<'a> {
 
 type D<const W: usize> = Dual<f64, W>;
 
-/// Forward pass of one body on width `W`, `q_i` along direction `K` (parent quantities narrowed
-/// from the full width):
+/// Forward pass of one body on width `W` (parent quantities narrowed from the full width):
 /// `v = Rz^T X^-1 v_p + z qd`, `a = Rz^T X^-1 a_p + z qdd + v x z qd`, `f = I a + v x* I v`.
 #[inline(always)]
-fn forward_body<const W: usize, const K: usize>(
-    (b, xf, (s, c), vp, ap, qd, qdd, out): BodyArgs<'_>,
-) {
-    debug_assert!(s.k == K && qd.k == K.saturating_add(1));
-    let (s, c) = (at::<K>(s), at::<K>(c));
-    let qd = OneHot {
-        k: K.saturating_add(1),
-        ..qd
-    };
+fn forward_body<const W: usize>((b, xf, (s, c), vp, ap, qd, qdd, out): BodyArgs<'_>) {
     let vp = act_inv_narrow::<W>(xf, vp);
     let ap = act_inv_narrow::<W>(xf, ap);
     let mut v = Motion::new(rz_t(c, s, &vp.angular), rz_t(c, s, &vp.linear));
@@ -232,13 +199,7 @@ fn inertia_mul<const W: usize>(b: &Body, v: &Motion<D<W>>) -> Force<D<W>> {
     let mut linear = [D::<W>::constant(0.0); 3];
     for r in 0..3 {
         // The two columns of row `r` off the diagonal, in order.
-        let (s, t) = if r == 0 {
-            (1, 2)
-        } else if r == 1 {
-            (0, 2)
-        } else {
-            (0, 1)
-        };
+        let (s, t) = [(1, 2), (0, 2), (0, 1)][r];
         angular[r] = dot_c(
             [io[r][0], io[r][1], io[r][2], hx[r][s], hx[r][t]],
             [&w[0], &w[1], &w[2], &u[s], &u[t]],

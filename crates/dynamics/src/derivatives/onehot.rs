@@ -4,6 +4,12 @@
 //! product with a dense `Dual<f64, W>` is the ordinary product rule with the known zeros left
 //! out: `(c + c' e_k)(x + x') = c x + (c x' + x c' e_k)`, i.e. `W + 2` multiplications instead of
 //! the `2 W + 1` of a dense dual product. Derivatives stay exactly those of dual arithmetic.
+//!
+//! The direction `k` is a run-time value: `d e_k` is added through a lane mask (all bits set on
+//! lane `k`, none elsewhere), so the lanes are never indexed and the code does not depend on
+//! `k`. The chain pass then runs one build of its body code for every joint; with `k` a
+//! compile-time constant it needed one per joint, and the larger code ran slower (measured in
+//! BENCHMARKS.md).
 
 use dual::Dual;
 
@@ -47,12 +53,10 @@ impl OneHot {
     /// The product rule `self * x = re x + (re x' + x d e_k)`.
     #[inline(always)]
     pub(crate) fn mul<const W: usize>(self, x: Dual<f64, W>) -> Dual<f64, W> {
+        let t = (x.re * self.d).to_bits();
         let mut eps = x.eps;
-        for e in eps.iter_mut() {
-            *e *= self.re;
-        }
-        if let Some(e) = eps.get_mut(self.k) {
-            *e += x.re * self.d;
+        for (e, m) in eps.iter_mut().zip(lanes::<W>(self.k)) {
+            *e = *e * self.re + f64::from_bits(t & m);
         }
         Dual::new(self.re * x.re, eps)
     }
@@ -61,8 +65,9 @@ impl OneHot {
     #[inline(always)]
     pub(crate) fn add_to<const W: usize>(self, mut x: Dual<f64, W>) -> Dual<f64, W> {
         x.re += self.re;
-        if let Some(e) = x.eps.get_mut(self.k) {
-            *e += self.d;
+        let t = self.d.to_bits();
+        for (e, m) in x.eps.iter_mut().zip(lanes::<W>(self.k)) {
+            *e += f64::from_bits(t & m);
         }
         x
     }
@@ -72,6 +77,29 @@ impl OneHot {
     pub(crate) fn to_dual<const W: usize>(self) -> Dual<f64, W> {
         self.add_to(Dual::constant(0.0))
     }
+}
+
+/// The widest `W` the lane masks cover.
+const MAX_LANES: usize = 16;
+
+/// Row `k < MAX_LANES`: all bits on lane `k`; the last row: no lane.
+static LANE_MASK: [[u64; MAX_LANES]; MAX_LANES + 1] = {
+    let mut m = [[0; MAX_LANES]; MAX_LANES + 1];
+    let mut k = 0;
+    while k < MAX_LANES {
+        m[k][k] = u64::MAX;
+        k += 1;
+    }
+    m
+};
+
+/// The mask of direction `k` at width `W` (no lane if `k >= W`).
+#[inline(always)]
+fn lanes<const W: usize>(k: usize) -> &'static [u64; W] {
+    const { assert!(W <= MAX_LANES) };
+    LANE_MASK[k.min(MAX_LANES)]
+        .first_chunk::<W>()
+        .expect("W <= MAX_LANES")
 }
 
 #[cfg(test)]
@@ -89,8 +117,18 @@ mod tests {
             assert_eq!(h.mul(x), dense * x);
             assert_eq!(h.add_to(x), dense + x);
         }
-        let outside = OneHot { k: 9, ..s };
-        assert_eq!(outside.mul(x), x * s.re);
+        for k in [4, 9, OneHot::NONE] {
+            let outside = OneHot { k, ..s };
+            assert_eq!(outside.mul(x), x * s.re);
+            assert_eq!(outside.add_to(x), x + s.re);
+        }
+        // An infinite derivative stays on its lane.
+        let inf = OneHot {
+            d: f64::INFINITY,
+            ..s
+        };
+        let y = inf.add_to(x);
+        assert_eq!(y.eps, [1.0, -2.0, f64::INFINITY, 3.0]);
         let dense_sin = Dual::<f64, 4>::variable(0.3, 2).sin();
         assert_eq!(s.to_dual::<4>(), dense_sin);
     }
