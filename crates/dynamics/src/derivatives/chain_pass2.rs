@@ -89,14 +89,16 @@ impl OneHot2 {
     }
 
     /// The plane rotation `(x, y) <- (c x + s y, c y - s x)` in place, `c = self`, `s` functions
-    /// of input `K` alone (`Rz^T` on the `x, y` components; `Rz` with `-s`). The product rule
-    /// `(f x)_jl = f x_jl + f_j x_l + f_l x_j + f_jl x` with only `f_K = d` and `f_KK = dd`
-    /// nonzero: a dense scaling plus the one-hot row and column of each Hessian are added first, from
-    /// the gradients before they are overwritten.
+    /// of input `k` alone (`Rz^T` on the `x, y` components; `Rz` with `-s`). The product rule
+    /// `(f x)_jl = f x_jl + f_j x_l + f_l x_j + f_jl x` with only `f_k = d` and `f_kk = dd`
+    /// nonzero: a dense scaling plus the one-hot row and column of each Hessian are added first,
+    /// from the gradients before they are overwritten. `k` may be a run-time value (the
+    /// backward pass) or a constant (the forward pass, one build per width anyway).
     #[inline(always)]
-    fn rotate_pair<const K: usize, const W: usize, const H: usize>(
+    fn rotate_pair<const W: usize, const H: usize>(
         self,
         s: OneHot2,
+        k: usize,
         x: &mut Taylor2<W, H>,
         y: &mut Taylor2<W, H>,
     ) {
@@ -106,18 +108,18 @@ impl OneHot2 {
             *hx = c.re * a + s.re * b;
             *hy = c.re * b - s.re * a;
         }
-        if K < W {
+        if k < W {
             let (gx, gy) = (&x.grad, &y.grad);
             let (hx, hy) = (&mut x.hess, &mut y.hess);
-            for j in 0..K {
-                hx[tri(j, K)] += c.d * gx[j] + s.d * gy[j];
-                hy[tri(j, K)] += c.d * gy[j] - s.d * gx[j];
+            for j in 0..k {
+                hx[tri(j, k)] += c.d * gx[j] + s.d * gy[j];
+                hy[tri(j, k)] += c.d * gy[j] - s.d * gx[j];
             }
-            hx[tri(K, K)] += 2.0 * (c.d * gx[K] + s.d * gy[K]) + (c.dd * x.re + s.dd * y.re);
-            hy[tri(K, K)] += 2.0 * (c.d * gy[K] - s.d * gx[K]) + (c.dd * y.re - s.dd * x.re);
-            for l in K + 1..W {
-                hx[tri(K, l)] += c.d * gx[l] + s.d * gy[l];
-                hy[tri(K, l)] += c.d * gy[l] - s.d * gx[l];
+            hx[tri(k, k)] += 2.0 * (c.d * gx[k] + s.d * gy[k]) + (c.dd * x.re + s.dd * y.re);
+            hy[tri(k, k)] += 2.0 * (c.d * gy[k] - s.d * gx[k]) + (c.dd * y.re - s.dd * x.re);
+            for l in k + 1..W {
+                hx[tri(k, l)] += c.d * gx[l] + s.d * gy[l];
+                hy[tri(k, l)] += c.d * gy[l] - s.d * gx[l];
             }
         }
         for (gx, gy) in x.grad.iter_mut().zip(y.grad.iter_mut()) {
@@ -126,9 +128,9 @@ impl OneHot2 {
             *gy = c.re * b - s.re * a;
         }
         let (a, b) = (x.re, y.re);
-        if K < W {
-            x.grad[K] += c.d * a + s.d * b;
-            y.grad[K] += c.d * b - s.d * a;
+        if k < W {
+            x.grad[k] += c.d * a + s.d * b;
+            y.grad[k] += c.d * b - s.d * a;
         }
         x.re = c.re * a + s.re * b;
         y.re = c.re * b - s.re * a;
@@ -431,14 +433,7 @@ simd::dispatched! {
             }
         }
         for i in (0..model.bodies.len()).rev() {
-            match i {
-                0 => backward_body::<0, 1>(model, buf, i, qd[i], qdd[i]),
-                1 => backward_body::<2, 3>(model, buf, i, qd[i], qdd[i]),
-                2 => backward_body::<4, 5>(model, buf, i, qd[i], qdd[i]),
-                3 => backward_body::<6, 7>(model, buf, i, qd[i], qdd[i]),
-                4 => backward_body::<8, 9>(model, buf, i, qd[i], qdd[i]),
-                _ => backward_body::<10, 11>(model, buf, i, qd[i], qdd[i]),
-            }
+            backward_body(model, buf, i, qd[i], qdd[i]);
         }
     }
 }
@@ -506,16 +501,16 @@ fn forward_body<const W: usize, const H: usize, const K: usize, const KD: usize>
     }
     // Rz^T x = (c x0 + s x1, c x1 - s x0, x2), in place.
     let (w01, rest) = v.split_at_mut(1);
-    c.rotate_pair::<K, W, H>(sn, &mut w01[0], &mut rest[0]);
+    c.rotate_pair::<W, H>(sn, K, &mut w01[0], &mut rest[0]);
     let (u01, rest) = v[3..].split_at_mut(1);
-    c.rotate_pair::<K, W, H>(sn, &mut u01[0], &mut rest[0]);
+    c.rotate_pair::<W, H>(sn, K, &mut u01[0], &mut rest[0]);
     // + z qd_i (direction KD).
     v[2].re += qd;
     v[2].grad[KD] += 1.0;
     let (w01, rest) = a.split_at_mut(1);
-    c.rotate_pair::<K, W, H>(sn, &mut w01[0], &mut rest[0]);
+    c.rotate_pair::<W, H>(sn, K, &mut w01[0], &mut rest[0]);
     let (u01, rest) = a[3..].split_at_mut(1);
-    c.rotate_pair::<K, W, H>(sn, &mut u01[0], &mut rest[0]);
+    c.rotate_pair::<W, H>(sn, K, &mut u01[0], &mut rest[0]);
     a[2].re += qdd;
     // + v x (z qd) = (w x z, u x z) qd, with w x z = (w_y, -w_x, 0).
     let qdk = OneHot2::variable(qd);
@@ -545,35 +540,31 @@ fn forward_body<const W: usize, const H: usize, const K: usize, const KD: usize>
     }
 }
 
-/// Backward pass of body `i` (full width, `q_i` along `K`, `qd_i` along `KD = K + 1`):
-/// `tau_i = z . n_i + motor`, `f_p += X Rz f_i` with `X f = (R n + [p]x R l, R l)`.
+/// Backward pass of body `i` (full width, `q_i` along `k = 2 i`, `qd_i` along `k + 1`):
+/// `tau_i = z . n_i + motor`, `f_p += X Rz f_i` with `X f = (R n + [p]x R l, R l)`. One build
+/// for every body (the directions are run-time values): six builds of this code ran slower.
 #[inline(always)]
-fn backward_body<const K: usize, const KD: usize>(
-    model: &Model,
-    buf: &mut Chain2Buffers,
-    i: usize,
-    qd: f64,
-    qdd: f64,
-) {
+fn backward_body(model: &Model, buf: &mut Chain2Buffers, i: usize, qd: f64, qdd: f64) {
+    let (k, kd) = (2 * i, 2 * i + 1);
     let b = &model.bodies[i];
     let (f_done, f_rest) = buf.f.split_at_mut(i);
     let fi = &mut f_rest[0];
     let tau = &mut buf.tau[i];
     *tau = fi[2];
     // The motor terms depend on qd_i alone: value, slope and curvature by a hyper-dual
-    // evaluation of the generic law, entered along direction KD.
+    // evaluation of the generic law, entered along direction kd.
     let x = Dual::new(Dual::variable(qd, 0), [Dual::constant(1.0)]);
     let m: Dual<Dual<f64, 1>, 1> = motor_torque(model, &b.actuator, x, qdd);
     tau.re += m.re.re;
-    tau.grad[KD] += m.re.eps[0];
-    tau.hess[tri(KD, KD)] += m.eps[0].eps[0];
+    tau.grad[kd] += m.re.eps[0];
+    tau.hess[tri(kd, kd)] += m.eps[0].eps[0];
     if let Some(p) = b.parent {
         let (s, c) = buf.rot[i];
         // Rz x = (c x0 - s x1, s x0 + c x1, x2), in place (f_i is not read again).
         let (n0, rest) = fi.split_at_mut(1);
-        c.rotate_pair::<K, WIDTH, HFULL>(s.neg(), &mut n0[0], &mut rest[0]);
+        c.rotate_pair::<WIDTH, HFULL>(s.neg(), k, &mut n0[0], &mut rest[0]);
         let (l0, rest) = fi[3..].split_at_mut(1);
-        c.rotate_pair::<K, WIDTH, HFULL>(s.neg(), &mut l0[0], &mut rest[0]);
+        c.rotate_pair::<WIDTH, HFULL>(s.neg(), k, &mut l0[0], &mut rest[0]);
         let xf = &buf.xf[i];
         let fp = &mut f_done[p];
         // n_p += R n + [p]x R l, l_p += R l, each row in one sweep.
