@@ -36,12 +36,13 @@ pub(crate) struct ConstXf {
     /// For a signed permutation: the row `a` with `col[a] = 2` (see [`z_row`](Self::z_row));
     /// `3` for a general rotation.
     z_row: u8,
-    /// For a signed permutation, `R^T` as a gather: `(R^T v)_j = tr_sign[j] v[tr_src[j]]`, and
-    /// `tr_p = R^T p` (see [`tr_gather`](Self::tr_gather)).
+    /// For a signed permutation of determinant `+1`, `R^T` as a gather with `R^T p` (see
+    /// [`tr_gather`](Self::tr_gather)).
     tr_gather: Option<TrGather>,
 }
 
-/// `R^T` of a signed permutation as a gather, with `R^T p`.
+/// `R^T` of a signed permutation as a gather, `(R^T v)_j = sign[j] v[src[j]]`, with `p = R^T p`
+/// of the placement.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct TrGather {
     pub(crate) src: [usize; 3],
@@ -84,6 +85,15 @@ fn perm_congruence<const A: usize, const B: usize, const C: usize>(
     );
     let r = [[i[A][A], xy, xz], [xy, i[B][B], yz], [xz, yz, i[C][C]]];
     (c, r)
+}
+
+/// The determinant of the signed permutation `R[a][col[a]] = sign[a]`: the permutation's parity
+/// times the signs.
+fn perm_det(col: &[usize; 3], sign: &[f64; 3]) -> f64 {
+    // A permutation of three elements is odd iff it fixes exactly one of them.
+    let fixed = (0..3).filter(|&a| col[a] == a).count();
+    let parity = if fixed == 1 { -1.0 } else { 1.0 };
+    parity * sign[0] * sign[1] * sign[2]
 }
 
 #[inline(always)]
@@ -215,10 +225,11 @@ impl ConstXf {
         (self.z_row < 3).then_some(self.z_row as usize)
     }
 
-    /// For a signed permutation, `R^T` as a gather and `R^T p`: then the motion from a to b is
-    /// `w' = R^T w`, `v' = R^T v - (R^T p) x w'` (a rotation commutes with the cross product;
-    /// every product and sum is one of [`act_inv_motion`](Self::act_inv_motion)'s up to sign),
-    /// read entry by entry from where `w`, `v` are.
+    /// For a signed permutation of determinant `+1` (a rotation), `R^T` as a gather and `R^T p`:
+    /// then the motion from a to b is `w' = R^T w`, `v' = R^T v - (R^T p) x w'` (a rotation
+    /// commutes with the cross product; every product and sum is one of
+    /// [`act_inv_motion`](Self::act_inv_motion)'s up to sign), read entry by entry from where
+    /// `w`, `v` are. `None` otherwise.
     #[inline(always)]
     pub(crate) fn tr_gather(&self) -> Option<&TrGather> {
         self.tr_gather.as_ref()
@@ -244,7 +255,7 @@ impl ConstXf {
             ConstRot::General(_) => 3,
         };
         let tr_gather = match rot {
-            ConstRot::Perm { col, .. } => {
+            ConstRot::Perm { col, .. } if perm_det(&col, &sign) > 0.0 => {
                 let (mut src, mut tr_sign, mut tr_p) = ([0; 3], [1.0; 3], [0.0; 3]);
                 for (i, &j) in col.iter().enumerate() {
                     src[j] = i;
@@ -257,7 +268,7 @@ impl ConstXf {
                     p: tr_p,
                 })
             }
-            ConstRot::General(_) => None,
+            _ => None,
         };
         ConstXf {
             rot,
@@ -378,5 +389,55 @@ impl ConstXf {
             first_moment: Vec3([c[0] + mp[0], c[1] + mp[1], c[2] + mp[2]]),
             rot_origin: Mat3(r),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spatial::Transform;
+
+    /// The gather reproduces `R^T v` and `R^T p` for every rotation among the 48 signed
+    /// permutations (24 of them), the motion transform agrees with the dense one, and a
+    /// reflection has no gather.
+    #[test]
+    fn transpose_gather_of_signed_permutations() {
+        let (v, p) = ([0.3, -1.7, 2.9], [0.5, -0.25, 1.5]);
+        let mut rotations = 0;
+        for col in PATTERNS {
+            for signs in 0..8 {
+                let mut r = [[0.0; 3]; 3];
+                for a in 0..3 {
+                    r[a][col[a]] = if signs >> a & 1 == 1 { -1.0 } else { 1.0 };
+                }
+                let det = r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
+                    - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
+                    + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]);
+                let t = Transform::new(Mat3(r), Vec3(p));
+                let xf = ConstXf::new(&t);
+                let Some(g) = xf.tr_gather() else {
+                    assert_eq!(det, -1.0, "{r:?}");
+                    continue;
+                };
+                assert_eq!(det, 1.0, "{r:?}");
+                rotations += 1;
+                for j in 0..3 {
+                    let rt_v = (0..3).map(|i| r[i][j] * v[i]).sum::<f64>();
+                    let rt_p = (0..3).map(|i| r[i][j] * p[i]).sum::<f64>();
+                    assert_eq!(g.sign[j] * v[g.src[j]], rt_v);
+                    assert_eq!(g.p[j], rt_p);
+                }
+                let m = Motion::new(Vec3(v), Vec3([-0.8, 0.1, 0.6]));
+                let w = Vec3(core::array::from_fn(|j| g.sign[j] * m.angular.0[g.src[j]]));
+                let u = Vec3(core::array::from_fn(|j| g.sign[j] * m.linear.0[g.src[j]]))
+                    - cross_c(&g.p, &w);
+                let dense = t.act_inv_motion(&m);
+                for k in 0..3 {
+                    assert!((w.0[k] - dense.angular.0[k]).abs() < 1e-15);
+                    assert!((u.0[k] - dense.linear.0[k]).abs() < 1e-15);
+                }
+            }
+        }
+        assert_eq!(rotations, 24);
     }
 }
