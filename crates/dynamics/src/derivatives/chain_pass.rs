@@ -8,7 +8,7 @@
 //! `Dual<f64, w_i>` with that width rounded up to 4, 8 or 12 (0 = plain values for bodies before
 //! the chunk), 48 of the 72 dense body-widths for six joints. The exact widths 2, 4, ..., 12 do
 //! less arithmetic (42) but need six builds of the body code instead of three, and measured
-//! slower: the pass is bound by the size of its code, not by its arithmetic (BENCHMARKS.md).
+//! slower: here less code ran faster than less arithmetic (BENCHMARKS.md, "Smaller code").
 //! The backward pass accumulates the subtree forces and needs every direction
 //! (`Dual<f64, 12>`), one build for all bodies.
 //!
