@@ -24,7 +24,7 @@ use super::onehot::OneHot;
 use super::seed::{FIRST_WIDTH, Tangent};
 use crate::model::{Body, JointKind, Model};
 use crate::scalar::Real;
-use crate::spatial::{ConstXf, Force, Motion, Vec3, cross_c};
+use crate::spatial::{ConstXf, Force, Motion, Vec3};
 use dual::Dual;
 
 /// Joints per chunk: two directions (`q_j`, `qd_j`) each.
@@ -239,16 +239,7 @@ fn rz_t<const W: usize>(c: OneHot, s: OneHot, v: &Vec3<D<W>>) -> Vec3<D<W>> {
 #[inline(always)]
 fn act_inv_narrow<const W: usize>(xf: &ConstXf, m: &Motion<Tangent>) -> Motion<D<W>> {
     match xf.tr_gather() {
-        Some(g) => {
-            let take = |v: &Vec3<Tangent>| {
-                Vec3::<D<W>>(core::array::from_fn(|j| {
-                    narrow::<W>(&v.0[g.src[j]]).mul_f64(g.sign[j])
-                }))
-            };
-            let w = take(&m.angular);
-            let u = take(&m.linear) - cross_c(&g.p, &w);
-            Motion::new(w, u)
-        }
+        Some(g) => g.act_inv_motion(m, narrow::<W>),
         None => xf.act_inv_motion(&narrow_motion::<W>(m)),
     }
 }

@@ -50,6 +50,26 @@ pub(crate) struct TrGather {
     pub(crate) p: [f64; 3],
 }
 
+impl TrGather {
+    /// The motion from a to b, `w' = R^T w`, `v' = R^T v - (R^T p) x w'`, each entry of `m`
+    /// read in place through `read` (the first-order chain pass narrows its duals there).
+    #[inline(always)]
+    pub(crate) fn act_inv_motion<T, S: Real>(
+        &self,
+        m: &Motion<T>,
+        read: impl Fn(&T) -> S,
+    ) -> Motion<S> {
+        let take = |v: &Vec3<T>| {
+            Vec3(core::array::from_fn(|j| {
+                read(&v.0[self.src[j]]).mul_f64(self.sign[j])
+            }))
+        };
+        let w = take(&m.angular);
+        let u = take(&m.linear) - cross_c(&self.p, &w);
+        Motion::new(w, u)
+    }
+}
+
 /// The column patterns `col` of the six permutations of `0, 1, 2`, in the order of
 /// [`ConstXf::act_inertia_f64`]'s dispatch.
 const PATTERNS: [[usize; 3]; 6] = [
@@ -225,11 +245,10 @@ impl ConstXf {
         (self.z_row < 3).then_some(self.z_row as usize)
     }
 
-    /// For a signed permutation of determinant `+1` (a rotation), `R^T` as a gather and `R^T p`:
-    /// then the motion from a to b is `w' = R^T w`, `v' = R^T v - (R^T p) x w'` (a rotation
-    /// commutes with the cross product; every product and sum is one of
-    /// [`act_inv_motion`](Self::act_inv_motion)'s up to sign), read entry by entry from where
-    /// `w`, `v` are. `None` otherwise.
+    /// For a signed permutation of determinant `+1` (a rotation), `R^T` as a gather and `R^T p`,
+    /// whose [`TrGather::act_inv_motion`] reads the motion entry by entry from where it is (a
+    /// rotation commutes with the cross product; every product and sum is one of
+    /// [`act_inv_motion`](Self::act_inv_motion)'s up to sign). `None` otherwise.
     #[inline(always)]
     pub(crate) fn tr_gather(&self) -> Option<&TrGather> {
         self.tr_gather.as_ref()
@@ -428,13 +447,11 @@ mod tests {
                     assert_eq!(g.p[j], rt_p);
                 }
                 let m = Motion::new(Vec3(v), Vec3([-0.8, 0.1, 0.6]));
-                let w = Vec3(core::array::from_fn(|j| g.sign[j] * m.angular.0[g.src[j]]));
-                let u = Vec3(core::array::from_fn(|j| g.sign[j] * m.linear.0[g.src[j]]))
-                    - cross_c(&g.p, &w);
+                let gathered = g.act_inv_motion(&m, |x: &f64| *x);
                 let dense = t.act_inv_motion(&m);
                 for k in 0..3 {
-                    assert!((w.0[k] - dense.angular.0[k]).abs() < 1e-15);
-                    assert!((u.0[k] - dense.linear.0[k]).abs() < 1e-15);
+                    assert!((gathered.angular.0[k] - dense.angular.0[k]).abs() < 1e-15);
+                    assert!((gathered.linear.0[k] - dense.linear.0[k]).abs() < 1e-15);
                 }
             }
         }
