@@ -211,8 +211,11 @@ pub(crate) struct Chain2Buffers {
     rot: Vec<(OneHot2, OneHot2)>,
     /// The snapped placements (see [`Placement`]).
     xf: Vec<Placement>,
-    /// `tau` of the last pass.
+    /// `tau` of the last pass; the motor's curvature `d2 tau_i / dqd_i^2` is left out of its
+    /// Hessian (kept in `motor_curvature`), so that this Hessian is the rigid body's.
     pub(crate) tau: Vec<Full>,
+    /// `d2 motor_i / dqd_i^2` (nonzero for smooth Coulomb friction).
+    pub(crate) motor_curvature: Vec<f64>,
 }
 
 impl Chain2Buffers {
@@ -234,6 +237,7 @@ impl Chain2Buffers {
             rot: vec![(s, c); n],
             xf: vec![Placement::default(); n],
             tau: vec![Full::constant(0.0); n],
+            motor_curvature: vec![0.0; n],
         }
     }
 }
@@ -552,12 +556,13 @@ fn backward_body(model: &Model, buf: &mut Chain2Buffers, i: usize, qd: f64, qdd:
     let tau = &mut buf.tau[i];
     *tau = fi[2];
     // The motor terms depend on qd_i alone: value, slope and curvature by a hyper-dual
-    // evaluation of the generic law, entered along direction kd.
+    // evaluation of the generic law, value and slope entered along direction kd; the curvature
+    // is kept apart (see `Chain2Buffers::tau`).
     let x = Dual::new(Dual::variable(qd, 0), [Dual::constant(1.0)]);
     let m: Dual<Dual<f64, 1>, 1> = motor_torque(model, &b.actuator, x, qdd);
     tau.re += m.re.re;
     tau.grad[kd] += m.re.eps[0];
-    tau.hess[tri(kd, kd)] += m.eps[0].eps[0];
+    buf.motor_curvature[i] = m.eps[0].eps[0];
     if let Some(p) = b.parent {
         let (s, c) = buf.rot[i];
         // Rz x = (c x0 - s x1, s x0 + c x1, x2), in place (f_i is not read again).

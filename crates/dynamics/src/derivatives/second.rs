@@ -4,7 +4,10 @@
 //! PUMA-560) one second-order chain pass on [`dual::Taylor2`] (`chain_pass2`); otherwise
 //! hyper-dual RNEA passes over `(q, qd)` (blocks of `Dual<Dual<f64, 6>, 6>`, upper triangle of
 //! the symmetric Hessian), also available as [`Workspace::second_order_nested`] for checks.
-//! `dM / dq` by a `Dual<f64, 6>` CRBA pass over `q` in both cases.
+//! `dM / dq`: on the chain pass's way from its `d2 tau / dqd2` by the Christoffel identity
+//! `dM_ij / dq_k = (d2 tau_i / dqd_j dqd_k + d2 tau_j / dqd_i dqd_k) / 2` (rigid-body part,
+//! before the motor's friction curvature is added), otherwise by a `Dual<f64, 6>` CRBA pass
+//! over `q`; the tests check the one against the other.
 
 use super::chain_pass2::{self, chain_rnea2};
 use super::seed::{HYPER_WIDTH, Hyper, chunks, seed1, seed2};
@@ -53,10 +56,28 @@ impl Workspace {
                     }
                 }
             }
-            return self.finish_second_order(model, q);
+            // `d2 tau / dqd2` is still the rigid body's (the motor curvature is added below):
+            // with `tau = M(q) qdd + sum_jk Gamma_ijk qd_j qd_k + g(q)` and the Christoffel
+            // symbols `Gamma_ijk = (D_ijk + D_ikj - D_jki) / 2` of `D_ijk = dM_ij / dq_k`,
+            // `T_ijk = d2 tau_i / dqd_j dqd_k = D_ijk + D_ikj - D_jki`, so by the symmetry of
+            // `M`, `T_ijk + T_jik = 2 D_ijk`: `dM / dq` without a pass of its own.
+            let dm = so.dm_dq.as_mut_slice();
+            for i in 0..n {
+                for j in 0..n {
+                    let (ij, ji) = ((i * n + j) * n, (j * n + i) * n);
+                    for k in 0..n {
+                        dm[ij + k] = 0.5 * (dqd2[ij + k] + dqd2[ji + k]);
+                    }
+                }
+            }
+            for (i, &m) in d.chain2.motor_curvature.iter().enumerate() {
+                dqd2[(i * n + i) * n + i] += m;
+            }
+            return self.check_second_order();
         }
         self.hessian_blocks_nested(model, q, qd, qdd);
-        self.finish_second_order(model, q)
+        self.dm_dq_by_crba(model, q);
+        self.check_second_order()
     }
 
     /// [`Workspace::second_order`] by the generic hyper-dual passes only (never the chain
@@ -73,7 +94,8 @@ impl Workspace {
         let n = self.n;
         check_state(n, q, qd, "qdd", qdd)?;
         self.hessian_blocks_nested(model, q, qd, qdd);
-        self.finish_second_order(model, q)
+        self.dm_dq_by_crba(model, q);
+        self.check_second_order()
     }
 
     /// The three Hessian blocks of `tau` by `Dual<Dual<f64, 6>, 6>` RNEA passes over pairs of
@@ -115,12 +137,8 @@ impl Workspace {
         }
     }
 
-    /// `dM / dq` and the finiteness check of all four tensors.
-    fn finish_second_order(
-        &mut self,
-        model: &Model,
-        q: &[f64],
-    ) -> Result<&SecondOrder, DynamicsError> {
+    /// `dM / dq` by a `Dual<f64, 6>` CRBA pass over `q`.
+    fn dm_dq_by_crba(&mut self, model: &Model, q: &[f64]) {
         let n = self.n;
         let d = &mut self.deriv;
         let so = &mut d.so;
@@ -143,6 +161,11 @@ impl Workspace {
                 }
             }
         }
+    }
+
+    /// The finiteness check of all four tensors.
+    fn check_second_order(&self) -> Result<&SecondOrder, DynamicsError> {
+        let so = &self.deriv.so;
         if !(so.d2tau_dq2.all_finite()
             && so.d2tau_dq_dqd.all_finite()
             && so.d2tau_dqd2.all_finite()
