@@ -16,7 +16,7 @@ use crate::algorithm::{crba_with, rnea_with};
 use crate::error::{DynamicsError, check_state};
 use crate::model::Model;
 use crate::workspace::Workspace;
-use dual::Dual;
+use dual::{Dual, tri};
 
 impl Workspace {
     /// The second-order tensors of `tau(q, qd, qdd)` (first index = torque component); see
@@ -35,24 +35,34 @@ impl Workspace {
             let d = &mut self.deriv;
             chain_rnea2(model, &mut d.chain2, q, qd, qdd);
             let so = &mut d.so;
-            // Direction 2 j is q_j, 2 j + 1 is qd_j; whole rows `T[i][j][..]` at a time.
+            // Direction 2 j is q_j, 2 j + 1 is qd_j: the packed Hessian read column by column
+            // (column 2 k holds the pairs `(., q_k)`, column 2 k + 1 the pairs `(., qd_k)`), each
+            // entry stored at its place(s) in `T[i]` (`n x n`, row-major).
+            let block = n * n;
             let (dq2, dq_dqd, dqd2) = (
                 so.d2tau_dq2.as_mut_slice(),
                 so.d2tau_dq_dqd.as_mut_slice(),
                 so.d2tau_dqd2.as_mut_slice(),
             );
             for (i, t) in d.chain2.tau.iter().enumerate() {
-                for j in 0..n {
-                    let row = (i * n + j) * n..(i * n + j + 1) * n;
-                    let (r_qq, r_qv, r_vv) = (
-                        &mut dq2[row.clone()],
-                        &mut dq_dqd[row.clone()],
-                        &mut dqd2[row],
-                    );
-                    for k in 0..n {
-                        r_qq[k] = t.hessian(2 * j, 2 * k);
-                        r_qv[k] = t.hessian(2 * j, 2 * k + 1);
-                        r_vv[k] = t.hessian(2 * j + 1, 2 * k + 1);
+                let r = i * block..(i + 1) * block;
+                let (qq, qv, vv) = (&mut dq2[r.clone()], &mut dq_dqd[r.clone()], &mut dqd2[r]);
+                for k in 0..n {
+                    let q_col = &t.hess[tri(0, 2 * k)..][..2 * k + 1];
+                    for j in 0..k + 1 {
+                        let h = q_col[2 * j];
+                        qq[j * n + k] = h;
+                        qq[k * n + j] = h;
+                    }
+                    for j in 0..k {
+                        qv[k * n + j] = q_col[2 * j + 1];
+                    }
+                    let qd_col = &t.hess[tri(0, 2 * k + 1)..][..2 * k + 2];
+                    for j in 0..k + 1 {
+                        qv[j * n + k] = qd_col[2 * j];
+                        let h = qd_col[2 * j + 1];
+                        vv[j * n + k] = h;
+                        vv[k * n + j] = h;
                     }
                 }
             }

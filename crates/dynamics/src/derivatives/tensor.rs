@@ -68,6 +68,12 @@ impl Tensor3 {
     }
 
     pub(crate) fn all_finite(&self) -> bool {
-        self.data.iter().all(|x| x.is_finite())
+        // An exponent of all ones is an infinity or a NaN; or-ing the tests over every entry
+        // (instead of a short-circuiting `all`) vectorizes.
+        const EXP: u64 = 0x7ff0_0000_0000_0000;
+        !self
+            .data
+            .iter()
+            .fold(false, |bad, x| bad | (x.to_bits() & EXP == EXP))
     }
 }
