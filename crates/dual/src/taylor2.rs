@@ -108,12 +108,11 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
     pub fn chain(self, f: f64, df: f64, d2f: f64) -> Self {
         let (df, d2f) = if f.is_nan() { (f, f) } else { (df, d2f) };
         let mut hess = self.hess;
-        let mut idx = 0;
         for k in 0..N {
             let gk = d2f * self.grad[k];
-            for j in 0..=k {
-                hess[idx] = hess[idx] * df + gk * self.grad[j];
-                idx += 1;
+            let col = &mut hess[tri(0, k)..][..k + 1];
+            for (h, gj) in col.iter_mut().zip(&self.grad) {
+                *h = *h * df + gk * gj;
             }
         }
         let mut grad = self.grad;
@@ -141,13 +140,13 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
     fn mul_t2(self, b: Self) -> Self {
         let a = self;
         let mut hess = [0.0; H];
-        let mut idx = 0;
         for k in 0..N {
             let (ak, bk) = (a.grad[k], b.grad[k]);
-            for j in 0..=k {
+            let t = tri(0, k);
+            for j in 0..k + 1 {
+                let idx = t + j;
                 hess[idx] =
                     a.hess[idx] * b.re + a.re * b.hess[idx] + (a.grad[j] * bk + ak * b.grad[j]);
-                idx += 1;
             }
         }
         let mut grad = [0.0; N];
@@ -233,12 +232,11 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
         for ((h, x), y) in self.hess.iter_mut().zip(&a.hess).zip(&b.hess) {
             acc(h, x * b.re + a.re * y);
         }
-        let mut idx = 0;
         for k in 0..N {
             let (ak, bk) = (a.grad[k], b.grad[k]);
-            for j in 0..=k {
-                acc(&mut self.hess[idx], a.grad[j] * bk + ak * b.grad[j]);
-                idx += 1;
+            let col = &mut self.hess[tri(0, k)..][..k + 1];
+            for ((h, aj), bj) in col.iter_mut().zip(&a.grad[..k + 1]).zip(&b.grad[..k + 1]) {
+                acc(h, aj * bk + ak * bj);
             }
         }
         for j in 0..N {
@@ -269,9 +267,11 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
             }
             self.hess[i] += s;
         }
-        let mut idx = 0;
+        // Column `k` of the triangle is contiguous (`tri(0, k)..=tri(k, k)`), one vector loop
+        // over `j` (an inclusive range `0..=k` kept it scalar and bounds-checked).
         for k in 0..N {
-            for j in 0..=k {
+            let col = &mut self.hess[tri(0, k)..][..k + 1];
+            for j in 0..k + 1 {
                 let mut s = 0.0;
                 for (a, b) in plus {
                     s += a.grad[j] * b.grad[k] + a.grad[k] * b.grad[j];
@@ -279,8 +279,7 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
                 for (c, d) in minus {
                     s -= c.grad[j] * d.grad[k] + c.grad[k] * d.grad[j];
                 }
-                self.hess[idx] += s;
-                idx += 1;
+                col[j] += s;
             }
         }
         for j in 0..N {
