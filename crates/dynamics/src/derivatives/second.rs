@@ -34,54 +34,16 @@ impl Workspace {
         if chain_pass2::applies(model) {
             let d = &mut self.deriv;
             chain_rnea2(model, &mut d.chain2, q, qd, qdd);
-            let so = &mut d.so;
-            // Direction 2 j is q_j, 2 j + 1 is qd_j: the packed Hessian read column by column
-            // (column 2 k holds the pairs `(., q_k)`, column 2 k + 1 the pairs `(., qd_k)`), each
-            // entry stored at its place(s) in `T[i]` (`n x n`, row-major).
-            let block = n * n;
-            let (dq2, dq_dqd, dqd2) = (
-                so.d2tau_dq2.as_mut_slice(),
-                so.d2tau_dq_dqd.as_mut_slice(),
-                so.d2tau_dqd2.as_mut_slice(),
-            );
-            for (i, t) in d.chain2.tau.iter().enumerate() {
-                let r = i * block..(i + 1) * block;
-                let (qq, qv, vv) = (&mut dq2[r.clone()], &mut dq_dqd[r.clone()], &mut dqd2[r]);
-                for k in 0..n {
-                    let q_col = &t.hess[tri(0, 2 * k)..][..2 * k + 1];
-                    for j in 0..k + 1 {
-                        let h = q_col[2 * j];
-                        qq[j * n + k] = h;
-                        qq[k * n + j] = h;
-                    }
-                    for j in 0..k {
-                        qv[k * n + j] = q_col[2 * j + 1];
-                    }
-                    let qd_col = &t.hess[tri(0, 2 * k + 1)..][..2 * k + 2];
-                    for j in 0..k + 1 {
-                        qv[j * n + k] = qd_col[2 * j];
-                        let h = qd_col[2 * j + 1];
-                        vv[j * n + k] = h;
-                        vv[k * n + j] = h;
-                    }
-                }
-            }
-            // `d2 tau / dqd2` is still the rigid body's (the motor curvature is added below):
-            // with `tau = M(q) qdd + sum_jk Gamma_ijk qd_j qd_k + g(q)` and the Christoffel
-            // symbols `Gamma_ijk = (D_ijk + D_ikj - D_jki) / 2` of `D_ijk = dM_ij / dq_k`,
-            // `T_ijk = d2 tau_i / dqd_j dqd_k = D_ijk + D_ikj - D_jki`, so by the symmetry of
-            // `M`, `T_ijk + T_jik = 2 D_ijk`: `dM / dq` without a pass of its own.
-            let dm = so.dm_dq.as_mut_slice();
-            for i in 0..n {
-                for j in 0..n {
-                    let (ij, ji) = ((i * n + j) * n, (j * n + i) * n);
-                    for k in 0..n {
-                        dm[ij + k] = 0.5 * (dqd2[ij + k] + dqd2[ji + k]);
-                    }
-                }
-            }
-            for (i, &m) in d.chain2.motor_curvature.iter().enumerate() {
-                dqd2[(i * n + i) * n + i] += m;
+            let (tau, motor) = (&d.chain2.tau, &d.chain2.motor_curvature);
+            // n <= 6 (`applies`): the sizes as constants, so the loops unroll and the indices
+            // need no checks.
+            match n {
+                1 => chain_tensors::<1>(tau, motor, &mut d.so),
+                2 => chain_tensors::<2>(tau, motor, &mut d.so),
+                3 => chain_tensors::<3>(tau, motor, &mut d.so),
+                4 => chain_tensors::<4>(tau, motor, &mut d.so),
+                5 => chain_tensors::<5>(tau, motor, &mut d.so),
+                _ => chain_tensors::<6>(tau, motor, &mut d.so),
             }
             return self.check_second_order();
         }
@@ -186,6 +148,58 @@ impl Workspace {
             });
         }
         Ok(&self.deriv.so)
+    }
+}
+
+/// The four tensors of `N` joints from the chain pass's `tau` (rigid-body Hessian) and the
+/// motors' curvatures `d2 motor_i / dqd_i^2`.
+fn chain_tensors<const N: usize>(tau: &[chain_pass2::Full], motor: &[f64], so: &mut SecondOrder) {
+    let len = N * N * N;
+    let (qq, qv, vv, dm) = (
+        &mut so.d2tau_dq2.as_mut_slice()[..len],
+        &mut so.d2tau_dq_dqd.as_mut_slice()[..len],
+        &mut so.d2tau_dqd2.as_mut_slice()[..len],
+        &mut so.dm_dq.as_mut_slice()[..len],
+    );
+    // Direction 2 j is q_j, 2 j + 1 is qd_j: the packed Hessian read column by column (column
+    // 2 k holds the pairs `(., q_k)`, column 2 k + 1 the pairs `(., qd_k)`), each entry stored
+    // at its place(s) in `T[i]` (`N x N`, row-major).
+    for (i, t) in tau[..N].iter().enumerate() {
+        let b = i * N * N;
+        for k in 0..N {
+            let q_col = &t.hess[tri(0, 2 * k)..][..2 * k + 1];
+            for j in 0..k + 1 {
+                let h = q_col[2 * j];
+                qq[b + j * N + k] = h;
+                qq[b + k * N + j] = h;
+            }
+            for j in 0..k {
+                qv[b + k * N + j] = q_col[2 * j + 1];
+            }
+            let qd_col = &t.hess[tri(0, 2 * k + 1)..][..2 * k + 2];
+            for j in 0..k + 1 {
+                qv[b + j * N + k] = qd_col[2 * j];
+                let h = qd_col[2 * j + 1];
+                vv[b + j * N + k] = h;
+                vv[b + k * N + j] = h;
+            }
+        }
+    }
+    // `d2 tau / dqd2` is still the rigid body's (the motor curvature is added below): with
+    // `tau = M(q) qdd + sum_jk Gamma_ijk qd_j qd_k + g(q)` and the Christoffel symbols
+    // `Gamma_ijk = (D_ijk + D_ikj - D_jki) / 2` of `D_ijk = dM_ij / dq_k`,
+    // `T_ijk = d2 tau_i / dqd_j dqd_k = D_ijk + D_ikj - D_jki`, so by the symmetry of `M`,
+    // `T_ijk + T_jik = 2 D_ijk`: `dM / dq` without a pass of its own.
+    for i in 0..N {
+        for j in 0..N {
+            let (ij, ji) = ((i * N + j) * N, (j * N + i) * N);
+            for k in 0..N {
+                dm[ij + k] = 0.5 * (vv[ij + k] + vv[ji + k]);
+            }
+        }
+    }
+    for (i, &m) in motor[..N].iter().enumerate() {
+        vv[(i * N + i) * N + i] += m;
     }
 }
 

@@ -68,12 +68,41 @@ impl Tensor3 {
     }
 
     pub(crate) fn all_finite(&self) -> bool {
-        // An exponent of all ones is an infinity or a NaN; or-ing the tests over every entry
-        // (instead of a short-circuiting `all`) vectorizes.
-        const EXP: u64 = 0x7ff0_0000_0000_0000;
-        !self
-            .data
-            .iter()
-            .fold(false, |bad, x| bad | (x.to_bits() & EXP == EXP))
+        // `x * 0` is `+-0` for finite `x` and NaN otherwise; summed in four independent lanes
+        // (instead of a short-circuiting `all`), which vectorizes on any instruction set.
+        let mut acc = [0.0f64; 4];
+        let chunks = self.data.chunks_exact(4);
+        for x in chunks.remainder() {
+            acc[0] += x * 0.0;
+        }
+        for c in chunks {
+            for (a, x) in acc.iter_mut().zip(c) {
+                *a += x * 0.0;
+            }
+        }
+        acc == [0.0; 4]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Tensor3;
+
+    /// Every position (in the four-lane body and in the remainder) and every non-finite kind
+    /// is caught; signed zeros and the largest finite values are not.
+    #[test]
+    fn all_finite_finds_each_non_finite_entry() {
+        let mut t = Tensor3::zeros([2, 3, 3]);
+        t.data[1] = -0.0;
+        t.data[2] = f64::MAX;
+        t.data[3] = -f64::MAX;
+        assert!(t.all_finite());
+        for i in 0..t.data.len() {
+            for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+                let mut u = t.clone();
+                u.data[i] = bad;
+                assert!(!u.all_finite(), "entry {i} = {bad}");
+            }
+        }
     }
 }
