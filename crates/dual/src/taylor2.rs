@@ -303,33 +303,41 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
     }
 
     /// `self = sum_p c_p x_p` (`ADD = false`) or `self += sum_p c_p x_p` (`ADD = true`) in
-    /// place for constants `c_p`, the `x_p` on `M >= N` directions read through their prefix
-    /// (see [`Taylor2::narrow`]): one sweep over the parts for all `P` terms, so `self` is
-    /// stored once (and, to overwrite, needs no zeroing first).
+    /// place for constants `c_p`: one sweep over the parts for all `P` terms, so `self` is
+    /// stored once (and, to overwrite, needs no zeroing first). The `x_p` may be on `M >= N`
+    /// directions, read through their prefix (see [`Taylor2::narrow`]), or on `M < N`
+    /// directions, zero in the others (see [`Taylor2::widen`]: those parts of `self` are set to
+    /// zero, or left as they are for `ADD`).
     #[inline(always)]
     pub fn lin_comb_prefix<const ADD: bool, const P: usize, const M: usize, const HM: usize>(
         &mut self,
         c: [f64; P],
         x: [&Taylor2<M, HM>; P],
     ) {
+        // The directions both have (compile-time constants).
+        let (gn, hn) = (if M < N { M } else { N }, if HM < H { HM } else { H });
         let mut re = 0.0;
         for p in 0..P {
             re += c[p] * x[p].re;
         }
         self.re = if ADD { self.re + re } else { re };
-        for j in 0..N {
+        for j in 0..gn {
             let mut s = 0.0;
             for p in 0..P {
                 s += c[p] * x[p].grad[j];
             }
             self.grad[j] = if ADD { self.grad[j] + s } else { s };
         }
-        for i in 0..H {
+        for i in 0..hn {
             let mut s = 0.0;
             for p in 0..P {
                 s += c[p] * x[p].hess[i];
             }
             self.hess[i] = if ADD { self.hess[i] + s } else { s };
+        }
+        if !ADD {
+            self.grad[gn..].fill(0.0);
+            self.hess[hn..].fill(0.0);
         }
     }
 
@@ -683,6 +691,14 @@ mod tests {
         for (a, b) in o.grad.iter().zip(&e.grad).chain(o.hess.iter().zip(&e.hess)) {
             assert!((a - b).abs() < 1e-14, "{a} vs {b}");
         }
+        // Narrower inputs: the bits of the same sum over their zero-padded forms, the rest of
+        // `self` (garbled first) overwritten with zeros.
+        let mut w = Taylor2::<4, 10>::variable(7.0, 3) * Taylor2::variable(1.0, 2);
+        w.lin_comb_prefix::<false, 2, 2, 3>([2.0, -3.0], [&x, &y]);
+        let mut v = Taylor2::<4, 10>::constant(0.0);
+        v.lin_comb_prefix::<false, 2, 4, 10>([2.0, -3.0], [&wx, &wy]);
+        assert_eq!(w, v);
+        assert!(w.grad[2..].iter().chain(&w.hess[3..]).all(|&h| h == 0.0));
     }
 
     #[test]

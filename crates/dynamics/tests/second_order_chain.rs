@@ -86,3 +86,56 @@ fn other_models_use_the_nested_passes() {
     let b = ws.second_order_nested(&m, &q, &qd, &qdd).unwrap().clone();
     assert_eq!(a, b);
 }
+
+/// A random tree of six revolute z joints (each body's parent a random earlier body or the
+/// base), arbitrary placements and inertias, friction of both kinds.
+fn tree(parents: &[f64; 6], geo: &[[f64; 6]; 6], smooth: bool) -> dynamics::Model {
+    use dynamics::{Actuator, BodySpec, Coulomb, CoulombMode, ModelBuilder};
+    let mut b = ModelBuilder::new().gravity([0.3, -1.0, -9.81]);
+    if smooth {
+        b = b.coulomb_mode(CoulombMode::Smooth { eps: 0.5 });
+    }
+    for (i, (&u, g)) in parents.iter().zip(geo).enumerate() {
+        let mut s = BodySpec::new(format!("b{i}"));
+        let p = (u * (i as f64 + 1.0)) as usize;
+        s.parent = (p < i).then(|| format!("b{p}"));
+        s.placement =
+            Transform::from_rpy_xyz([g[0] * 3.0, g[1] * 3.0, g[2] * 3.0], [g[3], g[4], g[5]]);
+        s.mass = 1.0 + g[0].abs();
+        s.com = [0.1 * g[3], -0.2 * g[4], 0.15 * g[5]];
+        s.inertia = Mat3::diagonal([0.1 + 0.05 * g[1].abs(), 0.12, 0.15])
+            .congruence(&Mat3::rotation(&Vec3([0.0, 1.0, 0.0]), g[2]))
+            .0;
+        s.actuator = Actuator {
+            armature: 0.1,
+            viscous: 0.2 * g[4].abs(),
+            coulomb: Coulomb {
+                positive: 0.3,
+                negative: -0.2,
+            },
+        };
+        b = b.body(s);
+    }
+    b.build().expect("random tree is valid")
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// Trees, where a body's parent is not always the body before it (the chain pass then reads
+    /// the parent's full-width buffers instead of the previous body's scratch).
+    #[test]
+    fn chain_pass_matches_nested_duals_on_trees(
+        parents in prop::array::uniform6(0.0..1.0f64),
+        geo in prop::array::uniform6(prop::array::uniform6(-1.0..1.0f64)),
+        smooth in prop::bool::ANY,
+        state in prop::array::uniform3(prop::array::uniform6(-2.5..2.5f64)),
+    ) {
+        let m = tree(&parents, &geo, smooth);
+        let mut ws = Workspace::new(&m);
+        let chain = ws.second_order(&m, &state[0], &state[1], &state[2]).unwrap().clone();
+        let nested = ws.second_order_nested(&m, &state[0], &state[1], &state[2]).unwrap().clone();
+        let err = tensors_rel(&chain, &nested);
+        prop_assert!(err < 1e-12, "relative difference {err:e}");
+    }
+}

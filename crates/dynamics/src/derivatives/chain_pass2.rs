@@ -211,6 +211,9 @@ pub(crate) struct Chain2Buffers {
     rot: Vec<(OneHot2, OneHot2)>,
     /// The snapped placements (see [`Placement`]).
     xf: Vec<Placement>,
+    /// Whether body `i`'s `v` and `a` are written to the full-width `v[i]`, `a[i]`: only when a
+    /// body other than `i + 1` has `i` for parent (body `i + 1` reads them from `i`'s scratch).
+    full: Vec<bool>,
     /// `tau` of the last pass; the motor's curvature `d2 tau_i / dqd_i^2` is left out of its
     /// Hessian (kept in `motor_curvature`), so that this Hessian is the rigid body's.
     pub(crate) tau: Vec<Full>,
@@ -236,6 +239,7 @@ impl Chain2Buffers {
             }),
             rot: vec![(s, c); n],
             xf: vec![Placement::default(); n],
+            full: vec![false; n],
             tau: vec![Full::constant(0.0); n],
             motor_curvature: vec![0.0; n],
         }
@@ -309,7 +313,7 @@ impl Placement {
 /// multiplications; DH placements are mostly signed permutations): the nonzero terms are
 /// gathered and summed in one sweep over the parts ([`Taylor2::lin_comb_prefix`], dispatched on their count), so
 /// `out` is stored once and needs no zeroing first. `x_c` may be wider than `out` (read
-/// through its prefix).
+/// through its prefix) or narrower (zero-padded).
 #[inline(always)]
 fn set_lin<const ADD: bool, const W: usize, const H: usize, const M: usize, const HM: usize>(
     out: &mut Taylor2<W, H>,
@@ -355,8 +359,9 @@ fn row2(m: &[[f64; 3]; 3], n: &[[f64; 3]; 3], r: usize) -> [f64; 6] {
     [m[r][0], m[r][1], m[r][2], n[r][0], n[r][1], n[r][2]]
 }
 
-/// Motion from the parent frame into `o`: `w' = R^T w`, `v' = R^T v - R^T [p]x w`, narrowed
-/// from the parent's width `M >= W`.
+/// Motion from the parent frame into `o`: `w' = R^T w`, `v' = R^T v - R^T [p]x w`, from the
+/// parent's width `M` (a full-width buffer read through its prefix, or the parent's own
+/// narrower width, zero-padded).
 #[inline(always)]
 fn act_inv_motion<const W: usize, const H: usize, const M: usize, const HM: usize>(
     x: &Placement,
@@ -401,9 +406,13 @@ simd::dispatched! {
         qd: &'a [f64],
         qdd: &'a [f64],
     ) {
+        buf.full.fill(false);
         for (i, b) in model.bodies.iter().enumerate() {
             buf.xf[i] = Placement::new(b);
             buf.rot[i] = OneHot2::sin_cos(q[i]);
+            if let Some(p) = b.parent.filter(|&p| p + 1 != i) {
+                buf.full[p] = true;
+            }
         }
         for i in 0..model.bodies.len() {
             let Chain2Buffers {
@@ -413,6 +422,7 @@ simd::dispatched! {
                 scratch,
                 rot,
                 xf,
+                full,
                 ..
             } = &mut *buf;
             let o = Forward {
@@ -425,15 +435,25 @@ simd::dispatched! {
                 v,
                 a,
                 f: &mut f[i],
+                full: full[i],
             };
-            // Body i's width 2 (i + 1), `q_i` along 2 i: compile-time constants of the body code.
+            // Body i's width 2 (i + 1), `q_i` along 2 i: compile-time constants of the body code;
+            // body i - 1's scratch (width 2 i) is the one a parent i - 1 is read from.
+            let Scratches {
+                s2,
+                s4,
+                s6,
+                s8,
+                s10,
+                s12,
+            } = &mut **scratch;
             match i {
-                0 => forward_body::<2, 3, 0, 1>(o, &mut scratch.s2),
-                1 => forward_body::<4, 10, 2, 3>(o, &mut scratch.s4),
-                2 => forward_body::<6, 21, 4, 5>(o, &mut scratch.s6),
-                3 => forward_body::<8, 36, 6, 7>(o, &mut scratch.s8),
-                4 => forward_body::<10, 55, 8, 9>(o, &mut scratch.s10),
-                _ => forward_body::<12, 78, 10, 11>(o, &mut scratch.s12),
+                0 => forward_body::<2, 3, 0, 1, 2, 3>(o, None, s2),
+                1 => forward_body::<4, 10, 2, 3, 2, 3>(o, Some(s2), s4),
+                2 => forward_body::<6, 21, 4, 5, 4, 10>(o, Some(s4), s6),
+                3 => forward_body::<8, 36, 6, 7, 6, 21>(o, Some(s6), s8),
+                4 => forward_body::<10, 55, 8, 9, 8, 36>(o, Some(s8), s10),
+                _ => forward_body::<12, 78, 10, 11, 10, 55>(o, Some(s10), s12),
             }
         }
         for i in (0..model.bodies.len()).rev() {
@@ -456,13 +476,24 @@ struct Forward<'a> {
     a: &'a mut [Sv<WIDTH, HFULL>],
     /// Body `i`'s `f`, written zero-padded.
     f: &'a mut Sv<WIDTH, HFULL>,
+    /// Whether `v[i]` and `a[i]` are written ([`Chain2Buffers::full`]).
+    full: bool,
 }
 
 /// Forward pass of body `i` on width `W` (`H = W (W + 1) / 2`), `q_i` along `K = W - 2`,
-/// `qd_i` along `KD = K + 1`, in the scratch `s` of that width.
+/// `qd_i` along `KD = K + 1`, in the scratch `s` of that width; `prev` is body `i - 1`'s
+/// scratch (width `MP = W - 2`), read when it is the parent.
 #[inline(always)]
-fn forward_body<const W: usize, const H: usize, const K: usize, const KD: usize>(
+fn forward_body<
+    const W: usize,
+    const H: usize,
+    const K: usize,
+    const KD: usize,
+    const MP: usize,
+    const HMP: usize,
+>(
     o: Forward<'_>,
+    prev: Option<&Scratch<MP, HMP>>,
     s: &mut Scratch<W, H>,
 ) {
     let Forward {
@@ -475,17 +506,23 @@ fn forward_body<const W: usize, const H: usize, const K: usize, const KD: usize>
         v: vs,
         a: accs,
         f: f_out,
+        full,
     } = o;
     let b = &model.bodies[i];
     let Scratch { v, a, hv, f } = s;
     let (v_done, v_rest) = vs.split_at_mut(i);
     let (a_done, a_rest) = accs.split_at_mut(i);
-    match b.parent {
-        Some(p) => {
+    match (b.parent, prev) {
+        // The chain's case: the parent's own width, zero-padded by the sums.
+        (Some(p), Some(ps)) if p + 1 == i => {
+            act_inv_motion(xf, &ps.v, v);
+            act_inv_motion(xf, &ps.a, a);
+        }
+        (Some(p), _) => {
             act_inv_motion(xf, &v_done[p], v);
             act_inv_motion(xf, &a_done[p], a);
         }
-        None => {
+        (None, _) => {
             // The base: at rest, accelerating by -g (gravity enters as a base acceleration),
             // so v = 0, w' = 0 and v' = R^T (-g).
             let g = model.gravity.0;
@@ -536,10 +573,15 @@ fn forward_body<const W: usize, const H: usize, const K: usize, const KD: usize>
         );
         f[3 + r].add_mul_diff([(&v[r1], &hv[3 + r2])], [(&v[r2], &hv[3 + r1])]);
     }
-    // v and a: prefix only (their tails stay zero, see `Chain2Buffers`); f: zero-padded.
+    // v and a: prefix only (their tails stay zero, see `Chain2Buffers`), and only for a child
+    // other than i + 1; f: zero-padded.
+    if full {
+        for r in 0..6 {
+            v[r].copy_into_prefix(&mut v_rest[0][r]);
+            a[r].copy_into_prefix(&mut a_rest[0][r]);
+        }
+    }
     for r in 0..6 {
-        v[r].copy_into_prefix(&mut v_rest[0][r]);
-        a[r].copy_into_prefix(&mut a_rest[0][r]);
         f[r].widen_into(&mut f_out[r]);
     }
 }
