@@ -52,6 +52,21 @@ pub const fn tri(j: usize, k: usize) -> usize {
     }
 }
 
+/// `sum_p c_p part(x_p)`, starting from the first term (not from `0.0 +`, which costs an
+/// addition and only turns a `-0` into `+0`).
+#[inline(always)]
+fn terms_sum<const P: usize, const M: usize, const HM: usize>(
+    c: &[f64; P],
+    x: &[&Taylor2<M, HM>; P],
+    part: impl Fn(&Taylor2<M, HM>) -> f64,
+) -> f64 {
+    let mut s = if P == 0 { 0.0 } else { c[0] * part(x[0]) };
+    for p in 1..P {
+        s += c[p] * part(x[p]);
+    }
+    s
+}
+
 /// A second-order Taylor number in `N` directions: `re + grad . dx + dx^T Hess dx / 2`, with
 /// the symmetric Hessian stored once (`hess`, packed upper triangle, `H = N (N + 1) / 2`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -316,23 +331,14 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
     ) {
         // The directions both have (compile-time constants).
         let (gn, hn) = (if M < N { M } else { N }, if HM < H { HM } else { H });
-        let mut re = 0.0;
-        for p in 0..P {
-            re += c[p] * x[p].re;
-        }
+        let re = terms_sum(&c, &x, |x| x.re);
         self.re = if ADD { self.re + re } else { re };
         for j in 0..gn {
-            let mut s = 0.0;
-            for p in 0..P {
-                s += c[p] * x[p].grad[j];
-            }
+            let s = terms_sum(&c, &x, |x| x.grad[j]);
             self.grad[j] = if ADD { self.grad[j] + s } else { s };
         }
         for i in 0..hn {
-            let mut s = 0.0;
-            for p in 0..P {
-                s += c[p] * x[p].hess[i];
-            }
+            let s = terms_sum(&c, &x, |x| x.hess[i]);
             self.hess[i] = if ADD { self.hess[i] + s } else { s };
         }
         if !ADD {
