@@ -4,7 +4,7 @@
 //! PUMA-560) one second-order chain pass on [`dual::Taylor2`] (`chain_pass2`); otherwise
 //! hyper-dual RNEA passes over `(q, qd)` (blocks of `Dual<Dual<f64, 6>, 6>`, upper triangle of
 //! the symmetric Hessian), also available as [`Workspace::second_order_nested`] for checks.
-//! `dM / dq`: on the chain pass's way from its `d2 tau / dqd2` by the Christoffel identity
+//! `dM / dq`: after the chain pass, from its `d2 tau / dqd2` by the Christoffel identity
 //! `dM_ij / dq_k = (d2 tau_i / dqd_j dqd_k + d2 tau_j / dqd_i dqd_k) / 2` (rigid-body part,
 //! before the motor's friction curvature is added), otherwise by a `Dual<f64, 6>` CRBA pass
 //! over `q`; the tests check the one against the other.
@@ -38,6 +38,7 @@ impl Workspace {
             // n <= 6 (`applies`): the sizes as constants, so the loops unroll and the indices
             // need no checks.
             match n {
+                0 => {}
                 1 => chain_tensors::<1>(tau, motor, &mut d.so),
                 2 => chain_tensors::<2>(tau, motor, &mut d.so),
                 3 => chain_tensors::<3>(tau, motor, &mut d.so),
