@@ -46,10 +46,21 @@ pub(crate) fn check_len(what: &'static str, x: &[f64], n: usize) -> Result<(), D
 }
 
 /// True if every entry is finite. Branch-free: `x * 0` is `+-0` for finite `x` and `NaN`
-/// otherwise, so the sum is zero exactly when all are finite.
+/// otherwise, so the sums are zero exactly when all are finite; summed in four independent
+/// lanes (one serial sum does not vectorize), which vectorizes on any instruction set.
 #[inline(always)]
 pub(crate) fn all_finite(x: &[f64]) -> bool {
-    x.iter().map(|v| v * 0.0).sum::<f64>() == 0.0
+    let mut acc = [0.0f64; 4];
+    let chunks = x.chunks_exact(4);
+    for v in chunks.remainder() {
+        acc[0] += v * 0.0;
+    }
+    for c in chunks {
+        for (a, v) in acc.iter_mut().zip(c) {
+            *a += v * 0.0;
+        }
+    }
+    acc == [0.0; 4]
 }
 
 /// After a non-finite output: the first non-finite input, in argument order, as the input

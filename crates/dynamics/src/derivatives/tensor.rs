@@ -68,19 +68,7 @@ impl Tensor3 {
     }
 
     pub(crate) fn all_finite(&self) -> bool {
-        // `x * 0` is `+-0` for finite `x` and NaN otherwise; summed in four independent lanes
-        // (instead of a short-circuiting `all`), which vectorizes on any instruction set.
-        let mut acc = [0.0f64; 4];
-        let chunks = self.data.chunks_exact(4);
-        for x in chunks.remainder() {
-            acc[0] += x * 0.0;
-        }
-        for c in chunks {
-            for (a, x) in acc.iter_mut().zip(c) {
-                *a += x * 0.0;
-            }
-        }
-        acc == [0.0; 4]
+        crate::algorithm::output_screen::all_finite(&self.data)
     }
 }
 
