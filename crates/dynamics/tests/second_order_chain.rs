@@ -1,7 +1,8 @@
 //! The second-order chain pass (`Workspace::second_order` on revolute z chains of up to six
 //! joints, one `Taylor2` pass) against the generic hyper-dual passes
 //! (`Workspace::second_order_nested`, `Dual<Dual<f64, 6>, 6>`): equal to rounding on random
-//! chains and states, smooth and exact Coulomb friction, tilted gravity, a random base.
+//! chains and states, smooth and exact Coulomb friction, tilted gravity, a random base, and
+//! floor-mounted chains whose `q_0` is cyclic.
 
 mod common;
 use common::*;
@@ -46,6 +47,48 @@ proptest! {
         let nested = ws.second_order_nested(&m, q, qd, qdd).unwrap().clone();
         let err = tensors_rel(&chain, &nested);
         prop_assert!(err < 1e-12, "relative difference {err:e}");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// A floor-mounted chain (joint 0 vertical: base turned about z only, gravity along z, and
+    /// for modified DH a first twist of 0), where `q_0` is cyclic and the chain pass runs
+    /// without its direction: the same tensors as the nested passes, and the Hessian exactly
+    /// zero along `q_0` (`tau` does not depend on it).
+    #[test]
+    fn chain_pass_matches_nested_duals_with_a_cyclic_first_joint(
+        (modified, links) in robot_gen(6),
+        smooth in prop::bool::ANY,
+        base in prop::array::uniform3(-1.0..1.0f64),
+        gz in -10.0..10.0f64,
+        state in prop::array::uniform3(prop::array::uniform6(-2.5..2.5f64)),
+    ) {
+        let mut links: Vec<_> =
+            links.into_iter().map(|mut l| { l.prismatic = false; l }).collect();
+        links[0].alpha = 0.0;
+        let n = links.len();
+        let base = Transform {
+            rotation: Mat3::rotation(&Vec3([0.0, 0.0, 1.0]), base[0]),
+            translation: Vec3([base[1], base[2], 0.5]),
+        };
+        let m = build(modified, &links, smooth, base, [0.0, 0.0, gz]);
+        let (q, qd, qdd) = (&state[0][..n], &state[1][..n], &state[2][..n]);
+        let mut ws = Workspace::new(&m);
+        let chain = ws.second_order(&m, q, qd, qdd).unwrap().clone();
+        let nested = ws.second_order_nested(&m, q, qd, qdd).unwrap().clone();
+        let err = tensors_rel(&chain, &nested);
+        prop_assert!(err < 1e-12, "relative difference {err:e}");
+        for i in 0..n {
+            for j in 0..n {
+                prop_assert_eq!(chain.d2tau_dq2.get(i, 0, j), 0.0);
+                prop_assert_eq!(chain.d2tau_dq2.get(i, j, 0), 0.0);
+                prop_assert_eq!(chain.d2tau_dq_dqd.get(i, 0, j), 0.0);
+                // By the Christoffel identity from `d2 tau / dqd2`: zero up to rounding.
+                prop_assert!(chain.dm_dq.get(i, j, 0).abs() < 1e-12);
+            }
+        }
     }
 }
 

@@ -11,7 +11,11 @@
 //!   on `Taylor2<2 (i + 1), ..>` (6, 15, 28, 45, 66, 91 parts), the triangle of its directions
 //!   being a prefix of the packed Hessian ([`Taylor2::narrow`]);
 //! * `cos q_i`, `sin q_i` and `qd_i` are [`OneHot2`] numbers (one gradient and one Hessian
-//!   entry), so joint rotations and `v x S qd_i` are cheap products.
+//!   entry), so joint rotations and `v x S qd_i` are cheap products;
+//! * where `q_0` is cyclic (joint 0 vertical on a fixed base, as on floor-mounted arms: see
+//!   [`q0_is_cyclic`]) every part along it is exactly zero, so the pass runs without that
+//!   direction: 11 directions (`qd_0, q_1, qd_1, ...`), widths `2 i + 1`, 66 instead of 78
+//!   Hessian parts at full width, the other parts bit for bit the same.
 //!
 //! The backward pass accumulates subtree forces and runs on the full width. Motor terms
 //! (armature, friction) depend on `qd_i` alone and come from the generic `motor_torque` on a
@@ -31,6 +35,15 @@ pub(crate) const WIDTH: usize = 2 * CHUNK_JOINTS;
 pub(crate) type Full = Taylor2<WIDTH, HFULL>;
 /// The packed Hessian length of [`Full`].
 const HFULL: usize = WIDTH * (WIDTH + 1) / 2;
+/// Directions when `q_0` is cyclic (see [`q0_is_cyclic`]): `q_i -> 2 i - 1` (`i >= 1`),
+/// `qd_i -> 2 i`.
+pub(crate) const WIDTH_CYCLIC: usize = WIDTH - 1;
+/// The full-width number of the backward pass when `q_0` is cyclic.
+pub(crate) type FullCyclic = Taylor2<WIDTH_CYCLIC, HFULL_CYCLIC>;
+/// The packed Hessian length of [`FullCyclic`].
+const HFULL_CYCLIC: usize = WIDTH_CYCLIC * (WIDTH_CYCLIC + 1) / 2;
+/// The direction of an input that is not one (a constant rotation in [`OneHot2::rotate_pair`]).
+const NONE: usize = usize::MAX;
 
 /// A spatial vector `(angular; linear)` of width `W`.
 type Sv<const W: usize, const H: usize> = [Taylor2<W, H>; 6];
@@ -111,9 +124,11 @@ impl OneHot2 {
         if k < W {
             let (gx, gy) = (&x.grad, &y.grad);
             let (hx, hy) = (&mut x.hess, &mut y.hess);
-            for j in 0..k {
-                hx[tri(j, k)] += c.d * gx[j] + s.d * gy[j];
-                hy[tri(j, k)] += c.d * gy[j] - s.d * gx[j];
+            // Column k above the diagonal is contiguous: one vector loop.
+            let (cx, cy) = (&mut hx[tri(0, k)..][..k], &mut hy[tri(0, k)..][..k]);
+            for (((hx, hy), gx), gy) in cx.iter_mut().zip(cy.iter_mut()).zip(gx).zip(gy) {
+                *hx += c.d * gx + s.d * gy;
+                *hy += c.d * gy - s.d * gx;
             }
             hx[tri(k, k)] += 2.0 * (c.d * gx[k] + s.d * gy[k]) + (c.dd * x.re + s.dd * y.re);
             hy[tri(k, k)] += 2.0 * (c.d * gy[k] - s.d * gx[k]) + (c.dd * y.re - s.dd * x.re);
@@ -184,7 +199,7 @@ impl<const W: usize, const H: usize> Scratch<W, H> {
     }
 }
 
-/// A [`Scratch`] per body width `2 (i + 1)`.
+/// A [`Scratch`] per body width `2 (i + 1)` (`q_0` a direction).
 #[derive(Clone, Debug)]
 struct Scratches {
     s2: Scratch<2, 3>,
@@ -195,18 +210,144 @@ struct Scratches {
     s12: Scratch<12, 78>,
 }
 
-/// Per-pass state: forward-pass quantities zero-padded to the full width.
+/// A [`Scratch`] per body width `2 i + 1` (`q_0` cyclic, not a direction).
+#[derive(Clone, Debug)]
+struct ScratchesCyclic {
+    s1: Scratch<1, 1>,
+    s3: Scratch<3, 6>,
+    s5: Scratch<5, 15>,
+    s7: Scratch<7, 28>,
+    s9: Scratch<9, 45>,
+    s11: Scratch<11, 66>,
+}
+
+/// The forward pass of each body on its own width, for one direction layout.
+trait Bodies<const FW: usize, const FH: usize> {
+    /// Leading directions left out: 1 when `q_0` is cyclic, else 0 (`q_i -> 2 i - DROPPED`).
+    const DROPPED: usize;
+    fn new() -> Self;
+    /// Body `i`'s forward pass.
+    fn forward(&mut self, i: usize, o: Forward<'_, FW, FH>);
+}
+
+impl Bodies<WIDTH, HFULL> for Scratches {
+    const DROPPED: usize = 0;
+    fn new() -> Self {
+        Scratches {
+            s2: Scratch::new(),
+            s4: Scratch::new(),
+            s6: Scratch::new(),
+            s8: Scratch::new(),
+            s10: Scratch::new(),
+            s12: Scratch::new(),
+        }
+    }
+    #[inline(always)]
+    fn forward(&mut self, i: usize, o: Forward<'_, WIDTH, HFULL>) {
+        // Body i's width 2 (i + 1), `q_i` along 2 i: compile-time constants of the body code;
+        // body i - 1's scratch (width 2 i) is the one a parent i - 1 is read from.
+        let Scratches {
+            s2,
+            s4,
+            s6,
+            s8,
+            s10,
+            s12,
+        } = self;
+        match i {
+            0 => forward_body::<2, 3, 0, 1, 2, 3, WIDTH, HFULL>(o, None, s2),
+            1 => forward_body::<4, 10, 2, 3, 2, 3, WIDTH, HFULL>(o, Some(s2), s4),
+            2 => forward_body::<6, 21, 4, 5, 4, 10, WIDTH, HFULL>(o, Some(s4), s6),
+            3 => forward_body::<8, 36, 6, 7, 6, 21, WIDTH, HFULL>(o, Some(s6), s8),
+            4 => forward_body::<10, 55, 8, 9, 8, 36, WIDTH, HFULL>(o, Some(s8), s10),
+            _ => forward_body::<12, 78, 10, 11, 10, 55, WIDTH, HFULL>(o, Some(s10), s12),
+        }
+    }
+}
+
+impl Bodies<WIDTH_CYCLIC, HFULL_CYCLIC> for ScratchesCyclic {
+    const DROPPED: usize = 1;
+    fn new() -> Self {
+        ScratchesCyclic {
+            s1: Scratch::new(),
+            s3: Scratch::new(),
+            s5: Scratch::new(),
+            s7: Scratch::new(),
+            s9: Scratch::new(),
+            s11: Scratch::new(),
+        }
+    }
+    #[inline(always)]
+    fn forward(&mut self, i: usize, o: Forward<'_, WIDTH_CYCLIC, HFULL_CYCLIC>) {
+        // Body i's width 2 i + 1, `q_i` along 2 i - 1 (body 0: none, its rotation a constant).
+        let ScratchesCyclic {
+            s1,
+            s3,
+            s5,
+            s7,
+            s9,
+            s11,
+        } = self;
+        const W: usize = WIDTH_CYCLIC;
+        const H: usize = HFULL_CYCLIC;
+        match i {
+            0 => forward_body::<1, 1, NONE, 0, 1, 1, W, H>(o, None, s1),
+            1 => forward_body::<3, 6, 1, 2, 1, 1, W, H>(o, Some(s1), s3),
+            2 => forward_body::<5, 15, 3, 4, 3, 6, W, H>(o, Some(s3), s5),
+            3 => forward_body::<7, 28, 5, 6, 5, 15, W, H>(o, Some(s5), s7),
+            4 => forward_body::<9, 45, 7, 8, 7, 28, W, H>(o, Some(s7), s9),
+            _ => forward_body::<11, 66, 9, 10, 9, 45, W, H>(o, Some(s9), s11),
+        }
+    }
+}
+
+/// One direction layout's forward-pass quantities zero-padded to its full width `FW`, its
+/// width-specific scratch `S` and its result.
 ///
 /// The tails of `v[i]` and `a[i]` beyond body `i`'s width are zeroed here once and never
 /// written (the forward pass writes the prefix only); `f[i]`'s tail receives the children's
 /// forces in the backward pass, so the forward pass re-zeroes it.
 #[derive(Clone, Debug)]
-pub(crate) struct Chain2Buffers {
-    v: Vec<Sv<WIDTH, HFULL>>,
-    a: Vec<Sv<WIDTH, HFULL>>,
-    f: Vec<Sv<WIDTH, HFULL>>,
+struct LayoutBuffers<const FW: usize, const FH: usize, S> {
+    v: Vec<Sv<FW, FH>>,
+    a: Vec<Sv<FW, FH>>,
+    f: Vec<Sv<FW, FH>>,
     /// Width-specific forward scratch (boxed: 48 kB).
-    scratch: Box<Scratches>,
+    scratch: Box<S>,
+    /// `tau` of the last pass; the motor's curvature `d2 tau_i / dqd_i^2` is left out of its
+    /// Hessian (kept in [`Chain2Buffers::motor_curvature`]), so that this Hessian is the rigid
+    /// body's.
+    tau: Vec<Taylor2<FW, FH>>,
+}
+
+impl<const FW: usize, const FH: usize, S: Bodies<FW, FH>> LayoutBuffers<FW, FH, S> {
+    fn new(n: usize) -> Self {
+        let z = [Taylor2::constant(0.0); 6];
+        LayoutBuffers {
+            v: vec![z; n],
+            a: vec![z; n],
+            f: vec![z; n],
+            scratch: Box::new(S::new()),
+            tau: vec![Taylor2::constant(0.0); n],
+        }
+    }
+}
+
+/// `tau` of the last pass in the layout it ran in.
+pub(crate) enum Tau<'a> {
+    /// `q_0` a direction ([`WIDTH`]).
+    All(&'a [Full]),
+    /// `q_0` cyclic, not a direction ([`WIDTH_CYCLIC`]).
+    Cyclic(&'a [FullCyclic]),
+}
+
+/// Per-pass state: both direction layouts' buffers and what they share.
+#[derive(Clone, Debug)]
+pub(crate) struct Chain2Buffers {
+    all: LayoutBuffers<WIDTH, HFULL, Scratches>,
+    cyclic: LayoutBuffers<WIDTH_CYCLIC, HFULL_CYCLIC, ScratchesCyclic>,
+    /// Whether the last pass ran with `q_0` cyclic.
+    last_cyclic: bool,
     /// `(sin q_i, cos q_i)`.
     rot: Vec<(OneHot2, OneHot2)>,
     /// The snapped placements (see [`Placement`]).
@@ -214,34 +355,30 @@ pub(crate) struct Chain2Buffers {
     /// Whether body `i`'s `v` and `a` are written to the full-width `v[i]`, `a[i]`: only when a
     /// body other than `i + 1` has `i` for parent (body `i + 1` reads them from `i`'s scratch).
     full: Vec<bool>,
-    /// `tau` of the last pass; the motor's curvature `d2 tau_i / dqd_i^2` is left out of its
-    /// Hessian (kept in `motor_curvature`), so that this Hessian is the rigid body's.
-    pub(crate) tau: Vec<Full>,
     /// `d2 motor_i / dqd_i^2` (nonzero for smooth Coulomb friction).
     pub(crate) motor_curvature: Vec<f64>,
 }
 
 impl Chain2Buffers {
     pub(crate) fn new(n: usize) -> Self {
-        let z = [Full::constant(0.0); 6];
         let (s, c) = OneHot2::sin_cos(0.0);
         Chain2Buffers {
-            v: vec![z; n],
-            a: vec![z; n],
-            f: vec![z; n],
-            scratch: Box::new(Scratches {
-                s2: Scratch::new(),
-                s4: Scratch::new(),
-                s6: Scratch::new(),
-                s8: Scratch::new(),
-                s10: Scratch::new(),
-                s12: Scratch::new(),
-            }),
+            all: LayoutBuffers::new(n),
+            cyclic: LayoutBuffers::new(n),
+            last_cyclic: false,
             rot: vec![(s, c); n],
             xf: vec![Placement::default(); n],
             full: vec![false; n],
-            tau: vec![Full::constant(0.0); n],
             motor_curvature: vec![0.0; n],
+        }
+    }
+
+    /// `tau` of the last pass.
+    pub(crate) fn tau(&self) -> Tau<'_> {
+        if self.last_cyclic {
+            Tau::Cyclic(&self.cyclic.tau)
+        } else {
+            Tau::All(&self.all.tau)
         }
     }
 }
@@ -394,11 +531,39 @@ fn inertia_mul<const W: usize, const H: usize>(b: &Body, v: &Sv<W, H>, o: &mut S
     }
 }
 
+/// The base's acceleration in a root body's frame before its joint: at rest, accelerating by
+/// `-g` (gravity enters as a base acceleration), so `a = (0, R^T (-g))`.
+#[inline(always)]
+fn base_acceleration(xf: &Placement, gravity: &[f64; 3]) -> [f64; 3] {
+    let mut a = [0.0; 3];
+    for (ar, rt) in a.iter_mut().zip(&xf.rt) {
+        for (&r, &g) in rt.iter().zip(gravity) {
+            if r != 0.0 {
+                *ar += r * -g;
+            }
+        }
+    }
+    a
+}
+
+/// Whether `tau` does not depend on `q_0` at all (a cyclic coordinate): the first body hangs
+/// from the fixed base and its joint axis is parallel to gravity (the usual floor-mounted arm,
+/// the PUMA-560), or there is no gravity. Turning joint 0 then turns the whole arm about the
+/// gravity axis, and every body-frame velocity, acceleration and force stays the same. In the
+/// pass, exactly: the base acceleration has zero `x`, `y` in body 0's frame, so `Rz(q_0)`
+/// leaves it as it is and no part along `q_0` is ever nonzero; the pass then runs without that
+/// direction (11 instead of 12, widths `2 i + 1`: 18 % fewer Hessian parts), the other parts
+/// bit for bit those of the 12-direction pass.
+fn q0_is_cyclic(xf: &Placement, gravity: &[f64; 3]) -> bool {
+    let a = base_acceleration(xf, gravity);
+    a[0] == 0.0 && a[1] == 0.0
+}
+
 simd::dispatched! {
     /// `tau(q, qd, qdd)` with its gradient and Hessian in `(q, qd)` (interleaved directions, see
-    /// the module doc) into `buf.tau`, armature and friction included. Requires [`applies`].
-    /// Built for each instruction set, run in the CPU's best ([`simd`]), bit for bit the
-    /// baseline's.
+    /// the module doc; without `q_0` when it is cyclic, see [`q0_is_cyclic`]) into `buf`
+    /// ([`Chain2Buffers::tau`]), armature and friction included. Requires [`applies`]. Built for
+    /// each instruction set, run in the CPU's best ([`simd`]), bit for bit the baseline's.
     pub(crate) fn chain_rnea2['a][](
         model: &'a Model,
         buf: &'a mut Chain2Buffers,
@@ -406,64 +571,112 @@ simd::dispatched! {
         qd: &'a [f64],
         qdd: &'a [f64],
     ) {
-        buf.full.fill(false);
-        for (i, b) in model.bodies.iter().enumerate() {
-            buf.xf[i] = Placement::new(b);
-            buf.rot[i] = OneHot2::sin_cos(q[i]);
-            if let Some(p) = b.parent.filter(|&p| p + 1 != i) {
-                buf.full[p] = true;
-            }
+        run(model, buf, q, qd, qdd, true);
+    }
+}
+
+/// [`chain_rnea2`]'s body; `allow_cyclic = false` keeps `q_0` a direction even where it is
+/// cyclic (the tests compare the two layouts).
+#[inline(always)]
+pub(super) fn run(
+    model: &Model,
+    buf: &mut Chain2Buffers,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    allow_cyclic: bool,
+) {
+    buf.full.fill(false);
+    for (i, b) in model.bodies.iter().enumerate() {
+        buf.xf[i] = Placement::new(b);
+        buf.rot[i] = OneHot2::sin_cos(q[i]);
+        if let Some(p) = b.parent.filter(|&p| p + 1 != i) {
+            buf.full[p] = true;
         }
-        for i in 0..model.bodies.len() {
-            let Chain2Buffers {
-                v,
-                a,
-                f,
-                scratch,
-                rot,
-                xf,
-                full,
-                ..
-            } = &mut *buf;
-            let o = Forward {
-                model,
-                i,
-                qd: qd[i],
-                qdd: qdd[i],
-                xf: &xf[i],
-                rot: rot[i],
-                v,
-                a,
-                f: &mut f[i],
-                full: full[i],
-            };
-            // Body i's width 2 (i + 1), `q_i` along 2 i: compile-time constants of the body code;
-            // body i - 1's scratch (width 2 i) is the one a parent i - 1 is read from.
-            let Scratches {
-                s2,
-                s4,
-                s6,
-                s8,
-                s10,
-                s12,
-            } = &mut **scratch;
-            match i {
-                0 => forward_body::<2, 3, 0, 1, 2, 3>(o, None, s2),
-                1 => forward_body::<4, 10, 2, 3, 2, 3>(o, Some(s2), s4),
-                2 => forward_body::<6, 21, 4, 5, 4, 10>(o, Some(s4), s6),
-                3 => forward_body::<8, 36, 6, 7, 6, 21>(o, Some(s6), s8),
-                4 => forward_body::<10, 55, 8, 9, 8, 36>(o, Some(s8), s10),
-                _ => forward_body::<12, 78, 10, 11, 10, 55>(o, Some(s10), s12),
-            }
-        }
-        for i in (0..model.bodies.len()).rev() {
-            backward_body(model, buf, i, qd[i], qdd[i]);
-        }
+    }
+    let Chain2Buffers {
+        all,
+        cyclic,
+        last_cyclic,
+        rot,
+        xf,
+        full,
+        motor_curvature,
+    } = buf;
+    let shared = Shared {
+        rot,
+        xf,
+        full,
+        motor_curvature,
+    };
+    *last_cyclic = allow_cyclic
+        && xf
+            .first()
+            .is_some_and(|x| q0_is_cyclic(x, &model.gravity.0));
+    if *last_cyclic {
+        pass(model, shared, cyclic, qd, qdd);
+    } else {
+        pass(model, shared, all, qd, qdd);
+    }
+}
+
+/// The state both layouts share.
+struct Shared<'a> {
+    rot: &'a [(OneHot2, OneHot2)],
+    xf: &'a [Placement],
+    full: &'a [bool],
+    motor_curvature: &'a mut [f64],
+}
+
+/// The forward and backward passes in one layout.
+#[inline(always)]
+fn pass<const FW: usize, const FH: usize, S: Bodies<FW, FH>>(
+    model: &Model,
+    shared: Shared<'_>,
+    buf: &mut LayoutBuffers<FW, FH, S>,
+    qd: &[f64],
+    qdd: &[f64],
+) {
+    let Shared {
+        rot,
+        xf,
+        full,
+        motor_curvature,
+    } = shared;
+    for i in 0..model.bodies.len() {
+        let LayoutBuffers {
+            v, a, f, scratch, ..
+        } = &mut *buf;
+        let o = Forward {
+            model,
+            i,
+            qd: qd[i],
+            qdd: qdd[i],
+            xf: &xf[i],
+            rot: rot[i],
+            v,
+            a,
+            f: &mut f[i],
+            full: full[i],
+        };
+        scratch.forward(i, o);
+    }
+    for i in (0..model.bodies.len()).rev() {
+        let back = Backward {
+            model,
+            i,
+            qd: qd[i],
+            qdd: qdd[i],
+            xf: &xf[i],
+            rot: rot[i],
+            motor_curvature: &mut motor_curvature[i],
+        };
+        backward_body::<FW, FH>(back, S::DROPPED, &mut buf.f, &mut buf.tau[i]);
     }
 }
 
 /// Body `i`'s inputs and full-width outputs in the forward pass.
-struct Forward<'a> {
+struct Forward<'a, const FW: usize, const FH: usize> {
     model: &'a Model,
     i: usize,
     qd: f64,
@@ -471,18 +684,19 @@ struct Forward<'a> {
     xf: &'a Placement,
     rot: (OneHot2, OneHot2),
     /// Every body's `v` (the parent's is read, body `i`'s prefix written).
-    v: &'a mut [Sv<WIDTH, HFULL>],
+    v: &'a mut [Sv<FW, FH>],
     /// Every body's `a` (likewise).
-    a: &'a mut [Sv<WIDTH, HFULL>],
+    a: &'a mut [Sv<FW, FH>],
     /// Body `i`'s `f`, written zero-padded.
-    f: &'a mut Sv<WIDTH, HFULL>,
+    f: &'a mut Sv<FW, FH>,
     /// Whether `v[i]` and `a[i]` are written ([`Chain2Buffers::full`]).
     full: bool,
 }
 
-/// Forward pass of body `i` on width `W` (`H = W (W + 1) / 2`), `q_i` along `K = W - 2`,
-/// `qd_i` along `KD = K + 1`, in the scratch `s` of that width; `prev` is body `i - 1`'s
-/// scratch (width `MP = W - 2`), read when it is the parent.
+/// Forward pass of body `i` on width `W` (`H = W (W + 1) / 2`), `q_i` along `K = W - 2`
+/// ([`NONE`] for a cyclic `q_0`), `qd_i` along `KD = W - 1`, in the scratch `s` of that width;
+/// `prev` is body `i - 1`'s scratch (width `MP = W - 2`), read when it is the parent. `FW`,
+/// `FH`: the layout's full width.
 #[inline(always)]
 fn forward_body<
     const W: usize,
@@ -491,8 +705,10 @@ fn forward_body<
     const KD: usize,
     const MP: usize,
     const HMP: usize,
+    const FW: usize,
+    const FH: usize,
 >(
-    o: Forward<'_>,
+    o: Forward<'_, FW, FH>,
     prev: Option<&Scratch<MP, HMP>>,
     s: &mut Scratch<W, H>,
 ) {
@@ -523,20 +739,13 @@ fn forward_body<
             act_inv_motion(xf, &a_done[p], a);
         }
         (None, _) => {
-            // The base: at rest, accelerating by -g (gravity enters as a base acceleration),
-            // so v = 0, w' = 0 and v' = R^T (-g).
-            let g = model.gravity.0;
+            // The base: v = 0, w' = 0 (see `base_acceleration`).
+            let a0 = base_acceleration(xf, &model.gravity.0);
             for r in 0..3 {
                 v[r].set_constant(0.0);
                 v[3 + r].set_constant(0.0);
                 a[r].set_constant(0.0);
-                let mut ar = 0.0;
-                for k in 0..3 {
-                    if xf.rt[r][k] != 0.0 {
-                        ar += xf.rt[r][k] * -g[k];
-                    }
-                }
-                a[3 + r].set_constant(ar);
+                a[3 + r].set_constant(a0[r]);
             }
         }
     }
@@ -586,40 +795,65 @@ fn forward_body<
     }
 }
 
-/// Backward pass of body `i` (full width, `q_i` along `k = 2 i`, `qd_i` along `k + 1`):
-/// `tau_i = z . n_i + motor`, `f_p += X Rz f_i` with `X f = (R n + [p]x R l, R l)`. One build
-/// for every body (the directions are run-time values): six builds of this code ran slower.
+/// Body `i`'s inputs in the backward pass.
+struct Backward<'a> {
+    model: &'a Model,
+    i: usize,
+    qd: f64,
+    qdd: f64,
+    xf: &'a Placement,
+    rot: (OneHot2, OneHot2),
+    /// Body `i`'s `d2 motor_i / dqd_i^2`, written.
+    motor_curvature: &'a mut f64,
+}
+
+/// Backward pass of body `i` (full width `FW`, `q_i` along `k = 2 i - dropped`, or none,
+/// `qd_i` along `k + 1`): `tau_i = z . n_i + motor`, `f_p += X Rz f_i` with
+/// `X f = (R n + [p]x R l, R l)`. One build for every body (the directions are run-time
+/// values): six builds of this code ran slower.
 #[inline(always)]
-fn backward_body(model: &Model, buf: &mut Chain2Buffers, i: usize, qd: f64, qdd: f64) {
-    let (k, kd) = (2 * i, 2 * i + 1);
+fn backward_body<const FW: usize, const FH: usize>(
+    o: Backward<'_>,
+    dropped: usize,
+    f: &mut [Sv<FW, FH>],
+    tau: &mut Taylor2<FW, FH>,
+) {
+    let Backward {
+        model,
+        i,
+        qd,
+        qdd,
+        xf,
+        rot: (s, c),
+        motor_curvature,
+    } = o;
+    let kd = 2 * i + 1 - dropped;
+    let k = if kd > 0 { kd - 1 } else { NONE };
     let b = &model.bodies[i];
-    let (f_done, f_rest) = buf.f.split_at_mut(i);
+    let (f_done, f_rest) = f.split_at_mut(i);
     let fi = &mut f_rest[0];
-    let tau = &mut buf.tau[i];
     *tau = fi[2];
     // The motor terms depend on qd_i alone: value, slope and curvature by a hyper-dual
     // evaluation of the generic law, value and slope entered along direction kd; the curvature
-    // is kept apart (see `Chain2Buffers::tau`).
+    // is kept apart (see `LayoutBuffers::tau`).
     let x = Dual::new(Dual::variable(qd, 0), [Dual::constant(1.0)]);
     let m: Dual<Dual<f64, 1>, 1> = motor_torque(model, &b.actuator, x, qdd);
     tau.re += m.re.re;
     tau.grad[kd] += m.re.eps[0];
-    buf.motor_curvature[i] = m.eps[0].eps[0];
+    *motor_curvature = m.eps[0].eps[0];
     if let Some(p) = b.parent {
-        let (s, c) = buf.rot[i];
         // Rz x = (c x0 - s x1, s x0 + c x1, x2), in place (f_i is not read again).
         let (n0, rest) = fi.split_at_mut(1);
-        c.rotate_pair::<WIDTH, HFULL>(s.neg(), k, &mut n0[0], &mut rest[0]);
+        c.rotate_pair::<FW, FH>(s.neg(), k, &mut n0[0], &mut rest[0]);
         let (l0, rest) = fi[3..].split_at_mut(1);
-        c.rotate_pair::<WIDTH, HFULL>(s.neg(), k, &mut l0[0], &mut rest[0]);
-        let xf = &buf.xf[i];
+        c.rotate_pair::<FW, FH>(s.neg(), k, &mut l0[0], &mut rest[0]);
         let fp = &mut f_done[p];
         // n_p += R n + [p]x R l, l_p += R l, each row in one sweep.
         let nl = [&fi[0], &fi[1], &fi[2], &fi[3], &fi[4], &fi[5]];
         let zero = [[0.0; 3]; 3];
         for r in 0..3 {
-            set_lin::<true, WIDTH, HFULL, WIDTH, HFULL>(&mut fp[r], row2(&xf.r, &xf.px_r, r), nl);
-            set_lin::<true, WIDTH, HFULL, WIDTH, HFULL>(&mut fp[3 + r], row2(&zero, &xf.r, r), nl);
+            set_lin::<true, FW, FH, FW, FH>(&mut fp[r], row2(&xf.r, &xf.px_r, r), nl);
+            set_lin::<true, FW, FH, FW, FH>(&mut fp[3 + r], row2(&zero, &xf.r, r), nl);
         }
     }
 }

@@ -1,12 +1,20 @@
 //! The chain passes' builds for each instruction set ([`simd`]) agree bit for bit.
 
 use super::chain_pass::{ChainBuffers, chain_rnea};
-use super::chain_pass2::{Chain2Buffers, chain_rnea2};
+use super::chain_pass2::{Chain2Buffers, Tau, chain_rnea2, run};
 use crate::model::{Coulomb, DhLink, DhModelBuilder};
+use crate::spatial::{Transform, Vec3};
 use core::f64::consts::FRAC_PI_2;
+use dual::{Taylor2, tri};
 
-/// A PUMA-like arm with armature and friction (every term of the passes).
+/// A PUMA-like arm with armature and friction (every term of the passes), floor-mounted
+/// (joint 0 vertical, gravity along -z, so `q_0` is cyclic).
 fn arm() -> crate::Model {
+    arm_with([0.0, 0.0, -9.81], Transform::identity())
+}
+
+/// [`arm`] with another gravity and base.
+fn arm_with(gravity: [f64; 3], base: Transform<f64>) -> crate::Model {
     let inertia = [
         [0.03, 0.001, 0.0],
         [0.001, 0.02, 0.002],
@@ -23,14 +31,17 @@ fn arm() -> crate::Model {
     ]
     .into_iter()
     .enumerate()
-    .fold(DhModelBuilder::standard(), |b, (i, l)| {
-        let m = 1.0 + i as f64;
-        b.link(
-            l.inertial(m, [0.05, -0.02 * m, 0.1], inertia)
-                .armature(0.2 / m)
-                .friction(0.5 + 0.1 * m, Coulomb::symmetric(0.3)),
-        )
-    })
+    .fold(
+        DhModelBuilder::standard().gravity(gravity).base(base),
+        |b, (i, l)| {
+            let m = 1.0 + i as f64;
+            b.link(
+                l.inertial(m, [0.05, -0.02 * m, 0.1], inertia)
+                    .armature(0.2 / m)
+                    .friction(0.5 + 0.1 * m, Coulomb::symmetric(0.3)),
+            )
+        },
+    )
     .build()
     .unwrap()
 }
@@ -59,6 +70,8 @@ fn the_chain_passes_give_the_same_bits_on_every_instruction_set() {
     let (mut base, mut fast) = (ChainBuffers::new(6), ChainBuffers::new(6));
     let (mut base2, mut fast2) = (Chain2Buffers::new(6), Chain2Buffers::new(6));
     let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    // Both layouts of the second-order pass: q_0 cyclic, and not (tilted gravity).
+    let tilted = arm_with([0.5, 0.0, -9.8], Transform::identity());
     for [q, qd, qdd] in states(50) {
         baseline(&mut || chain_rnea(&model, &mut base, &q, &qd, &qdd, 0));
         chain_rnea(&model, &mut fast, &q, &qd, &qdd, 0);
@@ -66,12 +79,83 @@ fn the_chain_passes_give_the_same_bits_on_every_instruction_set() {
             assert_eq!(a.re.to_bits(), b.re.to_bits());
             assert_eq!(bits(&a.eps), bits(&b.eps), "first order at {q:?}");
         }
-        baseline(&mut || chain_rnea2(&model, &mut base2, &q, &qd, &qdd));
-        chain_rnea2(&model, &mut fast2, &q, &qd, &qdd);
-        for (a, b) in base2.tau.iter().zip(&fast2.tau) {
-            assert_eq!(a.re.to_bits(), b.re.to_bits());
-            assert_eq!(bits(&a.grad), bits(&b.grad), "gradient at {q:?}");
-            assert_eq!(bits(&a.hess), bits(&b.hess), "Hessian at {q:?}");
+        for m in [&model, &tilted] {
+            baseline(&mut || chain_rnea2(m, &mut base2, &q, &qd, &qdd));
+            chain_rnea2(m, &mut fast2, &q, &qd, &qdd);
+            let parts = |b: &Chain2Buffers| match b.tau() {
+                Tau::All(t) => t.iter().flat_map(all_parts).collect::<Vec<_>>(),
+                Tau::Cyclic(t) => t.iter().flat_map(all_parts).collect(),
+            };
+            assert_eq!(
+                bits(&parts(&base2)),
+                bits(&parts(&fast2)),
+                "second order at {q:?}"
+            );
         }
+    }
+}
+
+/// Value, gradient and Hessian in one list.
+fn all_parts<const N: usize, const H: usize>(t: &Taylor2<N, H>) -> Vec<f64> {
+    let mut p = vec![t.re];
+    p.extend(t.grad);
+    p.extend(t.hess);
+    p
+}
+
+/// With `q_0` cyclic (joint 0 vertical, gravity along it or none) the second-order pass runs
+/// without `q_0`'s direction, and every other part is bit for bit that of the 12-direction
+/// pass, whose parts along `q_0` are all exactly zero. A tilted gravity or base keeps the 12
+/// directions.
+#[test]
+fn a_cyclic_first_joint_drops_its_direction_bit_for_bit() {
+    let turned = Transform {
+        rotation: crate::spatial::Mat3::rotation(&Vec3([0.0, 0.0, 1.0]), 0.7),
+        translation: Vec3([0.1, -0.2, 0.5]),
+    };
+    let cyclic = [
+        arm(),
+        arm_with([0.0, 0.0, 0.0], Transform::identity()),
+        arm_with([0.0, 0.0, 9.81], turned),
+    ];
+    let (mut narrow, mut wide) = (Chain2Buffers::new(6), Chain2Buffers::new(6));
+    for model in &cyclic {
+        for [q, qd, qdd] in states(20) {
+            run(model, &mut narrow, &q, &qd, &qdd, true);
+            run(model, &mut wide, &q, &qd, &qdd, false);
+            let (Tau::Cyclic(n), Tau::All(w)) = (narrow.tau(), wide.tau()) else {
+                panic!("expected the cyclic layout, then the 12 directions");
+            };
+            for (a, b) in n.iter().zip(w) {
+                assert_eq!(a.re.to_bits(), b.re.to_bits());
+                assert_eq!(b.grad[0], 0.0);
+                for (x, y) in a.grad.iter().zip(&b.grad[1..]) {
+                    assert_eq!(x.to_bits(), y.to_bits(), "gradient at {q:?}");
+                }
+                for c in 0..12 {
+                    for r in 0..c + 1 {
+                        let h = b.hess[tri(r, c)];
+                        if r == 0 {
+                            assert_eq!(h, 0.0, "a part along q_0 at {q:?}");
+                        } else {
+                            let x = a.hess[tri(r - 1, c - 1)];
+                            assert_eq!(x.to_bits(), h.to_bits(), "Hessian ({r}, {c}) at {q:?}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let tipped = Transform {
+        rotation: crate::spatial::Mat3::rotation(&Vec3([1.0, 0.0, 0.0]), 0.1),
+        translation: Vec3([0.0; 3]),
+    };
+    let (q, qd, qdd) = ([0.1; 6], [0.2; 6], [0.3; 6]);
+    for model in [
+        arm_with([1e-3, 0.0, -9.81], Transform::identity()),
+        arm_with([0.0, 0.0, -9.81], tipped),
+    ] {
+        chain_rnea2(&model, &mut narrow, &q, &qd, &qdd);
+        assert!(matches!(narrow.tau(), Tau::All(_)), "not cyclic");
     }
 }

@@ -9,14 +9,14 @@
 //! before the motor's friction curvature is added), otherwise by a `Dual<f64, 6>` CRBA pass
 //! over `q`; the tests check the one against the other.
 
-use super::chain_pass2::{self, chain_rnea2};
+use super::chain_pass2::{self, Tau, WIDTH, WIDTH_CYCLIC, chain_rnea2};
 use super::seed::{HYPER_WIDTH, Hyper, chunks, seed1, seed2};
 use super::types::SecondOrder;
 use crate::algorithm::{crba_with, rnea_with};
 use crate::error::{DynamicsError, check_state};
 use crate::model::Model;
 use crate::workspace::Workspace;
-use dual::{Dual, tri};
+use dual::{Dual, Taylor2, tri};
 
 impl Workspace {
     /// The second-order tensors of `tau(q, qd, qdd)` (first index = torque component); see
@@ -34,17 +34,10 @@ impl Workspace {
         if chain_pass2::applies(model) {
             let d = &mut self.deriv;
             chain_rnea2(model, &mut d.chain2, q, qd, qdd);
-            let (tau, motor) = (&d.chain2.tau, &d.chain2.motor_curvature);
-            // n <= 6 (`applies`): the sizes as constants, so the loops unroll and the indices
-            // need no checks.
-            match n {
-                0 => {}
-                1 => chain_tensors::<1>(tau, motor, &mut d.so),
-                2 => chain_tensors::<2>(tau, motor, &mut d.so),
-                3 => chain_tensors::<3>(tau, motor, &mut d.so),
-                4 => chain_tensors::<4>(tau, motor, &mut d.so),
-                5 => chain_tensors::<5>(tau, motor, &mut d.so),
-                _ => chain_tensors::<6>(tau, motor, &mut d.so),
+            let motor = &d.chain2.motor_curvature;
+            match d.chain2.tau() {
+                Tau::All(tau) => tensors_of::<0, WIDTH, _>(n, tau, motor, &mut d.so),
+                Tau::Cyclic(tau) => tensors_of::<1, WIDTH_CYCLIC, _>(n, tau, motor, &mut d.so),
             }
             return self.check_second_order();
         }
@@ -152,9 +145,33 @@ impl Workspace {
     }
 }
 
-/// The four tensors of `N` joints from the chain pass's `tau` (rigid-body Hessian) and the
-/// motors' curvatures `d2 motor_i / dqd_i^2`.
-fn chain_tensors<const N: usize>(tau: &[chain_pass2::Full], motor: &[f64], so: &mut SecondOrder) {
+/// [`chain_tensors`] for `n <= 6` joints (`applies`): the sizes as constants, so the loops
+/// unroll and the indices need no checks.
+fn tensors_of<const D: usize, const FW: usize, const FH: usize>(
+    n: usize,
+    tau: &[Taylor2<FW, FH>],
+    motor: &[f64],
+    so: &mut SecondOrder,
+) {
+    match n {
+        0 => {}
+        1 => chain_tensors::<1, D, FW, FH>(tau, motor, so),
+        2 => chain_tensors::<2, D, FW, FH>(tau, motor, so),
+        3 => chain_tensors::<3, D, FW, FH>(tau, motor, so),
+        4 => chain_tensors::<4, D, FW, FH>(tau, motor, so),
+        5 => chain_tensors::<5, D, FW, FH>(tau, motor, so),
+        _ => chain_tensors::<6, D, FW, FH>(tau, motor, so),
+    }
+}
+
+/// The four tensors of `N` joints from the chain pass's `tau` (rigid-body Hessian; `D = 1`
+/// when the pass ran without the direction of a cyclic `q_0`, else 0) and the motors' curvatures
+/// `d2 motor_i / dqd_i^2`.
+fn chain_tensors<const N: usize, const D: usize, const FW: usize, const FH: usize>(
+    tau: &[Taylor2<FW, FH>],
+    motor: &[f64],
+    so: &mut SecondOrder,
+) {
     let len = N * N * N;
     let (qq, qv, vv, dm) = (
         &mut so.d2tau_dq2.as_mut_slice()[..len],
@@ -162,25 +179,38 @@ fn chain_tensors<const N: usize>(tau: &[chain_pass2::Full], motor: &[f64], so: &
         &mut so.d2tau_dqd2.as_mut_slice()[..len],
         &mut so.dm_dq.as_mut_slice()[..len],
     );
-    // Direction 2 j is q_j, 2 j + 1 is qd_j: the packed Hessian read column by column (column
-    // 2 k holds the pairs `(., q_k)`, column 2 k + 1 the pairs `(., qd_k)`), each entry stored
-    // at its place(s) in `T[i]` (`N x N`, row-major).
+    // Direction 2 j - D is q_j (none for a cyclic q_0: its entries are zero), 2 j + 1 - D is
+    // qd_j: the packed Hessian read column by column (the column of q_k holds the pairs
+    // `(., q_k)`, that of qd_k the pairs `(., qd_k)`), each entry stored at its place(s) in
+    // `T[i]` (`N x N`, row-major).
+    let q_dir = |j: usize| (2 * j).checked_sub(D);
     for (i, t) in tau[..N].iter().enumerate() {
         let b = i * N * N;
         for k in 0..N {
-            let q_col = &t.hess[tri(0, 2 * k)..][..2 * k + 1];
-            for j in 0..k + 1 {
-                let h = q_col[2 * j];
-                qq[b + j * N + k] = h;
-                qq[b + k * N + j] = h;
+            if let Some(ck) = q_dir(k) {
+                let q_col = &t.hess[tri(0, ck)..][..ck + 1];
+                for j in 0..k + 1 {
+                    let h = q_dir(j).map_or(0.0, |r| q_col[r]);
+                    qq[b + j * N + k] = h;
+                    qq[b + k * N + j] = h;
+                }
+                for j in 0..k {
+                    qv[b + k * N + j] = q_col[2 * j + 1 - D];
+                }
+            } else {
+                for j in 0..k + 1 {
+                    qq[b + j * N + k] = 0.0;
+                    qq[b + k * N + j] = 0.0;
+                }
+                for j in 0..k {
+                    qv[b + k * N + j] = 0.0;
+                }
             }
-            for j in 0..k {
-                qv[b + k * N + j] = q_col[2 * j + 1];
-            }
-            let qd_col = &t.hess[tri(0, 2 * k + 1)..][..2 * k + 2];
+            let cd = 2 * k + 1 - D;
+            let qd_col = &t.hess[tri(0, cd)..][..cd + 1];
             for j in 0..k + 1 {
-                qv[b + j * N + k] = qd_col[2 * j];
-                let h = qd_col[2 * j + 1];
+                qv[b + j * N + k] = q_dir(j).map_or(0.0, |r| qd_col[r]);
+                let h = qd_col[2 * j + 1 - D];
                 vv[b + j * N + k] = h;
                 vv[b + k * N + j] = h;
             }
