@@ -14,7 +14,9 @@
 //! - `rnea_f64`: one f64 inverse dynamics, the unit all of these are measured in.
 //!
 //! Group `puma_second_order`: the four `6 x 6 x 6` tensors by one second-order chain pass on
-//! `dual::Taylor2` (`taylor2_chain`, what `Workspace::second_order` runs for the PUMA-560), by
+//! `dual::Taylor2` (`taylor2_chain`, what `Workspace::second_order` runs for the PUMA-560,
+//! whose `q_0` is cyclic; `taylor2_chain_tipped`, the same arm on a tipped base, where it is
+//! not and the pass keeps all 12 directions), by
 //! the nested `Dual<Dual<f64, 6>, 6>` passes (`nested_dual`, `Workspace::second_order_nested`)
 //! and by central differences of the dual first derivatives (24 `Workspace::linearize` calls),
 //! best step scanned against the reference tensors.
@@ -1021,6 +1023,20 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             let so = ws
                 .second_order(&rigid, black_box(&q), black_box(&qd), black_box(&qdd))
+                .expect("second order");
+            black_box(so);
+        })
+    });
+    // The same arm on a base tipped by 0.1 rad: gravity no longer along joint 0, so `q_0` is
+    // not cyclic and the chain pass keeps its 12 directions (the general case).
+    let tipped = rigid
+        .with_gravity([9.81 * 0.1f64.sin(), 0.0, -9.81 * 0.1f64.cos()])
+        .expect("gravity");
+    let mut ws_tipped = Workspace::new(&tipped);
+    g.bench_function("taylor2_chain_tipped", |b| {
+        b.iter(|| {
+            let so = ws_tipped
+                .second_order(&tipped, black_box(&q), black_box(&qd), black_box(&qdd))
                 .expect("second order");
             black_box(so);
         })
