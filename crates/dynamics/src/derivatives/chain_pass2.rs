@@ -513,6 +513,85 @@ fn act_inv_motion<const W: usize, const H: usize, const M: usize, const HM: usiz
     }
 }
 
+/// `(o0, o1) = Rz^T(q_i) (row0 . x, row1 . x)` with `q_i` along `K`, for inputs `x_c` that do not
+/// depend on `q_i` or later directions ([`Taylor2::set_rotated_pair`]): the terms where either
+/// row is nonzero gathered once for both rows, as in [`set_lin`] (a zero coefficient of one
+/// row adds an exact zero).
+#[inline(always)]
+fn set_rotated_pair<
+    const K: usize,
+    const W: usize,
+    const H: usize,
+    const M: usize,
+    const HM: usize,
+>(
+    (s, c): (OneHot2, OneHot2),
+    rows: [[f64; 6]; 2],
+    x: [&Taylor2<M, HM>; 6],
+    o0: &mut Taylor2<W, H>,
+    o1: &mut Taylor2<W, H>,
+) {
+    let (mut c0, mut c1, mut xs) = ([0.0; 6], [0.0; 6], [x[0]; 6]);
+    let mut n = 0;
+    for ((&a, &b), xr) in rows[0].iter().zip(&rows[1]).zip(x) {
+        if a != 0.0 || b != 0.0 {
+            c0[n] = a;
+            c1[n] = b;
+            xs[n] = xr;
+            n += 1;
+        }
+    }
+    let (c, s) = ([c.re, c.d, c.dd], [s.re, s.d, s.dd]);
+    /// The first `P` gathered terms.
+    macro_rules! terms {
+        ($p:literal) => {
+            o0.set_rotated_pair::<$p, K, M, HM>(
+                o1,
+                c,
+                s,
+                [
+                    core::array::from_fn(|k| c0[k]),
+                    core::array::from_fn(|k| c1[k]),
+                ],
+                core::array::from_fn(|k| xs[k]),
+            )
+        };
+    }
+    match n {
+        0 => {
+            o0.set_constant(0.0);
+            o1.set_constant(0.0);
+        }
+        1 => terms!(1),
+        2 => terms!(2),
+        3 => terms!(3),
+        4 => terms!(4),
+        5 => terms!(5),
+        _ => terms!(6),
+    }
+}
+
+/// Motion from the parent frame into body `i`'s joint frame, `q_i` along `K`:
+/// `Rz^T(q_i)` after [`act_inv_motion`], fused for the `x, y` components
+/// ([`set_rotated_pair`]).
+#[inline(always)]
+fn motion_in<const K: usize, const W: usize, const H: usize, const M: usize, const HM: usize>(
+    x: &Placement,
+    rot: (OneHot2, OneHot2),
+    m: &Sv<M, HM>,
+    o: &mut Sv<W, H>,
+) {
+    let uw = [&m[3], &m[4], &m[5], &m[0], &m[1], &m[2]];
+    let zero = [[0.0; 3]; 3];
+    let [o0, o1, o2, o3, o4, o5] = o;
+    let ang = |r| row2(&zero, &x.rt, r);
+    let lin = |r| row2(&x.rt, &x.neg_rt_px, r);
+    set_rotated_pair::<K, W, H, M, HM>(rot, [ang(0), ang(1)], uw, o0, o1);
+    set_lin::<false, W, H, M, HM>(o2, ang(2), uw);
+    set_rotated_pair::<K, W, H, M, HM>(rot, [lin(0), lin(1)], uw, o3, o4);
+    set_lin::<false, W, H, M, HM>(o5, lin(2), uw);
+}
+
 /// `o = I v = (I_o w + [h]x u, m u - [h]x w)` for the body's constant inertia.
 #[inline(always)]
 fn inertia_mul<const W: usize, const H: usize>(b: &Body, v: &Sv<W, H>, o: &mut Sv<W, H>) {
@@ -728,15 +807,30 @@ fn forward_body<
     let Scratch { v, a, hv, f } = s;
     let (v_done, v_rest) = vs.split_at_mut(i);
     let (a_done, a_rest) = accs.split_at_mut(i);
+    // Into the joint frame, `Rz^T x = (c x0 + s x1, c x1 - s x0, x2)` included; the parent's
+    // quantities depend on directions before K only. (K < W but for a cyclic q_0, on body 0,
+    // which is a root.)
+    let rotate = |x: &mut Sv<W, H>| {
+        let (w01, rest) = x.split_at_mut(1);
+        c.rotate_pair::<W, H>(sn, K, &mut w01[0], &mut rest[0]);
+        let (u01, rest) = x[3..].split_at_mut(1);
+        c.rotate_pair::<W, H>(sn, K, &mut u01[0], &mut rest[0]);
+    };
     match (b.parent, prev) {
         // The chain's case: the parent's own width, zero-padded by the sums.
-        (Some(p), Some(ps)) if p + 1 == i => {
-            act_inv_motion(xf, &ps.v, v);
-            act_inv_motion(xf, &ps.a, a);
+        (Some(p), Some(ps)) if p + 1 == i && K < W => {
+            motion_in::<K, W, H, MP, HMP>(xf, (sn, c), &ps.v, v);
+            motion_in::<K, W, H, MP, HMP>(xf, (sn, c), &ps.a, a);
+        }
+        (Some(p), _) if K < W => {
+            motion_in::<K, W, H, FW, FH>(xf, (sn, c), &v_done[p], v);
+            motion_in::<K, W, H, FW, FH>(xf, (sn, c), &a_done[p], a);
         }
         (Some(p), _) => {
             act_inv_motion(xf, &v_done[p], v);
             act_inv_motion(xf, &a_done[p], a);
+            rotate(v);
+            rotate(a);
         }
         (None, _) => {
             // The base: v = 0, w' = 0 (see `base_acceleration`).
@@ -747,20 +841,13 @@ fn forward_body<
                 a[r].set_constant(0.0);
                 a[3 + r].set_constant(a0[r]);
             }
+            rotate(v);
+            rotate(a);
         }
     }
-    // Rz^T x = (c x0 + s x1, c x1 - s x0, x2), in place.
-    let (w01, rest) = v.split_at_mut(1);
-    c.rotate_pair::<W, H>(sn, K, &mut w01[0], &mut rest[0]);
-    let (u01, rest) = v[3..].split_at_mut(1);
-    c.rotate_pair::<W, H>(sn, K, &mut u01[0], &mut rest[0]);
     // + z qd_i (direction KD).
     v[2].re += qd;
     v[2].grad[KD] += 1.0;
-    let (w01, rest) = a.split_at_mut(1);
-    c.rotate_pair::<W, H>(sn, K, &mut w01[0], &mut rest[0]);
-    let (u01, rest) = a[3..].split_at_mut(1);
-    c.rotate_pair::<W, H>(sn, K, &mut u01[0], &mut rest[0]);
     a[2].re += qdd;
     // + v x (z qd) = (w x z, u x z) qd, with w x z = (w_y, -w_x, 0).
     let qdk = OneHot2::variable(qd);
