@@ -347,57 +347,6 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
         }
     }
 
-    /// `(self, other) = (c y0 + s y1, c y1 - s y0)` for `y_r = sum_p rows_r,p x_p` (constant
-    /// `rows`) and `c`, `s` functions of the single direction `K` given as
-    /// `[value, d / dx_K, d2 / dx_K^2]`, where the `x_p` do not depend on the directions `K..`
-    /// (their parts there are zero or absent: `M >= K`, read through their first `K`
-    /// directions). A plane rotation by the input `x_K` after a constant linear map, with `y`
-    /// never stored: by the product rule `(c y)_j = c y_j`, `(c y)_K = c' y`,
-    /// `(c y)_jl = c y_jl`, `(c y)_jK = c' y_j`, `(c y)_KK = c'' y`, every part along
-    /// directions after `K` zero. Overwrites every part; the arithmetic of
-    /// [`Taylor2::lin_comb_prefix`] followed by the full rotation, without its additions of
-    /// zeros. Requires `K < N`.
-    #[inline(always)]
-    pub fn set_rotated_pair<const P: usize, const K: usize, const M: usize, const HM: usize>(
-        &mut self,
-        other: &mut Self,
-        c: [f64; 3],
-        s: [f64; 3],
-        rows: [[f64; P]; 2],
-        x: [&Taylor2<M, HM>; P],
-    ) {
-        debug_assert!(K < N && K <= M);
-        let (o0, o1) = (self, other);
-        let [r0, r1] = &rows;
-        // The Hessian of the directions before `K`, then column `K`.
-        let col = K * (K + 1) / 2;
-        let (a, b) = (terms_sum(r0, &x, |x| x.re), terms_sum(r1, &x, |x| x.re));
-        o0.re = c[0] * a + s[0] * b;
-        o1.re = c[0] * b - s[0] * a;
-        for j in 0..K {
-            let ga = terms_sum(r0, &x, |x| x.grad[j]);
-            let gb = terms_sum(r1, &x, |x| x.grad[j]);
-            o0.grad[j] = c[0] * ga + s[0] * gb;
-            o1.grad[j] = c[0] * gb - s[0] * ga;
-            o0.hess[col + j] = c[1] * ga + s[1] * gb;
-            o1.hess[col + j] = c[1] * gb - s[1] * ga;
-        }
-        o0.grad[K] = c[1] * a + s[1] * b;
-        o1.grad[K] = c[1] * b - s[1] * a;
-        o0.hess[col + K] = c[2] * a + s[2] * b;
-        o1.hess[col + K] = c[2] * b - s[2] * a;
-        for o in [&mut *o0, &mut *o1] {
-            o.grad[K + 1..].fill(0.0);
-            o.hess[col + K + 1..].fill(0.0);
-        }
-        for i in 0..col {
-            let ha = terms_sum(r0, &x, |x| x.hess[i]);
-            let hb = terms_sum(r1, &x, |x| x.hess[i]);
-            o0.hess[i] = c[0] * ha + s[0] * hb;
-            o1.hess[i] = c[0] * hb - s[0] * ha;
-        }
-    }
-
     /// `self = c x` in place, `x` on `M >= N` directions read through its prefix (the first
     /// `N` directions; exact when its other parts are zero, see [`Taylor2::narrow`]):
     /// `re = c x.re`, `grad_j = c x_j`, `hess_jk = c x_jk`. Overwrites every part, so `self`
@@ -756,33 +705,6 @@ mod tests {
         v.lin_comb_prefix::<false, 2, 4, 10>([2.0, -3.0], [&wx, &wy]);
         assert_eq!(w, v);
         assert!(w.grad[2..].iter().chain(&w.hess[3..]).all(|&h| h == 0.0));
-    }
-
-    #[test]
-    fn set_rotated_pair_is_the_rotation_of_the_sums() {
-        // Inputs on the first two of four directions, the angle along direction 2.
-        let x = Taylor2::<2, 3>::variable(0.3, 1).sin() * Taylor2::variable(2.0, 0);
-        let y = Taylor2::<2, 3>::variable(-0.4, 0).exp() * Taylor2::variable(0.7, 1);
-        let q = Taylor2::<4, 10>::variable(0.9, 2);
-        let (c, s) = (q.cos(), q.sin());
-        let [r0, r1] = [[2.0, -3.0], [0.0, 0.5]];
-        let (wx, wy): (Taylor2<4, 10>, Taylor2<4, 10>) = (x.widen(), y.widen());
-        let (y0, y1) = (wx * r0[0] + wy * r0[1], wx * r1[0] + wy * r1[1]);
-        let (e0, e1) = (c * y0 + s * y1, c * y1 - s * y0);
-        let (cc, ss) = (
-            [c.re, c.grad[2], c.hess[tri(2, 2)]],
-            [s.re, s.grad[2], s.hess[tri(2, 2)]],
-        );
-        // Garbled outputs first: every part is overwritten.
-        let (mut o0, mut o1) = (Taylor2::<4, 10>::variable(5.0, 3).exp(), q * q);
-        o0.set_rotated_pair::<2, 2, 2, 3>(&mut o1, cc, ss, [r0, r1], [&x, &y]);
-        for (o, e) in [(&o0, &e0), (&o1, &e1)] {
-            assert!((o.re - e.re).abs() < 1e-15);
-            for (a, b) in o.grad.iter().zip(&e.grad).chain(o.hess.iter().zip(&e.hess)) {
-                assert!((a - b).abs() < 1e-14, "{a} vs {b}");
-            }
-            assert!(o.grad[3] == 0.0 && o.hess[6..].iter().all(|&h| h == 0.0));
-        }
     }
 
     #[test]

@@ -182,3 +182,37 @@ proptest! {
         prop_assert!(err < 1e-12, "relative difference {err:e}");
     }
 }
+
+/// One workspace for two models of the same size with different placements: each call gives
+/// the bits of a fresh workspace (the chain pass remakes its snapped placements from the
+/// model it is given, not from the one it saw last).
+#[test]
+fn a_workspace_follows_the_model_it_is_given() {
+    let parents = [0.0, 0.3, 0.5, 0.9, 0.2, 0.95];
+    let geo = |s: f64| -> [[f64; 6]; 6] {
+        std::array::from_fn(|i| std::array::from_fn(|j| (s * (i * 6 + j + 1) as f64).sin()))
+    };
+    let (m1, m2) = (
+        tree(&parents, &geo(0.37), true),
+        tree(&parents, &geo(0.71), false),
+    );
+    let (q, qd, qdd) = ([0.3, -0.2, 0.5, 1.0, -0.7, 0.4], [0.5; 6], [-0.1; 6]);
+    let mut shared = Workspace::new(&m1);
+    for m in [&m1, &m2, &m1] {
+        let got = shared.second_order(m, &q, &qd, &qdd).unwrap().clone();
+        let fresh = Workspace::new(m)
+            .second_order(m, &q, &qd, &qdd)
+            .unwrap()
+            .clone();
+        assert_eq!(got, fresh);
+    }
+    let a = Workspace::new(&m1)
+        .second_order(&m1, &q, &qd, &qdd)
+        .unwrap()
+        .clone();
+    let b = Workspace::new(&m2)
+        .second_order(&m2, &q, &qd, &qdd)
+        .unwrap()
+        .clone();
+    assert_ne!(a, b, "the two models differ");
+}

@@ -27,20 +27,17 @@
 use super::chain_pass::{self, CHUNK_JOINTS};
 use super::motor::motor_torque;
 use crate::model::{Body, Model};
+use crate::spatial::Transform;
 use dual::{Dual, Taylor2, tri};
 
 /// Directions of the pass: `q_i -> 2 i`, `qd_i -> 2 i + 1`.
 pub(crate) const WIDTH: usize = 2 * CHUNK_JOINTS;
-/// The full-width number of the backward pass.
-pub(crate) type Full = Taylor2<WIDTH, HFULL>;
-/// The packed Hessian length of [`Full`].
+/// The packed Hessian length of the backward pass's full width.
 const HFULL: usize = WIDTH * (WIDTH + 1) / 2;
 /// Directions when `q_0` is cyclic (see [`q0_is_cyclic`]): `q_i -> 2 i - 1` (`i >= 1`),
 /// `qd_i -> 2 i`.
 pub(crate) const WIDTH_CYCLIC: usize = WIDTH - 1;
-/// The full-width number of the backward pass when `q_0` is cyclic.
-pub(crate) type FullCyclic = Taylor2<WIDTH_CYCLIC, HFULL_CYCLIC>;
-/// The packed Hessian length of [`FullCyclic`].
+/// The packed Hessian length of the backward pass's full width when `q_0` is cyclic.
 const HFULL_CYCLIC: usize = WIDTH_CYCLIC * (WIDTH_CYCLIC + 1) / 2;
 /// The direction of an input that is not one (a constant rotation in [`OneHot2::rotate_pair`]).
 const NONE: usize = usize::MAX;
@@ -301,12 +298,15 @@ impl Bodies<WIDTH_CYCLIC, HFULL_CYCLIC> for ScratchesCyclic {
     }
 }
 
-/// One direction layout's forward-pass quantities zero-padded to its full width `FW`, its
-/// width-specific scratch `S` and its result.
+/// One direction layout's forward-pass quantities zero-padded to its full width `FW` and its
+/// width-specific scratch `S`.
 ///
 /// The tails of `v[i]` and `a[i]` beyond body `i`'s width are zeroed here once and never
 /// written (the forward pass writes the prefix only); `f[i]`'s tail receives the children's
-/// forces in the backward pass, so the forward pass re-zeroes it.
+/// forces in the backward pass, so the forward pass re-zeroes it. After the pass `f[i][2]`
+/// (the `z` moment, not read again once passed to the parent) holds `tau_i`; the motor's
+/// curvature `d2 tau_i / dqd_i^2` is left out of its Hessian (kept in
+/// [`Chain2Buffers::motor_curvature`]), so that this Hessian is the rigid body's.
 #[derive(Clone, Debug)]
 struct LayoutBuffers<const FW: usize, const FH: usize, S> {
     v: Vec<Sv<FW, FH>>,
@@ -314,10 +314,6 @@ struct LayoutBuffers<const FW: usize, const FH: usize, S> {
     f: Vec<Sv<FW, FH>>,
     /// Width-specific forward scratch (boxed: 48 kB).
     scratch: Box<S>,
-    /// `tau` of the last pass; the motor's curvature `d2 tau_i / dqd_i^2` is left out of its
-    /// Hessian (kept in [`Chain2Buffers::motor_curvature`]), so that this Hessian is the rigid
-    /// body's.
-    tau: Vec<Taylor2<FW, FH>>,
 }
 
 impl<const FW: usize, const FH: usize, S: Bodies<FW, FH>> LayoutBuffers<FW, FH, S> {
@@ -328,17 +324,17 @@ impl<const FW: usize, const FH: usize, S: Bodies<FW, FH>> LayoutBuffers<FW, FH, 
             a: vec![z; n],
             f: vec![z; n],
             scratch: Box::new(S::new()),
-            tau: vec![Taylor2::constant(0.0); n],
         }
     }
 }
 
-/// `tau` of the last pass in the layout it ran in.
+/// The last pass's forces in the layout it ran in: `tau_i` is `[i][2]` (see
+/// [`LayoutBuffers`]).
 pub(crate) enum Tau<'a> {
     /// `q_0` a direction ([`WIDTH`]).
-    All(&'a [Full]),
+    All(&'a [Sv<WIDTH, HFULL>]),
     /// `q_0` cyclic, not a direction ([`WIDTH_CYCLIC`]).
-    Cyclic(&'a [FullCyclic]),
+    Cyclic(&'a [Sv<WIDTH_CYCLIC, HFULL_CYCLIC>]),
 }
 
 /// Per-pass state: both direction layouts' buffers and what they share.
@@ -352,6 +348,8 @@ pub(crate) struct Chain2Buffers {
     rot: Vec<(OneHot2, OneHot2)>,
     /// The snapped placements (see [`Placement`]).
     xf: Vec<Placement>,
+    /// The body placements `xf` was made from (remade where one differs).
+    xf_of: Vec<Option<Transform<f64>>>,
     /// Whether body `i`'s `v` and `a` are written to the full-width `v[i]`, `a[i]`: only when a
     /// body other than `i + 1` has `i` for parent (body `i + 1` reads them from `i`'s scratch).
     full: Vec<bool>,
@@ -368,17 +366,18 @@ impl Chain2Buffers {
             last_cyclic: false,
             rot: vec![(s, c); n],
             xf: vec![Placement::default(); n],
+            xf_of: vec![None; n],
             full: vec![false; n],
             motor_curvature: vec![0.0; n],
         }
     }
 
-    /// `tau` of the last pass.
+    /// `tau` of the last pass: `[i][2]` of what this returns.
     pub(crate) fn tau(&self) -> Tau<'_> {
         if self.last_cyclic {
-            Tau::Cyclic(&self.cyclic.tau)
+            Tau::Cyclic(&self.cyclic.f)
         } else {
-            Tau::All(&self.all.tau)
+            Tau::All(&self.all.f)
         }
     }
 }
@@ -513,85 +512,6 @@ fn act_inv_motion<const W: usize, const H: usize, const M: usize, const HM: usiz
     }
 }
 
-/// `(o0, o1) = Rz^T(q_i) (row0 . x, row1 . x)` with `q_i` along `K`, for inputs `x_c` that do not
-/// depend on `q_i` or later directions ([`Taylor2::set_rotated_pair`]): the terms where either
-/// row is nonzero gathered once for both rows, as in [`set_lin`] (a zero coefficient of one
-/// row adds an exact zero).
-#[inline(always)]
-fn set_rotated_pair<
-    const K: usize,
-    const W: usize,
-    const H: usize,
-    const M: usize,
-    const HM: usize,
->(
-    (s, c): (OneHot2, OneHot2),
-    rows: [[f64; 6]; 2],
-    x: [&Taylor2<M, HM>; 6],
-    o0: &mut Taylor2<W, H>,
-    o1: &mut Taylor2<W, H>,
-) {
-    let (mut c0, mut c1, mut xs) = ([0.0; 6], [0.0; 6], [x[0]; 6]);
-    let mut n = 0;
-    for ((&a, &b), xr) in rows[0].iter().zip(&rows[1]).zip(x) {
-        if a != 0.0 || b != 0.0 {
-            c0[n] = a;
-            c1[n] = b;
-            xs[n] = xr;
-            n += 1;
-        }
-    }
-    let (c, s) = ([c.re, c.d, c.dd], [s.re, s.d, s.dd]);
-    /// The first `P` gathered terms.
-    macro_rules! terms {
-        ($p:literal) => {
-            o0.set_rotated_pair::<$p, K, M, HM>(
-                o1,
-                c,
-                s,
-                [
-                    core::array::from_fn(|k| c0[k]),
-                    core::array::from_fn(|k| c1[k]),
-                ],
-                core::array::from_fn(|k| xs[k]),
-            )
-        };
-    }
-    match n {
-        0 => {
-            o0.set_constant(0.0);
-            o1.set_constant(0.0);
-        }
-        1 => terms!(1),
-        2 => terms!(2),
-        3 => terms!(3),
-        4 => terms!(4),
-        5 => terms!(5),
-        _ => terms!(6),
-    }
-}
-
-/// Motion from the parent frame into body `i`'s joint frame, `q_i` along `K`:
-/// `Rz^T(q_i)` after [`act_inv_motion`], fused for the `x, y` components
-/// ([`set_rotated_pair`]).
-#[inline(always)]
-fn motion_in<const K: usize, const W: usize, const H: usize, const M: usize, const HM: usize>(
-    x: &Placement,
-    rot: (OneHot2, OneHot2),
-    m: &Sv<M, HM>,
-    o: &mut Sv<W, H>,
-) {
-    let uw = [&m[3], &m[4], &m[5], &m[0], &m[1], &m[2]];
-    let zero = [[0.0; 3]; 3];
-    let [o0, o1, o2, o3, o4, o5] = o;
-    let ang = |r| row2(&zero, &x.rt, r);
-    let lin = |r| row2(&x.rt, &x.neg_rt_px, r);
-    set_rotated_pair::<K, W, H, M, HM>(rot, [ang(0), ang(1)], uw, o0, o1);
-    set_lin::<false, W, H, M, HM>(o2, ang(2), uw);
-    set_rotated_pair::<K, W, H, M, HM>(rot, [lin(0), lin(1)], uw, o3, o4);
-    set_lin::<false, W, H, M, HM>(o5, lin(2), uw);
-}
-
 /// `o = I v = (I_o w + [h]x u, m u - [h]x w)` for the body's constant inertia.
 #[inline(always)]
 fn inertia_mul<const W: usize, const H: usize>(b: &Body, v: &Sv<W, H>, o: &mut Sv<W, H>) {
@@ -667,7 +587,10 @@ pub(super) fn run(
 ) {
     buf.full.fill(false);
     for (i, b) in model.bodies.iter().enumerate() {
-        buf.xf[i] = Placement::new(b);
+        if buf.xf_of[i] != Some(b.placement) {
+            buf.xf[i] = Placement::new(b);
+            buf.xf_of[i] = Some(b.placement);
+        }
         buf.rot[i] = OneHot2::sin_cos(q[i]);
         if let Some(p) = b.parent.filter(|&p| p + 1 != i) {
             buf.full[p] = true;
@@ -681,6 +604,7 @@ pub(super) fn run(
         xf,
         full,
         motor_curvature,
+        ..
     } = buf;
     let shared = Shared {
         rot,
@@ -750,7 +674,7 @@ fn pass<const FW: usize, const FH: usize, S: Bodies<FW, FH>>(
             rot: rot[i],
             motor_curvature: &mut motor_curvature[i],
         };
-        backward_body::<FW, FH>(back, S::DROPPED, &mut buf.f, &mut buf.tau[i]);
+        backward_body::<FW, FH>(back, S::DROPPED, &mut buf.f);
     }
 }
 
@@ -807,30 +731,15 @@ fn forward_body<
     let Scratch { v, a, hv, f } = s;
     let (v_done, v_rest) = vs.split_at_mut(i);
     let (a_done, a_rest) = accs.split_at_mut(i);
-    // Into the joint frame, `Rz^T x = (c x0 + s x1, c x1 - s x0, x2)` included; the parent's
-    // quantities depend on directions before K only. (K < W but for a cyclic q_0, on body 0,
-    // which is a root.)
-    let rotate = |x: &mut Sv<W, H>| {
-        let (w01, rest) = x.split_at_mut(1);
-        c.rotate_pair::<W, H>(sn, K, &mut w01[0], &mut rest[0]);
-        let (u01, rest) = x[3..].split_at_mut(1);
-        c.rotate_pair::<W, H>(sn, K, &mut u01[0], &mut rest[0]);
-    };
     match (b.parent, prev) {
         // The chain's case: the parent's own width, zero-padded by the sums.
-        (Some(p), Some(ps)) if p + 1 == i && K < W => {
-            motion_in::<K, W, H, MP, HMP>(xf, (sn, c), &ps.v, v);
-            motion_in::<K, W, H, MP, HMP>(xf, (sn, c), &ps.a, a);
-        }
-        (Some(p), _) if K < W => {
-            motion_in::<K, W, H, FW, FH>(xf, (sn, c), &v_done[p], v);
-            motion_in::<K, W, H, FW, FH>(xf, (sn, c), &a_done[p], a);
+        (Some(p), Some(ps)) if p + 1 == i => {
+            act_inv_motion(xf, &ps.v, v);
+            act_inv_motion(xf, &ps.a, a);
         }
         (Some(p), _) => {
             act_inv_motion(xf, &v_done[p], v);
             act_inv_motion(xf, &a_done[p], a);
-            rotate(v);
-            rotate(a);
         }
         (None, _) => {
             // The base: v = 0, w' = 0 (see `base_acceleration`).
@@ -841,13 +750,20 @@ fn forward_body<
                 a[r].set_constant(0.0);
                 a[3 + r].set_constant(a0[r]);
             }
-            rotate(v);
-            rotate(a);
         }
     }
+    // Rz^T x = (c x0 + s x1, c x1 - s x0, x2), in place.
+    let (w01, rest) = v.split_at_mut(1);
+    c.rotate_pair::<W, H>(sn, K, &mut w01[0], &mut rest[0]);
+    let (u01, rest) = v[3..].split_at_mut(1);
+    c.rotate_pair::<W, H>(sn, K, &mut u01[0], &mut rest[0]);
     // + z qd_i (direction KD).
     v[2].re += qd;
     v[2].grad[KD] += 1.0;
+    let (w01, rest) = a.split_at_mut(1);
+    c.rotate_pair::<W, H>(sn, K, &mut w01[0], &mut rest[0]);
+    let (u01, rest) = a[3..].split_at_mut(1);
+    c.rotate_pair::<W, H>(sn, K, &mut u01[0], &mut rest[0]);
     a[2].re += qdd;
     // + v x (z qd) = (w x z, u x z) qd, with w x z = (w_y, -w_x, 0).
     let qdk = OneHot2::variable(qd);
@@ -895,15 +811,14 @@ struct Backward<'a> {
 }
 
 /// Backward pass of body `i` (full width `FW`, `q_i` along `k = 2 i - dropped`, or none,
-/// `qd_i` along `k + 1`): `tau_i = z . n_i + motor`, `f_p += X Rz f_i` with
+/// `qd_i` along `k + 1`): `f_p += X Rz f_i` with
 /// `X f = (R n + [p]x R l, R l)`. One build for every body (the directions are run-time
-/// values): six builds of this code ran slower.
+/// values): six builds of this code ran slower. Then `tau_i = z . n_i + motor` into `f_i[2]`.
 #[inline(always)]
 fn backward_body<const FW: usize, const FH: usize>(
     o: Backward<'_>,
     dropped: usize,
     f: &mut [Sv<FW, FH>],
-    tau: &mut Taylor2<FW, FH>,
 ) {
     let Backward {
         model,
@@ -919,15 +834,6 @@ fn backward_body<const FW: usize, const FH: usize>(
     let b = &model.bodies[i];
     let (f_done, f_rest) = f.split_at_mut(i);
     let fi = &mut f_rest[0];
-    *tau = fi[2];
-    // The motor terms depend on qd_i alone: value, slope and curvature by a hyper-dual
-    // evaluation of the generic law, value and slope entered along direction kd; the curvature
-    // is kept apart (see `LayoutBuffers::tau`).
-    let x = Dual::new(Dual::variable(qd, 0), [Dual::constant(1.0)]);
-    let m: Dual<Dual<f64, 1>, 1> = motor_torque(model, &b.actuator, x, qdd);
-    tau.re += m.re.re;
-    tau.grad[kd] += m.re.eps[0];
-    *motor_curvature = m.eps[0].eps[0];
     if let Some(p) = b.parent {
         // Rz x = (c x0 - s x1, s x0 + c x1, x2), in place (f_i is not read again).
         let (n0, rest) = fi.split_at_mut(1);
@@ -943,4 +849,13 @@ fn backward_body<const FW: usize, const FH: usize>(
             set_lin::<true, FW, FH, FW, FH>(&mut fp[3 + r], row2(&zero, &xf.r, r), nl);
         }
     }
+    // The motor terms depend on qd_i alone: value, slope and curvature by a hyper-dual
+    // evaluation of the generic law, value and slope entered along direction kd; the curvature
+    // is kept apart (see `LayoutBuffers`).
+    let x = Dual::new(Dual::variable(qd, 0), [Dual::constant(1.0)]);
+    let m: Dual<Dual<f64, 1>, 1> = motor_torque(model, &b.actuator, x, qdd);
+    let tau = &mut fi[2];
+    tau.re += m.re.re;
+    tau.grad[kd] += m.re.eps[0];
+    *motor_curvature = m.eps[0].eps[0];
 }

@@ -83,8 +83,8 @@ fn the_chain_passes_give_the_same_bits_on_every_instruction_set() {
             baseline(&mut || chain_rnea2(m, &mut base2, &q, &qd, &qdd));
             chain_rnea2(m, &mut fast2, &q, &qd, &qdd);
             let parts = |b: &Chain2Buffers| match b.tau() {
-                Tau::All(t) => t.iter().flat_map(all_parts).collect::<Vec<_>>(),
-                Tau::Cyclic(t) => t.iter().flat_map(all_parts).collect(),
+                Tau::All(t) => t.iter().flat_map(|f| all_parts(&f[2])).collect::<Vec<_>>(),
+                Tau::Cyclic(t) => t.iter().flat_map(|f| all_parts(&f[2])).collect(),
             };
             assert_eq!(
                 bits(&parts(&base2)),
@@ -126,7 +126,7 @@ fn a_cyclic_first_joint_drops_its_direction_bit_for_bit() {
             let (Tau::Cyclic(n), Tau::All(w)) = (narrow.tau(), wide.tau()) else {
                 panic!("expected the cyclic layout, then the 12 directions");
             };
-            for (a, b) in n.iter().zip(w) {
+            for (a, b) in n.iter().map(|f| &f[2]).zip(w.iter().map(|f| &f[2])) {
                 assert_eq!(a.re.to_bits(), b.re.to_bits());
                 assert_eq!(b.grad[0], 0.0);
                 for (x, y) in a.grad.iter().zip(&b.grad[1..]) {

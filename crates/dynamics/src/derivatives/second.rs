@@ -149,7 +149,7 @@ impl Workspace {
 /// unroll and the indices need no checks.
 fn tensors_of<const D: usize, const FW: usize, const FH: usize>(
     n: usize,
-    tau: &[Taylor2<FW, FH>],
+    tau: &[[Taylor2<FW, FH>; 6]],
     motor: &[f64],
     so: &mut SecondOrder,
 ) {
@@ -168,7 +168,7 @@ fn tensors_of<const D: usize, const FW: usize, const FH: usize>(
 /// when the pass ran without the direction of a cyclic `q_0`, else 0) and the motors' curvatures
 /// `d2 motor_i / dqd_i^2`.
 fn chain_tensors<const N: usize, const D: usize, const FW: usize, const FH: usize>(
-    tau: &[Taylor2<FW, FH>],
+    tau: &[[Taylor2<FW, FH>; 6]],
     motor: &[f64],
     so: &mut SecondOrder,
 ) {
@@ -184,7 +184,7 @@ fn chain_tensors<const N: usize, const D: usize, const FW: usize, const FH: usiz
     // `(., q_k)`, that of qd_k the pairs `(., qd_k)`), each entry stored at its place(s) in
     // `T[i]` (`N x N`, row-major).
     let q_dir = |j: usize| (2 * j).checked_sub(D);
-    for (i, t) in tau[..N].iter().enumerate() {
+    for (i, t) in tau[..N].iter().map(|f| &f[2]).enumerate() {
         let b = i * N * N;
         for k in 0..N {
             if let Some(ck) = q_dir(k) {
