@@ -312,7 +312,7 @@ struct LayoutBuffers<const FW: usize, const FH: usize, S> {
     v: Vec<Sv<FW, FH>>,
     a: Vec<Sv<FW, FH>>,
     f: Vec<Sv<FW, FH>>,
-    /// Width-specific forward scratch (boxed: 48 kB).
+    /// Width-specific forward scratch (boxed: 48 kB for 12 directions, 39 kB for 11).
     scratch: Box<S>,
 }
 
