@@ -6,7 +6,7 @@ mod common;
 use common::{Ltv, grid, rel_diff};
 use dualtrack_sweep::{
     Backend, Formulation, ResolvedBackend, SweepOptions, Terminal, resolve_backend,
-    sweep_continuous, sweep_continuous_traced,
+    sweep_continuous_traced,
 };
 use nalgebra::DMatrix;
 use proptest::prelude::*;
@@ -22,20 +22,24 @@ proptest! {
         let ts = grid(0.0, 0.5, 100);
         let run = |backend, formulation| {
             let o = SweepOptions { backend, formulation, ..SweepOptions::default() };
-            sweep_continuous(&mut sys.model(), &term, &ts, &o)
+            sweep_continuous_traced(&mut sys.model(), &term, &ts, &o, true)
         };
         let a = run(Backend::Nalgebra, Formulation::Srq);
-        let b = run(Backend::Faer, Formulation::Inverse);
+        let b = run(Backend::Faer, Formulation::Inverse).map(|(b, _)| b);
         match (a, b) {
-            (Ok(a), Ok(b)) => {
+            (Ok((a, trace)), Ok(b)) => {
+                let trace = trace.expect("trace kept");
                 for k in 0..ts.len() - 1 {
                     prop_assert!(a.k1[k].iter().all(|v| v.is_finite()));
-                    // Single-input chains (m = 1, n = 3) have K1 ~ (t_f - t)^-3 and the two routes
-                    // then differ by round-off times cond ~ (t_f - t)^-4: compare at t_f - t ≥ 0.25.
-                    if ts[k] <= 0.25 {
-                        let d = rel_diff(&a.k1[k], &b.k1[k]);
-                        prop_assert!(d < 1e-6, "t = {}: {d:e}", ts[k]);
-                    }
+                    // The routes differ by round-off amplified by the conditioning of Q(t), which
+                    // grows as t -> t_f and is large for nearly uncontrollable pairs (one input,
+                    // three states: cond Q ~ 1e9, K1 ~ 1e5). On 6,000 random cases and every knot
+                    // before t_f the difference stayed below 5e2 eps cond(Q).
+                    let eig = trace.q[k].clone().symmetric_eigen().eigenvalues.map(f64::abs);
+                    let cond_q = eig.max() / eig.min();
+                    let tol = 1e-8 + 1e3 * f64::EPSILON * cond_q;
+                    let d = rel_diff(&a.k1[k], &b.k1[k]);
+                    prop_assert!(d < tol, "t = {}: {d:e} > {tol:e} (cond Q = {cond_q:e})", ts[k]);
                 }
             }
             // A random pair may be (numerically) uncontrollable: both routes must say so.
