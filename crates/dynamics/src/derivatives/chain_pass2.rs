@@ -27,7 +27,7 @@
 use super::chain_pass::{self, CHUNK_JOINTS};
 use super::motor::motor_torque;
 use crate::model::{Body, Model};
-use crate::spatial::Transform;
+use crate::spatial::Placement;
 use dual::{Dual, Taylor2, tri};
 
 /// Directions of the pass: `q_i -> 2 i`, `qd_i -> 2 i + 1`.
@@ -346,10 +346,11 @@ pub(crate) struct Chain2Buffers {
     last_cyclic: bool,
     /// `(sin q_i, cos q_i)`.
     rot: Vec<(OneHot2, OneHot2)>,
-    /// The snapped placements (see [`Placement`]).
-    xf: Vec<Placement>,
-    /// The body placements `xf` was made from (remade where one differs).
-    xf_of: Vec<Option<Transform<f64>>>,
+    /// The base's acceleration in each root body's frame before its joint
+    /// ([`base_acceleration`]; the other entries are not read).
+    base: Vec<[f64; 3]>,
+    /// Keep `q_0` a direction even where it is cyclic (the tests compare the two layouts).
+    pub(crate) keep_q0_direction: bool,
     /// Whether body `i`'s `v` and `a` are written to the full-width `v[i]`, `a[i]`: only when a
     /// body other than `i + 1` has `i` for parent (body `i + 1` reads them from `i`'s scratch).
     full: Vec<bool>,
@@ -365,8 +366,8 @@ impl Chain2Buffers {
             cyclic: LayoutBuffers::new(n),
             last_cyclic: false,
             rot: vec![(s, c); n],
-            xf: vec![Placement::default(); n],
-            xf_of: vec![None; n],
+            base: vec![[0.0; 3]; n],
+            keep_q0_direction: false,
             full: vec![false; n],
             motor_curvature: vec![0.0; n],
         }
@@ -378,68 +379,6 @@ impl Chain2Buffers {
             Tau::Cyclic(&self.cyclic.f)
         } else {
             Tau::All(&self.all.f)
-        }
-    }
-}
-
-/// A body's constant placement `(R, p)` with the entries within `4 eps` of `0` and `+-1`
-/// snapped, as `ConstXf` does (DH twists give `cos(pi/2) = 6e-17`), so products by them are
-/// skipped or become copies; with the products `R^T [p]x` and `[p]x R` of the motion and force
-/// transforms (`v' = R^T v - R^T [p]x w`, `n' = R n + [p]x R f`).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct Placement {
-    /// `R`.
-    r: [[f64; 3]; 3],
-    /// `R^T`.
-    rt: [[f64; 3]; 3],
-    /// `-R^T [p]x`.
-    neg_rt_px: [[f64; 3]; 3],
-    /// `[p]x R`.
-    px_r: [[f64; 3]; 3],
-}
-
-impl Placement {
-    fn new(b: &Body) -> Self {
-        let snap = |x: f64| {
-            const TOL: f64 = 4.0 * f64::EPSILON;
-            if x.abs() <= TOL {
-                0.0
-            } else if (x.abs() - 1.0).abs() <= TOL {
-                x.signum()
-            } else {
-                x
-            }
-        };
-        let t = &b.placement;
-        let mut r = [[0.0; 3]; 3];
-        for (row, src) in r.iter_mut().zip(&t.rotation.0) {
-            for (x, &y) in row.iter_mut().zip(src) {
-                *x = snap(y);
-            }
-        }
-        let mut p = t.translation.0;
-        for x in &mut p {
-            if x.abs() <= f64::MIN_POSITIVE {
-                *x = 0.0;
-            }
-        }
-        let px = [[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]];
-        let mut rt = [[0.0; 3]; 3];
-        let (mut neg_rt_px, mut px_r) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
-        for i in 0..3 {
-            for j in 0..3 {
-                rt[i][j] = r[j][i];
-                for k in 0..3 {
-                    neg_rt_px[i][j] -= r[k][i] * px[k][j];
-                    px_r[i][j] += px[i][k] * r[k][j];
-                }
-            }
-        }
-        Placement {
-            r,
-            rt,
-            neg_rt_px,
-            px_r,
         }
     }
 }
@@ -553,9 +492,8 @@ fn base_acceleration(xf: &Placement, gravity: &[f64; 3]) -> [f64; 3] {
 /// leaves it as it is and no part along `q_0` is ever nonzero; the pass then runs without that
 /// direction (11 instead of 12, widths `2 i + 1`: 18 % fewer Hessian parts), the other parts
 /// bit for bit those of the 12-direction pass.
-fn q0_is_cyclic(xf: &Placement, gravity: &[f64; 3]) -> bool {
-    let a = base_acceleration(xf, gravity);
-    a[0] == 0.0 && a[1] == 0.0
+fn q0_is_cyclic(base_acceleration_0: &[f64; 3]) -> bool {
+    base_acceleration_0[0] == 0.0 && base_acceleration_0[1] == 0.0
 }
 
 simd::dispatched! {
@@ -570,63 +508,44 @@ simd::dispatched! {
         qd: &'a [f64],
         qdd: &'a [f64],
     ) {
-        run(model, buf, q, qd, qdd, true);
-    }
-}
-
-/// [`chain_rnea2`]'s body; `allow_cyclic = false` keeps `q_0` a direction even where it is
-/// cyclic (the tests compare the two layouts).
-#[inline(always)]
-pub(super) fn run(
-    model: &Model,
-    buf: &mut Chain2Buffers,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-    allow_cyclic: bool,
-) {
-    buf.full.fill(false);
-    for (i, b) in model.bodies.iter().enumerate() {
-        if buf.xf_of[i] != Some(b.placement) {
-            buf.xf[i] = Placement::new(b);
-            buf.xf_of[i] = Some(b.placement);
+        buf.full.fill(false);
+        for (i, b) in model.bodies.iter().enumerate() {
+            buf.rot[i] = OneHot2::sin_cos(q[i]);
+            match b.parent {
+                None => buf.base[i] = base_acceleration(&model.placements[i], &model.gravity.0),
+                Some(p) if p + 1 != i => buf.full[p] = true,
+                Some(_) => {}
+            }
         }
-        buf.rot[i] = OneHot2::sin_cos(q[i]);
-        if let Some(p) = b.parent.filter(|&p| p + 1 != i) {
-            buf.full[p] = true;
+        let Chain2Buffers {
+            all,
+            cyclic,
+            last_cyclic,
+            rot,
+            base,
+            keep_q0_direction,
+            full,
+            motor_curvature,
+        } = buf;
+        let shared = Shared {
+            rot,
+            base,
+            full,
+            motor_curvature,
+        };
+        *last_cyclic = !*keep_q0_direction && base.first().is_some_and(q0_is_cyclic);
+        if *last_cyclic {
+            pass(model, shared, cyclic, qd, qdd);
+        } else {
+            pass(model, shared, all, qd, qdd);
         }
-    }
-    let Chain2Buffers {
-        all,
-        cyclic,
-        last_cyclic,
-        rot,
-        xf,
-        full,
-        motor_curvature,
-        ..
-    } = buf;
-    let shared = Shared {
-        rot,
-        xf,
-        full,
-        motor_curvature,
-    };
-    *last_cyclic = allow_cyclic
-        && xf
-            .first()
-            .is_some_and(|x| q0_is_cyclic(x, &model.gravity.0));
-    if *last_cyclic {
-        pass(model, shared, cyclic, qd, qdd);
-    } else {
-        pass(model, shared, all, qd, qdd);
     }
 }
 
 /// The state both layouts share.
 struct Shared<'a> {
     rot: &'a [(OneHot2, OneHot2)],
-    xf: &'a [Placement],
+    base: &'a [[f64; 3]],
     full: &'a [bool],
     motor_curvature: &'a mut [f64],
 }
@@ -642,7 +561,7 @@ fn pass<const FW: usize, const FH: usize, S: Bodies<FW, FH>>(
 ) {
     let Shared {
         rot,
-        xf,
+        base,
         full,
         motor_curvature,
     } = shared;
@@ -655,7 +574,8 @@ fn pass<const FW: usize, const FH: usize, S: Bodies<FW, FH>>(
             i,
             qd: qd[i],
             qdd: qdd[i],
-            xf: &xf[i],
+            xf: &model.placements[i],
+            base: &base[i],
             rot: rot[i],
             v,
             a,
@@ -670,7 +590,7 @@ fn pass<const FW: usize, const FH: usize, S: Bodies<FW, FH>>(
             i,
             qd: qd[i],
             qdd: qdd[i],
-            xf: &xf[i],
+            xf: &model.placements[i],
             rot: rot[i],
             motor_curvature: &mut motor_curvature[i],
         };
@@ -685,6 +605,8 @@ struct Forward<'a, const FW: usize, const FH: usize> {
     qd: f64,
     qdd: f64,
     xf: &'a Placement,
+    /// The base's acceleration, read if body `i` is a root.
+    base: &'a [f64; 3],
     rot: (OneHot2, OneHot2),
     /// Every body's `v` (the parent's is read, body `i`'s prefix written).
     v: &'a mut [Sv<FW, FH>],
@@ -721,6 +643,7 @@ fn forward_body<
         qd,
         qdd,
         xf,
+        base,
         rot: (sn, c),
         v: vs,
         a: accs,
@@ -743,12 +666,11 @@ fn forward_body<
         }
         (None, _) => {
             // The base: v = 0, w' = 0 (see `base_acceleration`).
-            let a0 = base_acceleration(xf, &model.gravity.0);
             for r in 0..3 {
                 v[r].set_constant(0.0);
                 v[3 + r].set_constant(0.0);
                 a[r].set_constant(0.0);
-                a[3 + r].set_constant(a0[r]);
+                a[3 + r].set_constant(base[r]);
             }
         }
     }

@@ -1,7 +1,7 @@
 //! The chain passes' builds for each instruction set ([`simd`]) agree bit for bit.
 
 use super::chain_pass::{ChainBuffers, chain_rnea};
-use super::chain_pass2::{Chain2Buffers, Tau, chain_rnea2, run};
+use super::chain_pass2::{Chain2Buffers, Tau, chain_rnea2};
 use crate::model::{Coulomb, DhLink, DhModelBuilder};
 use crate::spatial::{Transform, Vec3};
 use core::f64::consts::FRAC_PI_2;
@@ -119,10 +119,11 @@ fn a_cyclic_first_joint_drops_its_direction_bit_for_bit() {
         arm_with([0.0, 0.0, 9.81], turned),
     ];
     let (mut narrow, mut wide) = (Chain2Buffers::new(6), Chain2Buffers::new(6));
+    wide.keep_q0_direction = true;
     for model in &cyclic {
         for [q, qd, qdd] in states(20) {
-            run(model, &mut narrow, &q, &qd, &qdd, true);
-            run(model, &mut wide, &q, &qd, &qdd, false);
+            chain_rnea2(model, &mut narrow, &q, &qd, &qdd);
+            chain_rnea2(model, &mut wide, &q, &qd, &qdd);
             let (Tau::Cyclic(n), Tau::All(w)) = (narrow.tau(), wide.tau()) else {
                 panic!("expected the cyclic layout, then the 12 directions");
             };

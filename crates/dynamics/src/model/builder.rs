@@ -214,6 +214,7 @@ impl ModelBuilder {
             velocity_limits: Vec::new(),
             position_limits: Vec::new(),
             xf: Vec::new(),
+            placements: Vec::new(),
             subspace: Vec::new(),
             rev_z_perm_chain: false,
         };

@@ -14,7 +14,7 @@ pub use dh::{DhConvention, DhLink, DhModelBuilder};
 pub use joint::{Actuator, Coulomb, CoulombMode, JointKind, JointLimits};
 pub use urdf::{from_urdf_file, from_urdf_str};
 
-use crate::spatial::{ConstXf, Inertia, Transform, Vec3};
+use crate::spatial::{ConstXf, Inertia, Placement, Transform, Vec3};
 
 /// One moving body with the joint that carries it.
 #[derive(Clone, Debug, PartialEq)]
@@ -57,6 +57,8 @@ pub struct Model {
     pub(crate) position_limits: Vec<[f64; 2]>,
     /// The placements prepared for the recursive passes (derived in `finish`).
     pub(crate) xf: Vec<ConstXf>,
+    /// The placements prepared for the second-order chain pass (derived in `finish`).
+    pub(crate) placements: Vec<Placement>,
     /// The joint subspace form of each body for the f64 kernels (derived in `finish`).
     pub(crate) subspace: Vec<crate::algorithm::Subspace>,
     /// A serial revolute-z chain with signed-permutation placements, which the f64 chain
@@ -136,6 +138,11 @@ impl Model {
             .bodies
             .iter()
             .map(|b| ConstXf::new(&b.placement))
+            .collect();
+        self.placements = self
+            .bodies
+            .iter()
+            .map(|b| Placement::new(&b.placement))
             .collect();
         self.subspace = self
             .bodies
