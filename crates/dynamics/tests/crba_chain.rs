@@ -27,11 +27,14 @@ proptest! {
 
         let generic = real(algorithm::crba(&m, &mut d1, &q1).unwrap());
         let mm = ws.mass_matrix(&m, &q).unwrap().as_slice().to_vec();
+        // The same sums in other orders: 45 eps. In 10,240 random cases one reached 5.3e-15
+        // (24 eps, a diagonal entry summed from larger terms); none passed 1e-14 in 51,200.
+        let tol = 1e-14;
         let err = rel_normwise(&mm, &generic);
-        prop_assert!(err < 4e-15, "mass_matrix {err:e}: {mm:?} vs {generic:?}");
+        prop_assert!(err < tol, "mass_matrix {err:e}: {mm:?} vs {generic:?}");
         let mf = algorithm::crba(&m, &mut d, &q).unwrap().to_vec();
         let err = rel_normwise(&mf, &generic);
-        prop_assert!(err < 4e-15, "crba::<f64> {err:e}: {mf:?} vs {generic:?}");
+        prop_assert!(err < tol, "crba::<f64> {err:e}: {mf:?} vs {generic:?}");
         // Both triangles, exactly symmetric.
         let n = m.dof();
         for i in 0..n {
