@@ -391,6 +391,19 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
         out.hess[..H].copy_from_slice(&self.hess);
     }
 
+    /// Adds `self` to the first `N` of `M >= N` directions of `out` (`out += self.widen()`,
+    /// the other parts left as they are).
+    #[inline(always)]
+    pub fn add_into_prefix<const M: usize, const HM: usize>(&self, out: &mut Taylor2<M, HM>) {
+        out.re += self.re;
+        for (o, x) in out.grad[..N].iter_mut().zip(&self.grad) {
+            *o += x;
+        }
+        for (o, x) in out.hess[..H].iter_mut().zip(&self.hess) {
+            *o += x;
+        }
+    }
+
     /// Writes `self` zero-padded to `M >= N` directions into `out` ([`Taylor2::widen`] without
     /// the temporary).
     #[inline(always)]
@@ -681,6 +694,12 @@ mod tests {
         Taylor2::<2, 3>::variable(9.0, 0).copy_into_prefix(&mut z);
         x.copy_into_prefix(&mut z);
         assert_eq!(z, w);
+        // Prefix sum = the sum with the widened number, the tail left as it is.
+        let u = Taylor2::<4, 10>::variable(0.8, 3).cos() * Taylor2::variable(1.5, 2);
+        let mut v = u;
+        x.add_into_prefix(&mut v);
+        assert_eq!(v, u + w);
+        assert_eq!((&v.grad[2..], &v.hess[3..]), (&u.grad[2..], &u.hess[3..]));
     }
 
     #[test]

@@ -225,6 +225,19 @@ trait Bodies<const FW: usize, const FH: usize> {
     fn new() -> Self;
     /// Body `i`'s forward pass.
     fn forward(&mut self, i: usize, o: Forward<'_, FW, FH>);
+    /// `out += f_i` from body `i`'s scratch (see [`Chain2Buffers::own`]).
+    fn add_force(&self, i: usize, out: &mut Sv<FW, FH>);
+}
+
+/// `out += f` for `f` on a prefix of `out`'s directions.
+#[inline(always)]
+fn add_force<const W: usize, const H: usize, const FW: usize, const FH: usize>(
+    s: &Scratch<W, H>,
+    out: &mut Sv<FW, FH>,
+) {
+    for (f, o) in s.f.iter().zip(out) {
+        f.add_into_prefix(o);
+    }
 }
 
 impl Bodies<WIDTH, HFULL> for Scratches {
@@ -258,6 +271,17 @@ impl Bodies<WIDTH, HFULL> for Scratches {
             3 => forward_body::<8, 36, 6, 7, 6, 21, WIDTH, HFULL>(o, Some(s6), s8),
             4 => forward_body::<10, 55, 8, 9, 8, 36, WIDTH, HFULL>(o, Some(s8), s10),
             _ => forward_body::<12, 78, 10, 11, 10, 55, WIDTH, HFULL>(o, Some(s10), s12),
+        }
+    }
+    #[inline(always)]
+    fn add_force(&self, i: usize, out: &mut Sv<WIDTH, HFULL>) {
+        match i {
+            0 => add_force(&self.s2, out),
+            1 => add_force(&self.s4, out),
+            2 => add_force(&self.s6, out),
+            3 => add_force(&self.s8, out),
+            4 => add_force(&self.s10, out),
+            _ => add_force(&self.s12, out),
         }
     }
 }
@@ -296,6 +320,17 @@ impl Bodies<WIDTH_CYCLIC, HFULL_CYCLIC> for ScratchesCyclic {
             _ => forward_body::<11, 66, 9, 10, 9, 45, W, H>(o, Some(s9), s11),
         }
     }
+    #[inline(always)]
+    fn add_force(&self, i: usize, out: &mut Sv<WIDTH_CYCLIC, HFULL_CYCLIC>) {
+        match i {
+            0 => add_force(&self.s1, out),
+            1 => add_force(&self.s3, out),
+            2 => add_force(&self.s5, out),
+            3 => add_force(&self.s7, out),
+            4 => add_force(&self.s9, out),
+            _ => add_force(&self.s11, out),
+        }
+    }
 }
 
 /// One direction layout's forward-pass quantities zero-padded to its full width `FW` and its
@@ -303,7 +338,8 @@ impl Bodies<WIDTH_CYCLIC, HFULL_CYCLIC> for ScratchesCyclic {
 ///
 /// The tails of `v[i]` and `a[i]` beyond body `i`'s width are zeroed here once and never
 /// written (the forward pass writes the prefix only); `f[i]`'s tail receives the children's
-/// forces in the backward pass, so the forward pass re-zeroes it. After the pass `f[i][2]`
+/// forces in the backward pass, so the forward pass re-zeroes it, except where body `i + 1`
+/// is `i`'s only child ([`Chain2Buffers::own`]): that child's step overwrites `f[i]`. After the pass `f[i][2]`
 /// (the `z` moment, not read again once passed to the parent) holds `tau_i`; the motor's
 /// curvature `d2 tau_i / dqd_i^2` is left out of its Hessian (kept in
 /// [`Chain2Buffers::motor_curvature`]), so that this Hessian is the rigid body's.
@@ -354,6 +390,10 @@ pub(crate) struct Chain2Buffers {
     /// Whether body `i`'s `v` and `a` are written to the full-width `v[i]`, `a[i]`: only when a
     /// body other than `i + 1` has `i` for parent (body `i + 1` reads them from `i`'s scratch).
     full: Vec<bool>,
+    /// Whether body `i`'s only child is body `i + 1`. Then `f_i` of the forward pass stays in
+    /// `i`'s scratch, and the child's backward step writes its transmitted force over `f[i]`
+    /// and adds `f_i` to it: no zero-padded copy, no reading of `f[i]` before the sum.
+    own: Vec<bool>,
     /// `d2 motor_i / dqd_i^2` (nonzero for smooth Coulomb friction).
     pub(crate) motor_curvature: Vec<f64>,
 }
@@ -369,6 +409,7 @@ impl Chain2Buffers {
             base: vec![[0.0; 3]; n],
             keep_q0_direction: false,
             full: vec![false; n],
+            own: vec![false; n],
             motor_curvature: vec![0.0; n],
         }
     }
@@ -517,6 +558,10 @@ simd::dispatched! {
                 Some(_) => {}
             }
         }
+        let n = model.bodies.len();
+        for i in 0..n {
+            buf.own[i] = i + 1 < n && model.bodies[i + 1].parent == Some(i) && !buf.full[i];
+        }
         let Chain2Buffers {
             all,
             cyclic,
@@ -525,12 +570,14 @@ simd::dispatched! {
             base,
             keep_q0_direction,
             full,
+            own,
             motor_curvature,
         } = buf;
         let shared = Shared {
             rot,
             base,
             full,
+            own,
             motor_curvature,
         };
         *last_cyclic = !*keep_q0_direction && base.first().is_some_and(q0_is_cyclic);
@@ -547,6 +594,7 @@ struct Shared<'a> {
     rot: &'a [(OneHot2, OneHot2)],
     base: &'a [[f64; 3]],
     full: &'a [bool],
+    own: &'a [bool],
     motor_curvature: &'a mut [f64],
 }
 
@@ -563,6 +611,7 @@ fn pass<const FW: usize, const FH: usize, S: Bodies<FW, FH>>(
         rot,
         base,
         full,
+        own,
         motor_curvature,
     } = shared;
     for i in 0..model.bodies.len() {
@@ -581,6 +630,7 @@ fn pass<const FW: usize, const FH: usize, S: Bodies<FW, FH>>(
             a,
             f: &mut f[i],
             full: full[i],
+            own: own[i],
         };
         scratch.forward(i, o);
     }
@@ -594,7 +644,11 @@ fn pass<const FW: usize, const FH: usize, S: Bodies<FW, FH>>(
             rot: rot[i],
             motor_curvature: &mut motor_curvature[i],
         };
-        backward_body::<FW, FH>(back, S::DROPPED, &mut buf.f);
+        let own_parent = model.bodies[i].parent.filter(|&p| own[p]);
+        backward_body::<FW, FH>(back, S::DROPPED, own_parent.is_some(), &mut buf.f);
+        if let Some(p) = own_parent {
+            buf.scratch.add_force(p, &mut buf.f[p]);
+        }
     }
 }
 
@@ -616,6 +670,8 @@ struct Forward<'a, const FW: usize, const FH: usize> {
     f: &'a mut Sv<FW, FH>,
     /// Whether `v[i]` and `a[i]` are written ([`Chain2Buffers::full`]).
     full: bool,
+    /// Whether `f` stays in the scratch, not written ([`Chain2Buffers::own`]).
+    own: bool,
 }
 
 /// Forward pass of body `i` on width `W` (`H = W (W + 1) / 2`), `q_i` along `K = W - 2`
@@ -649,6 +705,7 @@ fn forward_body<
         a: accs,
         f: f_out,
         full,
+        own,
     } = o;
     let b = &model.bodies[i];
     let Scratch { v, a, hv, f } = s;
@@ -715,8 +772,10 @@ fn forward_body<
             a[r].copy_into_prefix(&mut a_rest[0][r]);
         }
     }
-    for r in 0..6 {
-        f[r].widen_into(&mut f_out[r]);
+    if !own {
+        for r in 0..6 {
+            f[r].widen_into(&mut f_out[r]);
+        }
     }
 }
 
@@ -740,6 +799,7 @@ struct Backward<'a> {
 fn backward_body<const FW: usize, const FH: usize>(
     o: Backward<'_>,
     dropped: usize,
+    overwrite_parent: bool,
     f: &mut [Sv<FW, FH>],
 ) {
     let Backward {
@@ -766,9 +826,17 @@ fn backward_body<const FW: usize, const FH: usize>(
         // n_p += R n + [p]x R l, l_p += R l, each row in one sweep.
         let nl = [&fi[0], &fi[1], &fi[2], &fi[3], &fi[4], &fi[5]];
         let zero = [[0.0; 3]; 3];
-        for r in 0..3 {
-            set_lin::<true, FW, FH, FW, FH>(&mut fp[r], row2(&xf.r, &xf.px_r, r), nl);
-            set_lin::<true, FW, FH, FW, FH>(&mut fp[3 + r], row2(&zero, &xf.r, r), nl);
+        // Over a parent's own force left in its scratch ([`Chain2Buffers::own`]), added next.
+        if overwrite_parent {
+            for r in 0..3 {
+                set_lin::<false, FW, FH, FW, FH>(&mut fp[r], row2(&xf.r, &xf.px_r, r), nl);
+                set_lin::<false, FW, FH, FW, FH>(&mut fp[3 + r], row2(&zero, &xf.r, r), nl);
+            }
+        } else {
+            for r in 0..3 {
+                set_lin::<true, FW, FH, FW, FH>(&mut fp[r], row2(&xf.r, &xf.px_r, r), nl);
+                set_lin::<true, FW, FH, FW, FH>(&mut fp[3 + r], row2(&zero, &xf.r, r), nl);
+            }
         }
     }
     // The motor terms depend on qd_i alone: value, slope and curvature by a hyper-dual
