@@ -225,7 +225,7 @@ trait Bodies<const FW: usize, const FH: usize> {
     fn new() -> Self;
     /// Body `i`'s forward pass.
     fn forward(&mut self, i: usize, o: Forward<'_, FW, FH>);
-    /// `out += f_i` from body `i`'s scratch (see [`Chain2Buffers::own`]).
+    /// `out += f_i` from body `i`'s scratch (see [`Forward::own`]).
     fn add_force(&self, i: usize, out: &mut Sv<FW, FH>);
 }
 
@@ -339,7 +339,7 @@ impl Bodies<WIDTH_CYCLIC, HFULL_CYCLIC> for ScratchesCyclic {
 /// The tails of `v[i]` and `a[i]` beyond body `i`'s width are zeroed here once and never
 /// written (the forward pass writes the prefix only); `f[i]`'s tail receives the children's
 /// forces in the backward pass, so the forward pass re-zeroes it, except where body `i + 1`
-/// is `i`'s only child ([`Chain2Buffers::own`]): that child's step overwrites `f[i]`. After the pass `f[i][2]`
+/// is `i`'s only child ([`Forward::own`]): that child's step overwrites `f[i]`. After the pass `f[i][2]`
 /// (the `z` moment, not read again once passed to the parent) holds `tau_i`; the motor's
 /// curvature `d2 tau_i / dqd_i^2` is left out of its Hessian (kept in
 /// [`Chain2Buffers::motor_curvature`]), so that this Hessian is the rigid body's.
@@ -387,13 +387,6 @@ pub(crate) struct Chain2Buffers {
     base: Vec<[f64; 3]>,
     /// Keep `q_0` a direction even where it is cyclic (the tests compare the two layouts).
     pub(crate) keep_q0_direction: bool,
-    /// Whether body `i`'s `v` and `a` are written to the full-width `v[i]`, `a[i]`: only when a
-    /// body other than `i + 1` has `i` for parent (body `i + 1` reads them from `i`'s scratch).
-    full: Vec<bool>,
-    /// Whether body `i`'s only child is body `i + 1`. Then `f_i` of the forward pass stays in
-    /// `i`'s scratch, and the child's backward step writes its transmitted force over `f[i]`
-    /// and adds `f_i` to it: no zero-padded copy, no reading of `f[i]` before the sum.
-    own: Vec<bool>,
     /// `d2 motor_i / dqd_i^2` (nonzero for smooth Coulomb friction).
     pub(crate) motor_curvature: Vec<f64>,
 }
@@ -408,8 +401,6 @@ impl Chain2Buffers {
             rot: vec![(s, c); n],
             base: vec![[0.0; 3]; n],
             keep_q0_direction: false,
-            full: vec![false; n],
-            own: vec![false; n],
             motor_curvature: vec![0.0; n],
         }
     }
@@ -549,18 +540,11 @@ simd::dispatched! {
         qd: &'a [f64],
         qdd: &'a [f64],
     ) {
-        buf.full.fill(false);
         for (i, b) in model.bodies.iter().enumerate() {
             buf.rot[i] = OneHot2::sin_cos(q[i]);
-            match b.parent {
-                None => buf.base[i] = base_acceleration(&model.placements[i], &model.gravity.0),
-                Some(p) if p + 1 != i => buf.full[p] = true,
-                Some(_) => {}
+            if b.parent.is_none() {
+                buf.base[i] = base_acceleration(&model.placements[i], &model.gravity.0);
             }
-        }
-        let n = model.bodies.len();
-        for i in 0..n {
-            buf.own[i] = i + 1 < n && model.bodies[i + 1].parent == Some(i) && !buf.full[i];
         }
         let Chain2Buffers {
             all,
@@ -569,15 +553,11 @@ simd::dispatched! {
             rot,
             base,
             keep_q0_direction,
-            full,
-            own,
             motor_curvature,
         } = buf;
         let shared = Shared {
             rot,
             base,
-            full,
-            own,
             motor_curvature,
         };
         *last_cyclic = !*keep_q0_direction && base.first().is_some_and(q0_is_cyclic);
@@ -593,8 +573,6 @@ simd::dispatched! {
 struct Shared<'a> {
     rot: &'a [(OneHot2, OneHot2)],
     base: &'a [[f64; 3]],
-    full: &'a [bool],
-    own: &'a [bool],
     motor_curvature: &'a mut [f64],
 }
 
@@ -610,8 +588,6 @@ fn pass<const FW: usize, const FH: usize, S: Bodies<FW, FH>>(
     let Shared {
         rot,
         base,
-        full,
-        own,
         motor_curvature,
     } = shared;
     for i in 0..model.bodies.len() {
@@ -629,8 +605,8 @@ fn pass<const FW: usize, const FH: usize, S: Bodies<FW, FH>>(
             v,
             a,
             f: &mut f[i],
-            full: full[i],
-            own: own[i],
+            full: model.has_other_child[i],
+            own: model.only_child_is_next[i],
         };
         scratch.forward(i, o);
     }
@@ -644,7 +620,9 @@ fn pass<const FW: usize, const FH: usize, S: Bodies<FW, FH>>(
             rot: rot[i],
             motor_curvature: &mut motor_curvature[i],
         };
-        let own_parent = model.bodies[i].parent.filter(|&p| own[p]);
+        let own_parent = model.bodies[i]
+            .parent
+            .filter(|&p| model.only_child_is_next[p]);
         backward_body::<FW, FH>(back, S::DROPPED, own_parent.is_some(), &mut buf.f);
         if let Some(p) = own_parent {
             buf.scratch.add_force(p, &mut buf.f[p]);
@@ -668,9 +646,12 @@ struct Forward<'a, const FW: usize, const FH: usize> {
     a: &'a mut [Sv<FW, FH>],
     /// Body `i`'s `f`, written zero-padded.
     f: &'a mut Sv<FW, FH>,
-    /// Whether `v[i]` and `a[i]` are written ([`Chain2Buffers::full`]).
+    /// Whether `v[i]` and `a[i]` are written: only when a body other than `i + 1` has `i` for
+    /// parent (`Model::has_other_child`; body `i + 1` reads them from `i`'s scratch).
     full: bool,
-    /// Whether `f` stays in the scratch, not written ([`Chain2Buffers::own`]).
+    /// Whether `f` stays in the scratch, not written: body `i + 1` is `i`'s only child
+    /// (`Model::only_child_is_next`). Its backward step then writes its transmitted force over
+    /// `f[i]` and adds `f_i` to it: no zero-padded copy, no reading of `f[i]` before the sum.
     own: bool,
 }
 
@@ -826,7 +807,7 @@ fn backward_body<const FW: usize, const FH: usize>(
         // n_p += R n + [p]x R l, l_p += R l, each row in one sweep.
         let nl = [&fi[0], &fi[1], &fi[2], &fi[3], &fi[4], &fi[5]];
         let zero = [[0.0; 3]; 3];
-        // Over a parent's own force left in its scratch ([`Chain2Buffers::own`]), added next.
+        // Over a parent's own force left in its scratch ([`Forward::own`]), added next.
         if overwrite_parent {
             for r in 0..3 {
                 set_lin::<false, FW, FH, FW, FH>(&mut fp[r], row2(&xf.r, &xf.px_r, r), nl);

@@ -215,6 +215,8 @@ impl ModelBuilder {
             position_limits: Vec::new(),
             xf: Vec::new(),
             placements: Vec::new(),
+            has_other_child: Vec::new(),
+            only_child_is_next: Vec::new(),
             subspace: Vec::new(),
             rev_z_perm_chain: false,
         };

@@ -59,6 +59,10 @@ pub struct Model {
     pub(crate) xf: Vec<ConstXf>,
     /// The placements prepared for the second-order chain pass (derived in `finish`).
     pub(crate) placements: Vec<Placement>,
+    /// Whether a body other than `i + 1` has body `i` for parent (derived in `finish`).
+    pub(crate) has_other_child: Vec<bool>,
+    /// Whether body `i + 1` is body `i`'s only child (derived in `finish`).
+    pub(crate) only_child_is_next: Vec<bool>,
     /// The joint subspace form of each body for the f64 kernels (derived in `finish`).
     pub(crate) subspace: Vec<crate::algorithm::Subspace>,
     /// A serial revolute-z chain with signed-permutation placements, which the f64 chain
@@ -143,6 +147,16 @@ impl Model {
             .bodies
             .iter()
             .map(|b| Placement::new(&b.placement))
+            .collect();
+        let n = self.bodies.len();
+        self.has_other_child = vec![false; n];
+        for (i, b) in self.bodies.iter().enumerate() {
+            if let Some(p) = b.parent.filter(|&p| p + 1 != i) {
+                self.has_other_child[p] = true;
+            }
+        }
+        self.only_child_is_next = (0..n)
+            .map(|i| i + 1 < n && self.bodies[i + 1].parent == Some(i) && !self.has_other_child[i])
             .collect();
         self.subspace = self
             .bodies

@@ -2,6 +2,7 @@
 //! pass): snapped entries, and the products of the motion and force transforms.
 
 use super::Transform;
+use super::sparse::SNAP;
 
 /// A constant placement `(R, p)` with the entries within `4 eps` of `0` and `+-1`
 /// snapped, as `ConstXf` does (DH twists give `cos(pi/2) = 6e-17`), so products by them are
@@ -22,10 +23,9 @@ pub(crate) struct Placement {
 impl Placement {
     pub(crate) fn new(t: &Transform<f64>) -> Self {
         let snap = |x: f64| {
-            const TOL: f64 = 4.0 * f64::EPSILON;
-            if x.abs() <= TOL {
+            if x.abs() <= SNAP {
                 0.0
-            } else if (x.abs() - 1.0).abs() <= TOL {
+            } else if (x.abs() - 1.0).abs() <= SNAP {
                 x.signum()
             } else {
                 x

@@ -8,7 +8,7 @@ use crate::scalar::Real;
 
 /// Entries within this distance of `0` or `+-1` are snapped when detecting a signed
 /// permutation (e.g. `cos(pi/2) = 6.1e-17` from a DH twist).
-const SNAP: f64 = 4.0 * f64::EPSILON;
+pub(super) const SNAP: f64 = 4.0 * f64::EPSILON;
 
 /// A constant rotation.
 #[derive(Clone, Copy, Debug, PartialEq)]
