@@ -19,12 +19,17 @@
 /// assert_eq!(y.re, 15.0);
 /// assert_eq!(y.eps[0], 8.0);
 /// ```
+// `eps` first and 32-byte aligned: a `Dual<f64, 4k>` is `k` whole, aligned AVX2 words then
+// `re`, so no load or store of its lanes (the chain pass spills many) straddles a cache line.
+// The PUMA-560 linearization ran 7.5 % faster, bit for bit the same (BENCHMARKS.md, "Aligned
+// duals").
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(32))]
 pub struct Dual<T, const N: usize> {
-    /// The value (real part).
-    pub re: T,
     /// The `N` directional derivatives (dual parts).
     pub eps: [T; N],
+    /// The value (real part).
+    pub re: T,
 }
 
 impl<T: Copy + num_traits::Zero, const N: usize> Dual<T, N> {
@@ -141,5 +146,23 @@ impl<T: core::fmt::Display, const N: usize> core::fmt::Display for Dual<T, N> {
             write!(f, " + {e}ε{i}")?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod layout_tests {
+    use super::Dual;
+    use core::mem::{align_of, offset_of, size_of};
+
+    /// The lanes start the value and every lane word is 32-byte aligned (see the type's note).
+    #[test]
+    fn lanes_first_and_aligned_to_avx2_words() {
+        assert_eq!(offset_of!(Dual<f64, 12>, eps), 0);
+        assert_eq!(offset_of!(Dual<f64, 12>, re), 96);
+        assert_eq!(align_of::<Dual<f64, 12>>(), 32);
+        assert_eq!(size_of::<Dual<f64, 12>>(), 128);
+        // Nested: the inner lanes of every outer lane are aligned too.
+        assert_eq!(size_of::<Dual<f64, 6>>() % 32, 0);
+        assert_eq!(offset_of!(Dual<Dual<f64, 6>, 6>, eps), 0);
     }
 }
