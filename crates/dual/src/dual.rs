@@ -21,8 +21,9 @@
 /// ```
 // `eps` first and 32-byte aligned: a `Dual<f64, 4k>` is `k` whole, aligned AVX2 words then
 // `re`, so no load or store of its lanes (the chain pass spills many) straddles a cache line.
-// The PUMA-560 linearization ran 7.5 % faster, bit for bit the same (BENCHMARKS.md, "Aligned
-// duals").
+// The PUMA-560 linearization ran 7.5 % faster, bit for bit the same; the cost is padding
+// (`Dual<f64, 6>` 56 -> 64 bytes), which made the hyper-dual paths 2-10 % slower
+// (BENCHMARKS.md, "Aligned duals").
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(32))]
 pub struct Dual<T, const N: usize> {
