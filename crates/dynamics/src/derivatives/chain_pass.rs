@@ -14,28 +14,32 @@
 //!
 //! Joint rotations and joint rates are [`OneHot`] duals (`cos q_i`, `sin q_i`, `qd_i` have one
 //! nonzero derivative, on a lane chosen at run time), so `Rz(q_i)` and `v x S qd_i` cost a
-//! constant product each; constant inertias multiply by `f64` (dense: branching on their zero
-//! entries measured slower), constant placements by the signed permutations of `ConstXf`, read
-//! in place from the parent's buffers. All derivatives are those of dual arithmetic on the same
-//! recursion as [`crate::algorithm::rnea`].
+//! constant product each; each body's force is evaluated about its centre of mass
+//! ([`body_force`]: two cross products of duals instead of three), its constant inertia
+//! multiplying by `f64` (dense: branching on zero entries measured slower), constant
+//! placements by the signed permutations of `ConstXf`, read in place from the parent's buffers.
+//! All derivatives are those of dual arithmetic on the same recursion as
+//! [`crate::algorithm::rnea`].
 
 use super::motor::motor_torque;
 use super::onehot::OneHot;
 use super::seed::{FIRST_WIDTH, Tangent};
-use crate::model::{Body, JointKind, Model};
+use crate::model::{JointKind, Model};
 use crate::scalar::Real;
-use crate::spatial::{ConstXf, Force, Motion, Vec3};
+use crate::spatial::{CentralInertia, ConstXf, Force, Motion, Vec3};
 use dual::Dual;
 
 /// Joints per chunk: two directions (`q_j`, `qd_j`) each.
 pub(crate) const CHUNK_JOINTS: usize = FIRST_WIDTH / 2;
 
-/// Whether [`chain_rnea`] applies: every joint revolute about its frame's +z axis.
+/// Whether [`chain_rnea`] applies: every joint revolute about its frame's +z axis, and every
+/// body with a centre of mass (or none of a massless body's first moment).
 pub(crate) fn applies(model: &Model) -> bool {
-    model
-        .bodies
-        .iter()
-        .all(|b| b.kind == JointKind::Revolute && b.axis.0 == [0.0, 0.0, 1.0])
+    model.central.is_some()
+        && model
+            .bodies
+            .iter()
+            .all(|b| b.kind == JointKind::Revolute && b.axis.0 == [0.0, 0.0, 1.0])
 }
 
 /// Per-pass state: forward-pass quantities zero-padded to the full width.
@@ -89,7 +93,9 @@ simd::dispatched! {
         let g = Vec3::<Tangent>::from_f64(&model.gravity);
         let a0 = Motion::new(Vec3::zeros(), -g);
         let v0 = Motion::zeros();
-        for (i, (b, xf)) in model.bodies.iter().zip(&model.xf).enumerate() {
+        let central = model.central.as_deref().unwrap_or_default();
+        let bodies = model.bodies.iter().zip(&model.xf).zip(central);
+        for (i, ((b, xf), y)) in bodies.enumerate() {
             let kq = q_direction(i, j0);
             let rot = OneHot::variable(q[i], kq).sin_cos();
             buf.rot[i] = rot;
@@ -106,7 +112,7 @@ simd::dispatched! {
                 a: &mut a_rest[0],
                 f: &mut buf.f[i],
             };
-            let args = (b, xf, rot, vp, ap, qdi, qdd[i], out);
+            let args = (y, xf, rot, vp, ap, qdi, qdd[i], out);
             // Width of body i: the directions of joints j0..=i.
             match 2 * (i + 1).saturating_sub(j0).min(CHUNK_JOINTS) {
                 0 => forward_body::<0>(args),
@@ -141,10 +147,10 @@ fn backward_body(model: &Model, buf: &mut ChainBuffers, i: usize, qd: f64, qdd: 
     }
 }
 
-/// The inputs of [`forward_body`]: body, placement, `(sin q, cos q)`, parent velocity and
+/// The inputs of [`forward_body`]: body inertia, placement, `(sin q, cos q)`, parent velocity and
 /// acceleration, `qd` (one-hot), `qdd`, outputs.
 type BodyArgs<'a> = (
-    &'a Body,
+    &'a CentralInertia,
     &'a ConstXf,
     (OneHot, OneHot),
     &'a Motion<Tangent>,
@@ -166,7 +172,7 @@ type D<const W: usize> = Dual<f64, W>;
 /// Forward pass of one body on width `W` (parent quantities narrowed from the full width):
 /// `v = Rz^T X^-1 v_p + z qd`, `a = Rz^T X^-1 a_p + z qdd + v x z qd`, `f = I a + v x* I v`.
 #[inline(always)]
-fn forward_body<const W: usize>((b, xf, (s, c), vp, ap, qd, qdd, out): BodyArgs<'_>) {
+fn forward_body<const W: usize>((y, xf, (s, c), vp, ap, qd, qdd, out): BodyArgs<'_>) {
     let vp = act_inv_narrow::<W>(xf, vp);
     let ap = act_inv_narrow::<W>(xf, ap);
     let mut v = Motion::new(rz_t(c, s, &vp.angular), rz_t(c, s, &vp.linear));
@@ -178,46 +184,56 @@ fn forward_body<const W: usize>((b, xf, (s, c), vp, ap, qd, qdd, out): BodyArgs<
     a.angular.0[1] -= qd.mul(v.angular.0[0]);
     a.linear.0[0] += qd.mul(v.linear.0[1]);
     a.linear.0[1] -= qd.mul(v.linear.0[0]);
-    let hv = inertia_mul(b, &v);
-    let f = inertia_mul(b, &a) + v.cross_force_r(&hv);
+    let f = body_force(y, &v, &a);
     pad6(&v.angular, &v.linear, &mut out.v.angular, &mut out.v.linear);
     pad6(&a.angular, &a.linear, &mut out.a.angular, &mut out.a.linear);
     pad6(&f.angular, &f.linear, &mut out.f.angular, &mut out.f.linear);
 }
 
-/// `I v = (I_o w + h x u, m u - h x w)` for the body's constant inertia (the zero diagonal of
-/// `[h]x` is left out of the sums: a structural zero, not a parameter's).
+/// `f = I a + v x* I v`, evaluated about the centre of mass `c`: there `I = diag(I_c, m)`, the
+/// twist is `(w, u_c)` with `u_c = u - c x w` (likewise `a_c`), and the linear momentum's term
+/// `u_c x m u_c` vanishes, so `f_c = (I_c alpha + w x I_c w, m (a_c + w x u_c))`, moved back to
+/// the origin as `(n_c + c x f, f)`: two cross products of duals instead of the origin form's
+/// three (`I v` and `v x* I v` at the origin; BENCHMARKS.md, "Forces about the centre of mass").
 #[inline(always)]
-fn inertia_mul<const W: usize>(b: &Body, v: &Motion<D<W>>) -> Force<D<W>> {
-    let y = &b.inertia;
-    let io = &y.rot_origin.0;
-    let h = &y.first_moment.0;
-    let (w, u) = (&v.angular.0, &v.linear.0);
-    // [h]x rows.
-    let hx = [[0.0, -h[2], h[1]], [h[2], 0.0, -h[0]], [-h[1], h[0], 0.0]];
-    let mut angular = [D::<W>::constant(0.0); 3];
-    let mut linear = [D::<W>::constant(0.0); 3];
-    for r in 0..3 {
-        // The two columns of row `r` off the diagonal, in order.
-        let (s, t) = [(1, 2), (0, 2), (0, 1)][r];
-        angular[r] = dot_c(
-            [io[r][0], io[r][1], io[r][2], hx[r][s], hx[r][t]],
-            [&w[0], &w[1], &w[2], &u[s], &u[t]],
-        );
-        linear[r] = dot_c([y.mass, -hx[r][s], -hx[r][t]], [&u[r], &w[s], &w[t]]);
-    }
-    Force::new(Vec3(angular), Vec3(linear))
+fn body_force<const W: usize>(
+    y: &CentralInertia,
+    v: &Motion<D<W>>,
+    a: &Motion<D<W>>,
+) -> Force<D<W>> {
+    let c = &y.com;
+    let w = &v.angular;
+    let alpha = &a.angular;
+    let u_c = v.linear - cross_c(c, w);
+    let a_c = a.linear - cross_c(c, alpha);
+    let iw = mul_c(&y.rot_com, w);
+    let n = mul_c(&y.rot_com, alpha) + w.cross_r(&iw);
+    let f = Vec3((a_c + w.cross_r(&u_c)).0.map(|x| x.mul_f64(y.mass)));
+    Force::new(n + cross_c(c, &f), f)
 }
 
-/// `sum_k c_k x_k` for constants `c_k` (branch-free: skipping the zero constants of the PUMA
-/// inertias cost more instructions than the products it saved, 41.1k vs 38.1k per linearize).
+/// `c x v` for a constant `c` (dense: branching on its zero entries measured slower for the
+/// origin form's constants).
 #[inline(always)]
-fn dot_c<const W: usize, const K: usize>(c: [f64; K], x: [&D<W>; K]) -> D<W> {
-    let mut acc = x[0].mul_f64(c[0]);
-    for k in 1..K {
-        acc += x[k].mul_f64(c[k]);
-    }
-    acc
+fn cross_c<const W: usize>(c: &[f64; 3], v: &Vec3<D<W>>) -> Vec3<D<W>> {
+    let v = &v.0;
+    Vec3([
+        v[2].mul_f64(c[1]) - v[1].mul_f64(c[2]),
+        v[0].mul_f64(c[2]) - v[2].mul_f64(c[0]),
+        v[1].mul_f64(c[0]) - v[0].mul_f64(c[1]),
+    ])
+}
+
+/// `m v` for a constant 3x3 `m`.
+#[inline(always)]
+fn mul_c<const W: usize>(m: &[[f64; 3]; 3], v: &Vec3<D<W>>) -> Vec3<D<W>> {
+    let v = &v.0;
+    Vec3(core::array::from_fn(|r| {
+        let mut acc = v[0].mul_f64(m[r][0]);
+        acc += v[1].mul_f64(m[r][1]);
+        acc += v[2].mul_f64(m[r][2]);
+        acc
+    }))
 }
 
 /// `Rz v` with one-hot `cos`, `sin`.

@@ -26,8 +26,8 @@
 
 use super::chain_pass::{self, CHUNK_JOINTS};
 use super::motor::motor_torque;
-use crate::model::{Body, Model};
-use crate::spatial::Placement;
+use crate::model::Model;
+use crate::spatial::{CentralInertia, Placement};
 use dual::{Dual, Taylor2, tri};
 
 /// Directions of the pass: `q_i -> 2 i`, `qd_i -> 2 i + 1`.
@@ -483,22 +483,27 @@ fn act_inv_motion<const W: usize, const H: usize, const M: usize, const HM: usiz
     }
 }
 
-/// `o = I v = (I_o w + [h]x u, m u - [h]x w)` for the body's constant inertia.
+/// `o = (I_c w, m u_c)` with `u_c = u - c x w`: the momentum about the centre of mass `c` of
+/// the body moving with twist `v = (w, u)` (or, for an acceleration, `I_c alpha` and `m a_c`).
 #[inline(always)]
-fn inertia_mul<const W: usize, const H: usize>(b: &Body, v: &Sv<W, H>, o: &mut Sv<W, H>) {
-    let y = &b.inertia;
-    let h = &y.first_moment.0;
-    let hx = [[0.0, -h[2], h[1]], [h[2], 0.0, -h[0]], [-h[1], h[0], 0.0]];
-    let neg_hx = hx.map(|r| r.map(|c| -c));
+fn central_mul<const W: usize, const H: usize>(y: &CentralInertia, v: &Sv<W, H>, o: &mut Sv<W, H>) {
+    let neg_mcx = skew(&y.com).map(|r| r.map(|c| -y.mass * c));
     let mut m_one = [[0.0; 3]; 3];
     for r in 0..3 {
         m_one[r][r] = y.mass;
     }
+    let zero = [[0.0; 3]; 3];
     let wu = [&v[0], &v[1], &v[2], &v[3], &v[4], &v[5]];
     for r in 0..3 {
-        set_lin::<false, W, H, W, H>(&mut o[r], row2(&y.rot_origin.0, &hx, r), wu);
-        set_lin::<false, W, H, W, H>(&mut o[3 + r], row2(&neg_hx, &m_one, r), wu);
+        set_lin::<false, W, H, W, H>(&mut o[r], row2(&y.rot_com, &zero, r), wu);
+        set_lin::<false, W, H, W, H>(&mut o[3 + r], row2(&neg_mcx, &m_one, r), wu);
     }
+}
+
+/// `[c]x`, the matrix of `x -> c x x`.
+#[inline(always)]
+fn skew(c: &[f64; 3]) -> [[f64; 3]; 3] {
+    [[0.0, -c[2], c[1]], [c[2], 0.0, -c[0]], [-c[1], c[0], 0.0]]
 }
 
 /// The base's acceleration in a root body's frame before its joint: at rest, accelerating by
@@ -590,7 +595,8 @@ fn pass<const FW: usize, const FH: usize, S: Bodies<FW, FH>>(
         base,
         motor_curvature,
     } = shared;
-    for i in 0..model.bodies.len() {
+    let central = model.central.as_deref().unwrap_or_default();
+    for (i, inertia) in central.iter().enumerate() {
         let LayoutBuffers {
             v, a, f, scratch, ..
         } = &mut *buf;
@@ -600,6 +606,7 @@ fn pass<const FW: usize, const FH: usize, S: Bodies<FW, FH>>(
             qd: qd[i],
             qdd: qdd[i],
             xf: &model.placements[i],
+            inertia,
             base: &base[i],
             rot: rot[i],
             v,
@@ -637,6 +644,8 @@ struct Forward<'a, const FW: usize, const FH: usize> {
     qd: f64,
     qdd: f64,
     xf: &'a Placement,
+    /// Body `i`'s inertia about its centre of mass.
+    inertia: &'a CentralInertia,
     /// The base's acceleration, read if body `i` is a root.
     base: &'a [f64; 3],
     rot: (OneHot2, OneHot2),
@@ -680,6 +689,7 @@ fn forward_body<
         qd,
         qdd,
         xf,
+        inertia,
         base,
         rot: (sn, c),
         v: vs,
@@ -732,18 +742,21 @@ fn forward_body<
     nqdk.add_mul_to::<KD, W, H>(&v[0], &mut a[1]);
     qdk.add_mul_to::<KD, W, H>(&v[4], &mut a[3]);
     nqdk.add_mul_to::<KD, W, H>(&v[3], &mut a[4]);
-    // f = I a + v x* (I v), v x* f = (w x n + u x f, w x f), accumulated in place.
-    inertia_mul(b, v, hv);
-    inertia_mul(b, a, f);
+    // f = I a + v x* I v about the centre of mass (see `chain_pass::body_force`):
+    // hv = (I_c w, m u_c), f_l = m a_c + w x m u_c, n = I_c alpha + w x I_c w + c x f_l.
+    central_mul(inertia, v, hv);
+    central_mul(inertia, a, f);
     for r in 0..3 {
         let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
         // (x x y)_r = x_r1 y_r2 - x_r2 y_r1.
-        // Each component's products fused (one sweep over f's parts per component).
-        f[r].add_mul_diff(
-            [(&v[r1], &hv[r2]), (&v[3 + r1], &hv[3 + r2])],
-            [(&v[r2], &hv[r1]), (&v[3 + r2], &hv[3 + r1])],
-        );
+        f[r].add_mul_diff([(&v[r1], &hv[r2])], [(&v[r2], &hv[r1])]);
         f[3 + r].add_mul_diff([(&v[r1], &hv[3 + r2])], [(&v[r2], &hv[3 + r1])]);
+    }
+    let (n, fl) = f.split_at_mut(3);
+    let cx = skew(&inertia.com);
+    let fl = [&fl[0], &fl[1], &fl[2], &fl[0], &fl[1], &fl[2]];
+    for (r, nr) in n.iter_mut().enumerate() {
+        set_lin::<true, W, H, W, H>(nr, row2(&cx, &[[0.0; 3]; 3], r), fl);
     }
     // v and a: prefix only (their tails stay zero, see `Chain2Buffers`), and only for a child
     // other than i + 1; f: zero-padded.

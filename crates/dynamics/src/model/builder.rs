@@ -219,6 +219,7 @@ impl ModelBuilder {
             only_child_is_next: Vec::new(),
             subspace: Vec::new(),
             rev_z_perm_chain: false,
+            central: None,
         };
         Ok(model.finish())
     }

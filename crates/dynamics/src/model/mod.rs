@@ -14,7 +14,7 @@ pub use dh::{DhConvention, DhLink, DhModelBuilder};
 pub use joint::{Actuator, Coulomb, CoulombMode, JointKind, JointLimits};
 pub use urdf::{from_urdf_file, from_urdf_str};
 
-use crate::spatial::{ConstXf, Inertia, Placement, Transform, Vec3};
+use crate::spatial::{CentralInertia, ConstXf, Inertia, Placement, Transform, Vec3};
 
 /// One moving body with the joint that carries it.
 #[derive(Clone, Debug, PartialEq)]
@@ -68,6 +68,9 @@ pub struct Model {
     /// A serial revolute-z chain with signed-permutation placements, which the f64 chain
     /// kernels take (derived in `finish`).
     pub(crate) rev_z_perm_chain: bool,
+    /// Each body's inertia about its centre of mass (derived in `finish`); `None` if a body has
+    /// a first moment without mass.
+    pub(crate) central: Option<Vec<CentralInertia>>,
 }
 
 impl Model {
@@ -164,6 +167,11 @@ impl Model {
             .map(crate::algorithm::Subspace::of)
             .collect();
         self.rev_z_perm_chain = crate::algorithm::detect_rev_z_perm_chain(&self);
+        self.central = self
+            .bodies
+            .iter()
+            .map(|b| CentralInertia::of(&b.inertia))
+            .collect();
         self
     }
 }

@@ -91,6 +91,32 @@ impl<S: Scalar> Inertia<S> {
     }
 }
 
+/// A spatial inertia about its centre of mass, axes as in its frame: mass `m`, centre `c` and
+/// rotational inertia `I_c`, for the recursions that evaluate `I a + v x* I v` there (where the
+/// linear momentum's own cross product `u_c x m u_c` vanishes; see
+/// the chain passes in `derivatives/`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct CentralInertia {
+    pub(crate) mass: f64,
+    pub(crate) com: [f64; 3],
+    pub(crate) rot_com: [[f64; 3]; 3],
+}
+
+impl CentralInertia {
+    /// `None` for a first moment without mass (no centre of mass exists); a massless body
+    /// without one has `c = 0`, `I_c = I_o`.
+    pub(crate) fn of(i: &Inertia<f64>) -> Option<Self> {
+        if i.mass == 0.0 && i.first_moment.0 != [0.0; 3] {
+            return None;
+        }
+        Some(CentralInertia {
+            mass: i.mass,
+            com: i.com().0,
+            rot_com: i.rot_com().0,
+        })
+    }
+}
+
 impl<S: Scalar> Add for Inertia<S> {
     type Output = Self;
     #[inline(always)]
@@ -109,5 +135,33 @@ impl<S: Scalar> AddAssign for Inertia<S> {
         self.mass += b.mass;
         self.first_moment += b.first_moment;
         self.rot_origin += b.rot_origin;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The central form recovers the parameters `from_com` was given, and refuses a first
+    /// moment without mass.
+    #[test]
+    fn central_inertia_round_trip() {
+        let ic = Mat3([[0.3, 0.01, -0.02], [0.01, 0.2, 0.03], [-0.02, 0.03, 0.25]]);
+        let c = Vec3([-0.36, 0.006, 0.23]);
+        let y = CentralInertia::of(&Inertia::from_com(17.4, c, ic)).expect("has a centre");
+        assert_eq!(y.mass, 17.4);
+        for k in 0..3 {
+            assert!((y.com[k] - c.0[k]).abs() < 1e-15);
+            for j in 0..3 {
+                assert!((y.rot_com[k][j] - ic.0[k][j]).abs() < 1e-14);
+            }
+        }
+        let massless = CentralInertia::of(&Inertia::from_com(0.0, c, ic)).expect("h = 0");
+        assert_eq!((massless.com, massless.rot_com), ([0.0; 3], ic.0));
+        let unphysical = Inertia {
+            first_moment: Vec3([0.0, 0.1, 0.0]),
+            ..Inertia::from_com(0.0, c, ic)
+        };
+        assert_eq!(CentralInertia::of(&unphysical), None);
     }
 }

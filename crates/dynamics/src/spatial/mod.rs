@@ -14,6 +14,7 @@ mod transform;
 mod vec3;
 
 pub use force::Force;
+pub(crate) use inertia::CentralInertia;
 pub use inertia::Inertia;
 pub use mat3::Mat3;
 pub use motion::Motion;
