@@ -239,15 +239,17 @@ fn mul_c<const W: usize>(m: &[[f64; 3]; 3], v: &Vec3<D<W>>) -> Vec3<D<W>> {
 /// `Rz v` with one-hot `cos`, `sin`.
 #[inline(always)]
 fn rz<const W: usize>(c: OneHot, s: OneHot, v: &Vec3<D<W>>) -> Vec3<D<W>> {
-    let [x, y, z] = v.0;
-    Vec3([c.mul(x) - s.mul(y), s.mul(x) + c.mul(y), z])
+    let [x, y, z] = &v.0;
+    let (x, y) = c.rotate(s.neg(), x, y);
+    Vec3([x, y, *z])
 }
 
 /// `Rz^T v` with one-hot `cos`, `sin`.
 #[inline(always)]
 fn rz_t<const W: usize>(c: OneHot, s: OneHot, v: &Vec3<D<W>>) -> Vec3<D<W>> {
-    let [x, y, z] = v.0;
-    Vec3([c.mul(x) + s.mul(y), c.mul(y) - s.mul(x), z])
+    let [x, y, z] = &v.0;
+    let (x, y) = c.rotate(s, x, y);
+    Vec3([x, y, *z])
 }
 
 /// The parent's motion `m` in the joint frame before the joint rotation, `X^-1 m`, narrowed to

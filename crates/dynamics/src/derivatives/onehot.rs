@@ -72,6 +72,43 @@ impl OneHot {
         x
     }
 
+    /// The plane rotation `(c x + s y, c y - s x)` for `c = self` and `s` functions of the same
+    /// input (`Rz^T` on the `x, y` components; `Rz` with `-s`): the product rule of each
+    /// component's two terms, with their one-hot parts summed before the lane mask, so a lane
+    /// costs two products, two sums and one mask instead of two of each and a third sum.
+    #[inline(always)]
+    pub(crate) fn rotate<const W: usize>(
+        self,
+        s: OneHot,
+        x: &Dual<f64, W>,
+        y: &Dual<f64, W>,
+    ) -> (Dual<f64, W>, Dual<f64, W>) {
+        let c = self;
+        debug_assert_eq!(c.k, s.k, "cos and sin of one input");
+        let t0 = (x.re * c.d + y.re * s.d).to_bits();
+        let t1 = (y.re * c.d - x.re * s.d).to_bits();
+        let (mut e0, mut e1) = ([0.0; W], [0.0; W]);
+        let lanes = lanes::<W>(c.k);
+        for l in 0..W {
+            e0[l] = (c.re * x.eps[l] + s.re * y.eps[l]) + f64::from_bits(t0 & lanes[l]);
+            e1[l] = (c.re * y.eps[l] - s.re * x.eps[l]) + f64::from_bits(t1 & lanes[l]);
+        }
+        (
+            Dual::new(c.re * x.re + s.re * y.re, e0),
+            Dual::new(c.re * y.re - s.re * x.re, e1),
+        )
+    }
+
+    /// `-self`.
+    #[inline(always)]
+    pub(crate) fn neg(self) -> Self {
+        OneHot {
+            re: -self.re,
+            d: -self.d,
+            k: self.k,
+        }
+    }
+
     /// As a dense dual of width `W`.
     #[inline(always)]
     pub(crate) fn to_dual<const W: usize>(self) -> Dual<f64, W> {
@@ -129,6 +166,16 @@ mod tests {
         };
         let y = inf.add_to(x);
         assert_eq!(y.eps, [1.0, -2.0, f64::INFINITY, 3.0]);
+        // The rotation equals its dense products to rounding (lane k sums in another order).
+        let y = Dual::<f64, 4>::new(-0.4, [0.5, 2.0, -1.5, 0.25]);
+        let (r0, r1) = c.rotate(s, &x, &y);
+        let (cd, sd): (Dual<f64, 4>, Dual<f64, 4>) = (c.to_dual(), s.to_dual());
+        for (got, want) in [(r0, cd * x + sd * y), (r1, cd * y - sd * x)] {
+            assert!((got.re - want.re).abs() < 1e-15);
+            for (g, w) in got.eps.iter().zip(want.eps) {
+                assert!((g - w).abs() < 1e-15);
+            }
+        }
         let dense_sin = Dual::<f64, 4>::variable(0.3, 2).sin();
         assert_eq!(s.to_dual::<4>(), dense_sin);
     }
