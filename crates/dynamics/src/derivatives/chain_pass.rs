@@ -204,36 +204,12 @@ fn body_force<const W: usize>(
     let c = &y.com;
     let w = &v.angular;
     let alpha = &a.angular;
-    let u_c = v.linear - cross_c(c, w);
-    let a_c = a.linear - cross_c(c, alpha);
-    let iw = mul_c(&y.rot_com, w);
-    let n = mul_c(&y.rot_com, alpha) + w.cross_r(&iw);
+    let u_c = v.linear - c.cross_s(w);
+    let a_c = a.linear - c.cross_s(alpha);
+    let iw = y.rot_com.mul_vec_s(w);
+    let n = y.rot_com.mul_vec_s(alpha) + w.cross_r(&iw);
     let f = Vec3((a_c + w.cross_r(&u_c)).0.map(|x| x.mul_f64(y.mass)));
-    Force::new(n + cross_c(c, &f), f)
-}
-
-/// `c x v` for a constant `c` (dense: branching on its zero entries measured slower for the
-/// origin form's constants).
-#[inline(always)]
-fn cross_c<const W: usize>(c: &[f64; 3], v: &Vec3<D<W>>) -> Vec3<D<W>> {
-    let v = &v.0;
-    Vec3([
-        v[2].mul_f64(c[1]) - v[1].mul_f64(c[2]),
-        v[0].mul_f64(c[2]) - v[2].mul_f64(c[0]),
-        v[1].mul_f64(c[0]) - v[0].mul_f64(c[1]),
-    ])
-}
-
-/// `m v` for a constant 3x3 `m`.
-#[inline(always)]
-fn mul_c<const W: usize>(m: &[[f64; 3]; 3], v: &Vec3<D<W>>) -> Vec3<D<W>> {
-    let v = &v.0;
-    Vec3(core::array::from_fn(|r| {
-        let mut acc = v[0].mul_f64(m[r][0]);
-        acc += v[1].mul_f64(m[r][1]);
-        acc += v[2].mul_f64(m[r][2]);
-        acc
-    }))
+    Force::new(n + c.cross_s(&f), f)
 }
 
 /// `Rz v` with one-hot `cos`, `sin`.

@@ -27,7 +27,7 @@
 use super::chain_pass::{self, CHUNK_JOINTS};
 use super::motor::motor_torque;
 use crate::model::Model;
-use crate::spatial::{CentralInertia, Placement};
+use crate::spatial::{CentralInertia, Mat3, Placement};
 use dual::{Dual, Taylor2, tri};
 
 /// Directions of the pass: `q_i -> 2 i`, `qd_i -> 2 i + 1`.
@@ -487,7 +487,7 @@ fn act_inv_motion<const W: usize, const H: usize, const M: usize, const HM: usiz
 /// the body moving with twist `v = (w, u)` (or, for an acceleration, `I_c alpha` and `m a_c`).
 #[inline(always)]
 fn central_mul<const W: usize, const H: usize>(y: &CentralInertia, v: &Sv<W, H>, o: &mut Sv<W, H>) {
-    let neg_mcx = skew(&y.com).map(|r| r.map(|c| -y.mass * c));
+    let neg_mcx = Mat3::skew(&y.com).0.map(|r| r.map(|c| -y.mass * c));
     let mut m_one = [[0.0; 3]; 3];
     for r in 0..3 {
         m_one[r][r] = y.mass;
@@ -495,15 +495,9 @@ fn central_mul<const W: usize, const H: usize>(y: &CentralInertia, v: &Sv<W, H>,
     let zero = [[0.0; 3]; 3];
     let wu = [&v[0], &v[1], &v[2], &v[3], &v[4], &v[5]];
     for r in 0..3 {
-        set_lin::<false, W, H, W, H>(&mut o[r], row2(&y.rot_com, &zero, r), wu);
+        set_lin::<false, W, H, W, H>(&mut o[r], row2(&y.rot_com.0, &zero, r), wu);
         set_lin::<false, W, H, W, H>(&mut o[3 + r], row2(&neg_mcx, &m_one, r), wu);
     }
-}
-
-/// `[c]x`, the matrix of `x -> c x x`.
-#[inline(always)]
-fn skew(c: &[f64; 3]) -> [[f64; 3]; 3] {
-    [[0.0, -c[2], c[1]], [c[2], 0.0, -c[0]], [-c[1], c[0], 0.0]]
 }
 
 /// The base's acceleration in a root body's frame before its joint: at rest, accelerating by
@@ -753,7 +747,7 @@ fn forward_body<
         f[3 + r].add_mul_diff([(&v[r1], &hv[3 + r2])], [(&v[r2], &hv[3 + r1])]);
     }
     let (n, fl) = f.split_at_mut(3);
-    let cx = skew(&inertia.com);
+    let cx = Mat3::skew(&inertia.com).0;
     let fl = [&fl[0], &fl[1], &fl[2], &fl[0], &fl[1], &fl[2]];
     for (r, nr) in n.iter_mut().enumerate() {
         set_lin::<true, W, H, W, H>(nr, row2(&cx, &[[0.0; 3]; 3], r), fl);

@@ -98,8 +98,8 @@ impl<S: Scalar> Inertia<S> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct CentralInertia {
     pub(crate) mass: f64,
-    pub(crate) com: [f64; 3],
-    pub(crate) rot_com: [[f64; 3]; 3],
+    pub(crate) com: Vec3<f64>,
+    pub(crate) rot_com: Mat3<f64>,
 }
 
 impl CentralInertia {
@@ -111,8 +111,8 @@ impl CentralInertia {
         }
         Some(CentralInertia {
             mass: i.mass,
-            com: i.com().0,
-            rot_com: i.rot_com().0,
+            com: i.com(),
+            rot_com: i.rot_com(),
         })
     }
 }
@@ -151,13 +151,13 @@ mod tests {
         let y = CentralInertia::of(&Inertia::from_com(17.4, c, ic)).expect("has a centre");
         assert_eq!(y.mass, 17.4);
         for k in 0..3 {
-            assert!((y.com[k] - c.0[k]).abs() < 1e-15);
+            assert!((y.com.0[k] - c.0[k]).abs() < 1e-15);
             for j in 0..3 {
-                assert!((y.rot_com[k][j] - ic.0[k][j]).abs() < 1e-14);
+                assert!((y.rot_com.0[k][j] - ic.0[k][j]).abs() < 1e-14);
             }
         }
         let massless = CentralInertia::of(&Inertia::from_com(0.0, c, ic)).expect("h = 0");
-        assert_eq!((massless.com, massless.rot_com), ([0.0; 3], ic.0));
+        assert_eq!((massless.com, massless.rot_com), (Vec3::zeros(), ic));
         let unphysical = Inertia {
             first_moment: Vec3([0.0, 0.1, 0.0]),
             ..Inertia::from_com(0.0, c, ic)
