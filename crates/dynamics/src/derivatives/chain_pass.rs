@@ -33,7 +33,7 @@ use dual::Dual;
 pub(crate) const CHUNK_JOINTS: usize = FIRST_WIDTH / 2;
 
 /// Whether [`chain_rnea`] applies: every joint revolute about its frame's +z axis, and every
-/// body with a centre of mass (or none of a massless body's first moment).
+/// body's inertia expressible about its centre of mass ([`CentralInertia::of`]).
 pub(crate) fn applies(model: &Model) -> bool {
     model.central.is_some()
         && model
