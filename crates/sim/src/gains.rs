@@ -55,9 +55,6 @@ pub struct ScheduleGains {
     k1_rows: Vec<f64>,
     /// `(m, n)`.
     dims: (usize, usize),
-    /// `(t_0, h)` when the knots are uniform (the controller ticks): the knot lookup then
-    /// starts at `floor((t - t_0) / h)` instead of a binary search.
-    uniform: Option<(f64, f64)>,
 }
 
 impl ScheduleGains {
@@ -70,46 +67,17 @@ impl ScheduleGains {
                 k1_rows.extend((0..n).map(|j| k[(i, j)]));
             }
         }
-        let ts = &schedule.t;
-        let uniform = match (ts.first(), ts.last()) {
-            (Some(&t0), Some(&tl)) if ts.len() >= 2 => {
-                let h = (tl - t0) / (ts.len() - 1) as f64;
-                let even = ts
-                    .windows(2)
-                    .all(|w| ((w[1] - w[0]) - h).abs() <= 1e-9 * h.abs());
-                (even && h > 0.0).then_some((t0, h))
-            }
-            _ => None,
-        };
         Self {
             schedule,
             k1_rows,
             dims: (m, n),
-            uniform,
         }
     }
 
-    /// The knot whose gains apply at `t`: exactly [`GainSchedule::index_at`] (the last knot
-    /// `t_k <= t`, clamped), found from the uniform guess and corrected by at most a step or
-    /// two for round-off in `(t - t_0) / h`.
+    /// The knot whose gains apply at `t` ([`GainSchedule::index_at`]: O(1) on the controller's
+    /// evenly spaced ticks).
     fn knot(&self, t: f64) -> usize {
-        let ts = &self.schedule.t;
-        let Some((t0, h)) = self.uniform else {
-            return self.schedule.index_at(t);
-        };
-        let last = ts.len() - 1;
-        if t >= ts[last] {
-            return last;
-        }
-        // `as usize` saturates: NaN and negative guesses give 0, the walk below fixes the rest.
-        let mut k = (((t - t0) / h).floor() as usize).min(last);
-        while k > 0 && ts[k] > t {
-            k -= 1;
-        }
-        while k < last && ts[k + 1] <= t {
-            k += 1;
-        }
-        k
+        self.schedule.index_at(t)
     }
 
     /// The wrapped schedule.

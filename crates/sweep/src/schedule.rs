@@ -87,6 +87,14 @@ impl TryFrom<ScheduleJson> for GainSchedule {
     }
 }
 
+/// The last `k` with `ts[k] <= t` by binary search: [`GainSchedule::index_at`] on uneven knots,
+/// kept out of line so the even-grid path inlines small.
+#[cold]
+#[inline(never)]
+fn last_at_or_before(ts: &[f64], t: f64) -> usize {
+    ts.partition_point(|&x| x <= t).saturating_sub(1)
+}
+
 impl GainSchedule {
     /// Zero gains on `grid` (`m` inputs, `n` states, `p` constraints), no nominal yet.
     pub(crate) fn zeros(grid: &[f64], m: usize, n: usize, p: usize) -> Self {
@@ -156,12 +164,55 @@ impl GainSchedule {
     }
 
     /// Index of the knot at or before `t` (clamped to `[0, len-1]`): zero-order-hold lookup, the
-    /// convention of a sampled controller (`K[k]` on `[t_k, t_{k+1})`).
+    /// convention of a sampled controller (`K[k]` on `[t_k, t_{k+1})`). `NaN` gives 0.
+    ///
+    /// O(1) on evenly spaced knots (a controller's ticks): the search starts at the knot a uniform
+    /// grid would put `t` in, and one step corrects the round-off of that guess; where that does
+    /// not find it (uneven knots) a binary search does. The result is always the last `k` with
+    /// `t_k <= t`.
+    ///
+    /// ```
+    /// # use nalgebra::DMatrix;
+    /// let t: Vec<f64> = (0..=2000).map(|k| k as f64 * 1e-3).collect();
+    /// let gs = dualtrack_sweep::GainSchedule {
+    ///     k1: vec![DMatrix::zeros(1, 1); t.len()],
+    ///     k2: vec![DMatrix::zeros(1, 0); t.len()],
+    ///     t,
+    ///     x0: vec![],
+    ///     tau0: vec![],
+    /// };
+    /// assert_eq!(gs.index_at(0.0015), 1);
+    /// assert_eq!(gs.index_at(0.003), 3);
+    /// assert_eq!(gs.index_at(-1.0), 0);
+    /// assert_eq!(gs.index_at(9.0), 2000);
+    /// ```
+    #[inline]
     pub fn index_at(&self, t: f64) -> usize {
-        if t >= *self.t.last().unwrap_or(&f64::NEG_INFINITY) {
-            return self.t.len().saturating_sub(1);
+        let ts = &self.t;
+        let Some(&t_last) = ts.last() else {
+            return 0;
+        };
+        let last = ts.len() - 1;
+        if t >= t_last {
+            return last;
         }
-        self.t.partition_point(|&x| x <= t).saturating_sub(1)
+        if t <= ts[0] || t.is_nan() {
+            return 0;
+        }
+        // Here ts[0] < t < ts[last], so the answer is in 0..last and every step stays in range
+        // (even on knots that are not sorted: `t` is a public field). `as usize` saturates.
+        let guess = ((t - ts[0]) / (t_last - ts[0]) * last as f64) as usize;
+        let mut k = guess.min(last - 1);
+        // One step corrects the guess's round-off on an even grid.
+        if ts[k] > t {
+            k -= 1;
+        } else if ts[k + 1] <= t {
+            k += 1;
+        }
+        if ts[k] <= t && t < ts[k + 1] {
+            return k;
+        }
+        last_at_or_before(ts, t)
     }
 
     /// Linear interpolation of K1 and K2 at `t` (clamped outside the knots) into caller buffers

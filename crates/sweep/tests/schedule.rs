@@ -7,6 +7,7 @@ use dualtrack_sweep::{
     GainSchedule, Stage, StageModel, SweepOptions, Tabulated, Terminal, sweep_continuous,
 };
 use nalgebra::{DMatrix, DVector};
+use proptest::prelude::*;
 
 fn schedule() -> GainSchedule {
     let sys = Ltv::random(3, 2, 4);
@@ -120,4 +121,79 @@ fn tabulated_model_matches_closure() {
     eprintln!("tabulated (linear, 1 ms) vs closure: K1 rel diff {worst:e}");
     assert!(worst < 1e-4, "{worst:e}");
     assert!(Tabulated::new(vec![0.0, 0.0], vec![Stage::zeros(1, 1), Stage::zeros(1, 1)]).is_err());
+}
+
+/// The definition `index_at` must reproduce: the last knot `t_k <= t`, clamped to `[0, len-1]`.
+fn index_by_search(ts: &[f64], t: f64) -> usize {
+    if t >= *ts.last().unwrap() {
+        return ts.len() - 1;
+    }
+    ts.partition_point(|&x| x <= t).saturating_sub(1)
+}
+
+fn schedule_on(t: Vec<f64>) -> GainSchedule {
+    GainSchedule {
+        k1: vec![DMatrix::zeros(1, 1); t.len()],
+        k2: vec![DMatrix::zeros(1, 0); t.len()],
+        t,
+        x0: vec![],
+        tau0: vec![],
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// The uniform-guess lookup equals the binary search on even grids (built as `k h` and as
+    /// running sums, whose round-off moves the guess), on jittered and on graded grids (where
+    /// the guess is far off and the fallback runs), at random times, at the knots and one ulp
+    /// either side of them, outside the grid and at NaN and infinities.
+    #[test]
+    fn index_at_is_the_last_knot_at_or_before_t(
+        len in 1usize..3000,
+        t0 in -5.0f64..5.0,
+        h in 1e-6f64..1.0,
+        kind in 0usize..4,
+        jitter in 0.0f64..0.95,
+        seed in any::<u64>(),
+        probes in proptest::collection::vec(-0.2f64..1.2, 40),
+    ) {
+        let mut rng = seed | 1;
+        let mut unit = move || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut ts = Vec::with_capacity(len);
+        let mut t = t0;
+        for k in 0..len {
+            ts.push(if kind == 0 { t0 + k as f64 * h } else { t });
+            t += match kind {
+                1 => h,
+                // Graded: the steps shrink geometrically towards the end.
+                2 => h * 0.995f64.powi(k as i32),
+                _ => h * (1.0 + jitter * (2.0 * unit() - 1.0)),
+            };
+        }
+        let gs = schedule_on(ts.clone());
+        let span = ts[len - 1] - ts[0];
+        let mut times: Vec<f64> = probes.iter().map(|p| ts[0] + p * span).collect();
+        for &x in ts.iter().step_by(len.div_ceil(50)) {
+            times.extend([x, x.next_down(), x.next_up()]);
+        }
+        times.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY, ts[len - 1], ts[0]]);
+        for t in times {
+            prop_assert_eq!(gs.index_at(t), index_by_search(&ts, t), "t = {:e}", t);
+        }
+    }
+}
+
+#[test]
+fn index_at_on_an_empty_or_single_knot_schedule() {
+    assert_eq!(schedule_on(vec![]).index_at(1.0), 0);
+    let one = schedule_on(vec![0.5]);
+    for t in [f64::NAN, -1.0, 0.5, 2.0] {
+        assert_eq!(one.index_at(t), 0);
+    }
 }
