@@ -21,7 +21,7 @@ pub struct HeatPanel {
     pub x_edges: Vec<f64>,
     /// Cell edges along y (len = ny + 1).
     pub y_edges: Vec<f64>,
-    /// Cell values, [ix][iy], in [0, 1].
+    /// Cell values, `[ix][iy]`, in [0, 1].
     pub values: Vec<Vec<f64>>,
 }
 

@@ -112,7 +112,7 @@ pub struct ControllerStats {
     pub median_final_error: f64,
     /// 95th percentile of the final position error (rad).
     pub p95_final_error: f64,
-    /// Success rate per cell, [disturbance][mass].
+    /// Success rate per cell, `[disturbance][mass]`.
     pub cell_success: Vec<Vec<f64>>,
 }
 

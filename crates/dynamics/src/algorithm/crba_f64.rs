@@ -1,5 +1,5 @@
 //! The f64 CRBA kernel: the recursion of [`crba_with`](super::crba_with) on the folded
-//! placements in `data.local` (see [`LocalXf`](super::local::LocalXf)), so that the
+//! placements in `data.local` (see [`LocalXf`]), so that the
 //! forward dynamics computes each joint's `sin_cos` and `liMi` once for both the bias RNEA
 //! and the mass matrix.
 //!

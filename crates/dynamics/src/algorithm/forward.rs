@@ -74,7 +74,7 @@ fn check_forward_inputs<S: Real>(
 
 /// Forward dynamics into `data.qdd` (and, on the CRBA route, `M` into `data.mass` and its
 /// factor into `data.chol`); inputs assumed checked. `f64` runs the f64 kernels
-/// ([`forward_f64`]), other scalars [`forward_generic`].
+/// ([`forward_crba_f64`]), other scalars [`forward_generic`].
 #[inline]
 pub(crate) fn forward_unchecked<S: Real>(
     model: &Model,

@@ -7,7 +7,7 @@
 //! and the joint subspace spelled out for joints about z; the mass matrix of a revolute-z
 //! chain with signed-permutation placements (DH arms) by the structured, two-lane kernel
 //! `crba_chain.rs`, and its inverse dynamics by `rnea_chain.rs`. The articulated-body algorithm
-//! ([`aba`], f64) is the O(n) alternative for forward dynamics; for the 6-joint PUMA it
+//! ([`aba()`], f64) is the O(n) alternative for forward dynamics; for the 6-joint PUMA it
 //! measured 9.3k instructions against 8.7k for CRBA + Cholesky, so [`forward_dynamics`] keeps
 //! the CRBA route.
 

@@ -3,7 +3,7 @@
 //! torque is not finite, so a call with finite inputs pays for `n` values instead of `3n`.
 //!
 //! Why this reports every non-finite input, not only the ones that happen to reach a torque:
-//! in the f64 RNEA kernel ([`rnea_f64`](super::rnea_f64)) each input reaches the torque of its
+//! in the f64 RNEA kernel ([`rnea_f64`](mod@super::rnea_f64)) each input reaches the torque of its
 //! own joint through `+`, `-` and `*` only (and `sin_cos`, which maps `NaN` and `+-inf` to
 //! `NaN`), and those operations never turn a non-finite operand into a finite result
 //! (`0 * inf` and `inf - inf` are `NaN`). Every product is dense (no structurally zero factor

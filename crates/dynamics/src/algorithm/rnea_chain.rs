@@ -12,7 +12,7 @@
 //!   compact-inertia product `(I_o w + h x l, m l - h x w)`.
 //! * Backward pass: one running force `F_{i-1} = f_{i-1} + pXi* F_i` (no per-body sum in
 //!   memory), `tau_i = (F_i)_{n,z}` plus the motor terms of
-//!   [`motor_torque`](super::rnea_f64::motor_torque); the last step, into the root joint's
+//!   [`motor_torque`]; the last step, into the root joint's
 //!   frame, needs only the z moment ([`RzPerm::force_moment_z`]).
 //!
 //! The root joint's placement (base transform) is arbitrary, so the root uses the dense
