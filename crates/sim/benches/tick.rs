@@ -6,7 +6,7 @@
 //!
 //! - `optimal_controller`: `Controller::torque` of `sim::controller::Optimal` with the
 //!   scenario's `ScheduleGains`: desired `x0(t)` from the analytic path, `tau0(t)` interpolated,
-//!   zero-order-hold `K1` lookup (binary search), the 6 x 12 product;
+//!   zero-order-hold `K1` lookup (`GainSchedule::index_at`), the 6 x 12 product;
 //! - `schedule_lookup`: the bare `GainSchedule` path: `index_at(t)`, then
 //!   `tau0[k] - K1[k] (x - x0[k])` on the knot values.
 //!
