@@ -74,12 +74,6 @@ impl ScheduleGains {
         }
     }
 
-    /// The knot whose gains apply at `t` ([`GainSchedule::index_at`]: O(1) on the controller's
-    /// evenly spaced ticks).
-    fn knot(&self, t: f64) -> usize {
-        self.schedule.index_at(t)
-    }
-
     /// The wrapped schedule.
     pub fn schedule(&self) -> &GainSchedule {
         &self.schedule
@@ -95,7 +89,8 @@ impl FeedbackGains for ScheduleGains {
     }
     fn k1_rows(&self, t: f64) -> &[f64] {
         let len = self.dims.0 * self.dims.1;
-        let k = self.knot(t);
+        // Zero-order hold: the knot at or before `t`, O(1) on the controller's even ticks.
+        let k = self.schedule.index_at(t);
         &self.k1_rows[k * len..(k + 1) * len]
     }
 }

@@ -123,11 +123,9 @@ fn tabulated_model_matches_closure() {
     assert!(Tabulated::new(vec![0.0, 0.0], vec![Stage::zeros(1, 1), Stage::zeros(1, 1)]).is_err());
 }
 
-/// The definition `index_at` must reproduce: the last knot `t_k <= t`, clamped to `[0, len-1]`.
+/// The definition `index_at` must reproduce: the last knot `t_k <= t`, clamped to `[0, len-1]`
+/// (on increasing knots; `NaN` compares false, so it gives 0).
 fn index_by_search(ts: &[f64], t: f64) -> usize {
-    if t >= *ts.last().unwrap() {
-        return ts.len() - 1;
-    }
     ts.partition_point(|&x| x <= t).saturating_sub(1)
 }
 
