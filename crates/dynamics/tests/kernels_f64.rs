@@ -6,125 +6,12 @@
 
 mod common;
 use common::rel;
+use common::trees::{Gen, cases, model};
 use dual::Dual;
-use dynamics::spatial::{Mat3, Transform, Vec3};
-use dynamics::{
-    Actuator, BodySpec, Coulomb, CoulombMode, Data, JointKind, Model, ModelBuilder, Workspace,
-    algorithm,
-};
+use dynamics::{BodySpec, CoulombMode, Data, Model, ModelBuilder, Workspace, algorithm};
 use proptest::prelude::*;
 
 type D1 = Dual<f64, 1>;
-
-#[derive(Clone, Debug)]
-struct Gen {
-    parent: f64,
-    prismatic: bool,
-    /// 0: +z, 1: -x, otherwise the random direction `dir`.
-    axis_kind: u8,
-    dir: [f64; 3],
-    rpy: [f64; 3],
-    xyz: [f64; 3],
-    mass: f64,
-    com: [f64; 3],
-    moments: [f64; 3],
-    axes: [f64; 3],
-    act: [f64; 4],
-}
-
-fn body_gen() -> impl Strategy<Value = Gen> {
-    (
-        (0.0..1.0f64, prop::bool::weighted(0.3), 0u8..4),
-        prop::array::uniform3(-1.0..1.0f64),
-        (
-            prop::array::uniform3(-3.2..3.2f64),
-            prop::array::uniform3(-0.5..0.5f64),
-        ),
-        (0.1..4.0f64, prop::array::uniform3(-0.3..0.3f64)),
-        (
-            prop::array::uniform3(0.01..0.3f64),
-            prop::array::uniform3(-3.2..3.2f64),
-        ),
-        prop::array::uniform4(0.0..0.3f64),
-    )
-        .prop_map(
-            |(
-                (parent, prismatic, axis_kind),
-                dir,
-                (rpy, xyz),
-                (mass, com),
-                (moments, axes),
-                act,
-            )| {
-                Gen {
-                    parent,
-                    prismatic,
-                    axis_kind,
-                    dir,
-                    rpy,
-                    xyz,
-                    mass,
-                    com,
-                    moments,
-                    axes,
-                    act,
-                }
-            },
-        )
-}
-
-fn model(gens: &[Gen], smooth: bool) -> Model {
-    let mut b = ModelBuilder::new().gravity([0.3, -1.0, -9.81]);
-    if smooth {
-        b = b.coulomb_mode(CoulombMode::Smooth { eps: 0.5 });
-    }
-    for (i, g) in gens.iter().enumerate() {
-        let mut s = BodySpec::new(format!("b{i}"));
-        // A random earlier body (a tree, not only a chain), or the base.
-        let p = (g.parent * (i as f64 + 1.0)) as usize;
-        s.parent = (p < i).then(|| format!("b{p}"));
-        s.kind = if g.prismatic {
-            JointKind::Prismatic
-        } else {
-            JointKind::Revolute
-        };
-        s.axis = match g.axis_kind {
-            0 => [0.0, 0.0, 1.0],
-            1 => [-1.0, 0.0, 0.0],
-            _ if g.dir.iter().map(|x| x * x).sum::<f64>() > 0.01 => g.dir,
-            _ => [0.0, 1.0, 0.0],
-        };
-        s.placement = Transform::from_rpy_xyz(g.rpy, g.xyz);
-        s.mass = g.mass;
-        s.com = g.com;
-        let r = Mat3::rotation(&Vec3([0.0, 0.0, 1.0]), g.axes[0])
-            * Mat3::rotation(&Vec3([0.0, 1.0, 0.0]), g.axes[1])
-            * Mat3::rotation(&Vec3([1.0, 0.0, 0.0]), g.axes[2]);
-        let [l1, l2, t] = g.moments;
-        let l3 = (l1 - l2).abs() + t * 2.0 * l1.min(l2);
-        s.inertia = Mat3::diagonal([l1, l2, l3.max(1e-3)]).congruence(&r).0;
-        s.actuator = Actuator {
-            armature: g.act[0],
-            viscous: g.act[1],
-            coulomb: Coulomb {
-                positive: g.act[2],
-                negative: -g.act[3],
-            },
-        };
-        b = b.body(s);
-    }
-    b.build().expect("random tree is valid")
-}
-
-type TreeCase = (Vec<Gen>, bool, Vec<f64>, Vec<f64>, Vec<f64>);
-
-fn cases() -> impl Strategy<Value = TreeCase> {
-    (prop::collection::vec(body_gen(), 1..=7), prop::bool::ANY).prop_flat_map(|(g, smooth)| {
-        let n = g.len();
-        let v = |r: f64| prop::collection::vec(-r..r, n);
-        (Just(g), Just(smooth), v(1.5), v(2.0), v(3.0))
-    })
-}
 
 fn lift(x: &[f64]) -> Vec<D1> {
     x.iter().map(|&v| D1::constant(v)).collect()

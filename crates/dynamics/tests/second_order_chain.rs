@@ -92,10 +92,10 @@ proptest! {
     }
 }
 
-/// A model the chain pass does not apply to (a prismatic joint) goes the nested way: both
-/// entry points give bit-identical results.
+/// A model the chain pass does not apply to (a prismatic joint) goes the tree passes' way:
+/// equal to the nested passes to rounding.
 #[test]
-fn other_models_use_the_nested_passes() {
+fn other_models_use_the_tree_passes() {
     let link = LinkGen {
         prismatic: true,
         a: 0.1,
@@ -127,7 +127,8 @@ fn other_models_use_the_nested_passes() {
     let (q, qd, qdd) = ([0.3, -0.2], [0.5, 1.0], [0.1, -0.4]);
     let a = ws.second_order(&m, &q, &qd, &qdd).unwrap().clone();
     let b = ws.second_order_nested(&m, &q, &qd, &qdd).unwrap().clone();
-    assert_eq!(a, b);
+    assert_eq!(m.kernel(), dynamics::Kernel::Tree);
+    assert!(tensors_rel(&a, &b) < 1e-12);
 }
 
 /// A random tree of six revolute z joints (each body's parent a random earlier body or the

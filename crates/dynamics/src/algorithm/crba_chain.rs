@@ -30,10 +30,11 @@ type Two = [Pair; 6];
 
 /// True if `model` is a serial chain (body `i`'s parent is `i - 1`) of at most
 /// [`MAX_CHAIN`] revolute joints about +z whose placements, except the root's, are signed
-/// permutations: [`detect_rev_z_perm_chain`], evaluated once when the model was built.
+/// permutations: [`detect_rev_z_perm_chain`], read from the model's kernel
+/// (`Model::kernel`), chosen once when it was built.
 #[inline(always)]
 pub(crate) fn is_rev_z_perm_chain(model: &Model) -> bool {
-    model.rev_z_perm_chain
+    model.kernel.f64_chain()
 }
 
 /// The test behind [`is_rev_z_perm_chain`], on the model's bodies, subspaces and placements

@@ -1,6 +1,7 @@
 //! The algorithms, generic over the scalar: kinematics, inverse dynamics (RNEA), mass matrix
-//! (CRBA), forward dynamics (CRBA + Cholesky), energies. f64 derivatives by dual numbers live
-//! in [`crate::derivatives`].
+//! (CRBA), forward dynamics (CRBA + Cholesky), energies; Pinocchio's ladder [`rnea`] ->
+//! [`rnea_derivatives`] -> [`rnea_second_order_derivatives`] (`ladder.rs`), whose derivative
+//! passes by dual numbers live in [`crate::derivatives`].
 //!
 //! Called with `f64`, the generic entry points run f64 kernels (`*_f64.rs`, `local.rs`): the
 //! placement and joint rotation folded into one rotation per body, computed once per call,
@@ -21,6 +22,7 @@ mod energy;
 mod forward;
 mod joint;
 mod kinematics;
+mod ladder;
 mod local;
 pub(crate) mod output_screen;
 mod pair;
@@ -36,6 +38,7 @@ pub use crba::crba;
 pub use energy::{kinetic_energy, potential_energy};
 pub use forward::{aba, forward_dynamics, forward_dynamics_crba};
 pub use kinematics::{forward_kinematics, joint_transform, motion_subspace};
+pub use ladder::{rnea_derivatives, rnea_second_order_derivatives};
 pub use rnea::{coriolis, gravity_torques, nonlinear_effects, rnea};
 
 pub(crate) use articulated::ArtInertia;

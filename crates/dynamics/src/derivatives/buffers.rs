@@ -3,8 +3,10 @@
 use super::chain_pass::ChainBuffers;
 use super::chain_pass2::Chain2Buffers;
 use super::seed::{HYPER_WIDTH, Hyper, Tangent};
+use super::tree_pass2::TreeBuffers;
 use super::types::{CostateHessian, Linearization, SecondOrder, StateSpace};
 use crate::data::Data;
+use crate::model::{Model, SecondPass};
 use dual::Dual;
 
 /// Everything the derivative passes need, allocated once per model size.
@@ -12,8 +14,6 @@ use dual::Dual;
 pub(crate) struct DerivativeBuffers {
     pub(crate) tangent: Data<Tangent>,
     pub(crate) chain: ChainBuffers,
-    /// The second-order chain pass ([`super::chain_pass2`]).
-    pub(crate) chain2: Chain2Buffers,
     pub(crate) hyper: Data<Hyper>,
     /// `Dual<f64, 6>` CRBA for `dM/dq` (6 directions per chunk: `q` only).
     pub(crate) q_tangent: Data<Dual<f64, HYPER_WIDTH>>,
@@ -25,7 +25,9 @@ pub(crate) struct DerivativeBuffers {
     pub(crate) ss: StateSpace,
     /// Row-major `n x 3n` right-hand sides / solutions `[-C | -B | I]` of the state-space solve.
     pub(crate) ss_rhs: Vec<f64>,
-    pub(crate) so: SecondOrder,
+    /// The second-order state, allocated by the first call that needs it (`4 n^3` doubles of
+    /// tensors and the passes' buffers).
+    pub(crate) second: Option<Box<SecondBuffers>>,
     pub(crate) ch: CostateHessian,
 }
 
@@ -36,7 +38,6 @@ impl DerivativeBuffers {
         DerivativeBuffers {
             tangent: Data::with_dof(n),
             chain: ChainBuffers::new(n),
-            chain2: Chain2Buffers::new(n),
             hyper: Data::with_dof(n),
             q_tangent: Data::with_dof(n),
             q_in: vec![Dual::constant(0.0); n],
@@ -46,8 +47,38 @@ impl DerivativeBuffers {
             lin: Linearization::zeros(n),
             ss: StateSpace::zeros(n),
             ss_rhs: vec![0.0; 3 * n * n],
-            so: SecondOrder::zeros(n),
+            second: None,
             ch: CostateHessian::zeros(n),
         }
+    }
+}
+
+/// The second-order passes' buffers and their result.
+#[derive(Clone, Debug)]
+pub(crate) struct SecondBuffers {
+    /// The second-order chain pass ([`super::chain_pass2`]).
+    pub(crate) chain2: Chain2Buffers,
+    /// The second-order tree passes ([`super::tree_pass2`]).
+    pub(crate) tree: TreeBuffers,
+    pub(crate) so: SecondOrder,
+}
+
+impl DerivativeBuffers {
+    /// The second-order state, allocated on first use (the passes' buffers for the
+    /// model's kernel only).
+    pub(crate) fn second(&mut self, model: &Model) -> &mut SecondBuffers {
+        self.second.get_or_insert_with(|| {
+            let n = model.dof();
+            let (chain, tree) = match model.kernel.second() {
+                SecondPass::Chain => (n, 0),
+                SecondPass::Tree => (0, n),
+                SecondPass::Nested => (0, 0),
+            };
+            Box::new(SecondBuffers {
+                chain2: Chain2Buffers::new(chain),
+                tree: TreeBuffers::new(tree),
+                so: SecondOrder::zeros(n),
+            })
+        })
     }
 }

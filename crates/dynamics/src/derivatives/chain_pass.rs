@@ -32,14 +32,13 @@ use dual::Dual;
 /// Joints per chunk: two directions (`q_j`, `qd_j`) each.
 pub(crate) const CHUNK_JOINTS: usize = FIRST_WIDTH / 2;
 
-/// Whether [`chain_rnea`] applies: every joint revolute about its frame's +z axis, and every
-/// body's inertia expressible about its centre of mass ([`CentralInertia::of`]).
+/// Whether [`chain_rnea`] applies (the model's kernel, `Model::kernel`): every joint about or
+/// along its frame's +z axis (every model once built: `Model::finish` aligns the joint
+/// frames), and every body's inertia expressible about its centre of mass
+/// ([`CentralInertia::of`]).
+#[inline(always)]
 pub(crate) fn applies(model: &Model) -> bool {
-    model.central.is_some()
-        && model
-            .bodies
-            .iter()
-            .all(|b| b.kind == JointKind::Revolute && b.axis.0 == [0.0, 0.0, 1.0])
+    model.kernel.first_order_chain()
 }
 
 /// Per-pass state: forward-pass quantities zero-padded to the full width.
@@ -48,8 +47,11 @@ pub(crate) struct ChainBuffers {
     v: Vec<Motion<Tangent>>,
     a: Vec<Motion<Tangent>>,
     f: Vec<Force<Tangent>>,
-    /// `(sin q_i, cos q_i)` as one-hot duals.
+    /// `(sin q_i, cos q_i)` of a revolute joint, `(q_i, q_i)` of a prismatic one, as one-hot
+    /// duals.
     rot: Vec<(OneHot, OneHot)>,
+    /// Each body's forward-pass width in the current chunk.
+    width: Vec<usize>,
     /// `tau` of the last pass.
     pub(crate) tau: Vec<Tangent>,
 }
@@ -61,6 +63,7 @@ impl ChainBuffers {
             a: vec![Motion::zeros(); n],
             f: vec![Force::zeros(); n],
             rot: vec![(OneHot::variable(0.0, 0), OneHot::variable(1.0, 0)); n],
+            width: vec![0; n],
             tau: vec![Tangent::constant(0.0); n],
         }
     }
@@ -97,8 +100,15 @@ simd::dispatched! {
         let bodies = model.bodies.iter().zip(&model.xf).zip(central);
         for (i, ((b, xf), y)) in bodies.enumerate() {
             let kq = q_direction(i, j0);
-            let rot = OneHot::variable(q[i], kq).sin_cos();
-            buf.rot[i] = rot;
+            let qi = OneHot::variable(q[i], kq);
+            let joint = match b.kind {
+                JointKind::Revolute => Joint::Revolute(qi.sin_cos()),
+                JointKind::Prismatic => Joint::Prismatic(qi),
+            };
+            buf.rot[i] = match joint {
+                Joint::Revolute(sc) => sc,
+                Joint::Prismatic(x) => (x, x),
+            };
             let qdi = OneHot::variable(qd[i], kq.saturating_add(1));
             // Parents come first: split so the parent is read while body i is written in place.
             let (v_done, v_rest) = buf.v.split_at_mut(i);
@@ -112,9 +122,17 @@ simd::dispatched! {
                 a: &mut a_rest[0],
                 f: &mut buf.f[i],
             };
-            let args = (y, xf, rot, vp, ap, qdi, qdd[i], out);
-            // Width of body i: the directions of joints j0..=i.
-            match 2 * (i + 1).saturating_sub(j0).min(CHUNK_JOINTS) {
+            let args = (y, xf, joint, vp, ap, qdi, qdd[i], out);
+            // Width of body i: the directions of its ancestors and itself in the chunk. Its own
+            // are the last of them when it is in the chunk; past the chunk, its parent's (a
+            // body on another branch than the chunk's joints needs none).
+            let width = if kq != OneHot::NONE {
+                kq + 2
+            } else {
+                b.parent.filter(|_| i > j0).map_or(0, |p| buf.width[p])
+            };
+            buf.width[i] = width;
+            match width {
                 0 => forward_body::<0>(args),
                 2 | 4 => forward_body::<4>(args),
                 6 | 8 => forward_body::<8>(args),
@@ -137,22 +155,46 @@ fn backward_body(model: &Model, buf: &mut ChainBuffers, i: usize, qd: f64, qdd: 
     let (s, c) = buf.rot[i];
     // `qd_i` follows `q_i`.
     let qdi = OneHot::variable(qd, s.k.saturating_add(1)).to_dual::<FIRST_WIDTH>();
-    // S . f with S = (z, 0).
-    buf.tau[i] = fi.angular.0[2] + motor_torque(model, &b.actuator, qdi, qdd);
+    let motor = motor_torque(model, &b.actuator, qdi, qdd);
+    // S . f with S = (z, 0) (revolute) or (0, z) (prismatic); the force in the parent's joint
+    // frame before the placement: `Rz f`, or `(n + q z x l, l)`.
+    let transmitted = match b.kind {
+        JointKind::Revolute => {
+            buf.tau[i] = fi.angular.0[2] + motor;
+            Force {
+                angular: rz(c, s, &fi.angular),
+                linear: rz(c, s, &fi.linear),
+            }
+        }
+        JointKind::Prismatic => {
+            buf.tau[i] = fi.linear.0[2] + motor;
+            let [n0, n1, n2] = fi.angular.0;
+            let [l0, l1, _] = fi.linear.0;
+            // z x l = (-l_y, l_x, 0).
+            Force {
+                angular: Vec3([n0 - s.mul(l1), n1 + s.mul(l0), n2]),
+                linear: fi.linear,
+            }
+        }
+    };
     if let Some(p) = b.parent {
-        f_done[p] += model.xf[i].act_force(&Force {
-            angular: rz(c, s, &fi.angular),
-            linear: rz(c, s, &fi.linear),
-        });
+        f_done[p] += model.xf[i].act_force(&transmitted);
     }
 }
 
-/// The inputs of [`forward_body`]: body inertia, placement, `(sin q, cos q)`, parent velocity and
-/// acceleration, `qd` (one-hot), `qdd`, outputs.
+/// A joint's function of `q_i`: `(sin q_i, cos q_i)` or `q_i` itself.
+#[derive(Clone, Copy)]
+enum Joint {
+    Revolute((OneHot, OneHot)),
+    Prismatic(OneHot),
+}
+
+/// The inputs of [`forward_body`]: body inertia, placement, the joint's function of `q`, parent
+/// velocity and acceleration, `qd` (one-hot), `qdd`, outputs.
 type BodyArgs<'a> = (
     &'a CentralInertia,
     &'a ConstXf,
-    (OneHot, OneHot),
+    Joint,
     &'a Motion<Tangent>,
     &'a Motion<Tangent>,
     OneHot,
@@ -170,24 +212,50 @@ struct Out<'a> {
 type D<const W: usize> = Dual<f64, W>;
 
 /// Forward pass of one body on width `W` (parent quantities narrowed from the full width):
-/// `v = Rz^T X^-1 v_p + z qd`, `a = Rz^T X^-1 a_p + z qdd + v x z qd`, `f = I a + v x* I v`.
+/// revolute `v = Rz^T X^-1 v_p + z qd`, `a = Rz^T X^-1 a_p + z qdd + v x z qd` (angular `z`);
+/// prismatic the same with the translation `q z` for `Rz` and `z` in the linear part;
+/// `f = I a + v x* I v`.
 #[inline(always)]
-fn forward_body<const W: usize>((y, xf, (s, c), vp, ap, qd, qdd, out): BodyArgs<'_>) {
+fn forward_body<const W: usize>((y, xf, joint, vp, ap, qd, qdd, out): BodyArgs<'_>) {
     let vp = act_inv_narrow::<W>(xf, vp);
     let ap = act_inv_narrow::<W>(xf, ap);
-    let mut v = Motion::new(rz_t(c, s, &vp.angular), rz_t(c, s, &vp.linear));
-    v.angular.0[2] = qd.add_to(v.angular.0[2]);
-    let mut a = Motion::new(rz_t(c, s, &ap.angular), rz_t(c, s, &ap.linear));
-    a.angular.0[2].re += qdd;
-    // v x (z qd) = (w x z, u x z) qd, with w x z = (w_y, -w_x, 0).
-    a.angular.0[0] += qd.mul(v.angular.0[1]);
-    a.angular.0[1] -= qd.mul(v.angular.0[0]);
-    a.linear.0[0] += qd.mul(v.linear.0[1]);
-    a.linear.0[1] -= qd.mul(v.linear.0[0]);
+    let (v, a) = match joint {
+        Joint::Revolute((s, c)) => {
+            let mut v = Motion::new(rz_t(c, s, &vp.angular), rz_t(c, s, &vp.linear));
+            v.angular.0[2] = qd.add_to(v.angular.0[2]);
+            let mut a = Motion::new(rz_t(c, s, &ap.angular), rz_t(c, s, &ap.linear));
+            a.angular.0[2].re += qdd;
+            // v x (z qd) = (w x z, u x z) qd, with w x z = (w_y, -w_x, 0).
+            a.angular.0[0] += qd.mul(v.angular.0[1]);
+            a.angular.0[1] -= qd.mul(v.angular.0[0]);
+            a.linear.0[0] += qd.mul(v.linear.0[1]);
+            a.linear.0[1] -= qd.mul(v.linear.0[0]);
+            (v, a)
+        }
+        Joint::Prismatic(x) => {
+            let mut v = translate_inv(x, &vp);
+            v.linear.0[2] = qd.add_to(v.linear.0[2]);
+            let mut a = translate_inv(x, &ap);
+            a.linear.0[2].re += qdd;
+            // v x (0, z qd) = (0, w x z qd).
+            a.linear.0[0] += qd.mul(v.angular.0[1]);
+            a.linear.0[1] -= qd.mul(v.angular.0[0]);
+            (v, a)
+        }
+    };
     let f = body_force(y, &v, &a);
     pad6(&v.angular, &v.linear, &mut out.v.angular, &mut out.v.linear);
     pad6(&a.angular, &a.linear, &mut out.a.angular, &mut out.a.linear);
     pad6(&f.angular, &f.linear, &mut out.f.angular, &mut out.f.linear);
+}
+
+/// A motion through the inverse of the translation `x z`: `w' = w`, `u' = u - x z x w`, with
+/// `z x w = (-w_y, w_x, 0)`.
+#[inline(always)]
+fn translate_inv<const W: usize>(x: OneHot, m: &Motion<D<W>>) -> Motion<D<W>> {
+    let w = m.angular;
+    let [u0, u1, u2] = m.linear.0;
+    Motion::new(w, Vec3([u0 + x.mul(w.0[1]), u1 - x.mul(w.0[0]), u2]))
 }
 
 /// `f = I a + v x* I v`, evaluated about the centre of mass `c`: there `I = diag(I_c, m)`, the

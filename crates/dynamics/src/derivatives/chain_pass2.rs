@@ -24,7 +24,7 @@
 //! `tau = z . n + motor`, `f_p += X Rz f`); every derivative is that of the arithmetic rules of
 //! `Taylor2`, i.e. forward-mode automatic differentiation, nothing written by hand.
 
-use super::chain_pass::{self, CHUNK_JOINTS};
+use super::chain_pass::CHUNK_JOINTS;
 use super::motor::motor_torque;
 use crate::model::Model;
 use crate::spatial::{CentralInertia, Mat3, Placement};
@@ -43,26 +43,21 @@ const HFULL_CYCLIC: usize = WIDTH_CYCLIC * (WIDTH_CYCLIC + 1) / 2;
 const NONE: usize = usize::MAX;
 
 /// A spatial vector `(angular; linear)` of width `W`.
-type Sv<const W: usize, const H: usize> = [Taylor2<W, H>; 6];
-
-/// Whether [`chain_rnea2`] applies: revolute z joints ([`chain_pass::applies`]) and at most six.
-pub(crate) fn applies(model: &Model) -> bool {
-    chain_pass::applies(model) && model.bodies.len() <= CHUNK_JOINTS
-}
+pub(crate) type Sv<const W: usize, const H: usize> = [Taylor2<W, H>; 6];
 
 /// `re + d dx_k + dd dx_k^2 / 2`: a function of the single input `x_k` (the direction `k` is a
 /// compile-time parameter of the products).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct OneHot2 {
-    re: f64,
-    d: f64,
-    dd: f64,
+    pub(crate) re: f64,
+    pub(crate) d: f64,
+    pub(crate) dd: f64,
 }
 
 impl OneHot2 {
     /// `(sin x, cos x)` of the seeded input `x`: `(s, c, -s)` and `(c, -s, -c)`.
     #[inline(always)]
-    fn sin_cos(x: f64) -> (Self, Self) {
+    pub(crate) fn sin_cos(x: f64) -> (Self, Self) {
         let (s, c) = x.sin_cos();
         (
             OneHot2 {
@@ -80,7 +75,7 @@ impl OneHot2 {
 
     /// The seeded input `x` itself.
     #[inline(always)]
-    fn variable(x: f64) -> Self {
+    pub(crate) fn variable(x: f64) -> Self {
         OneHot2 {
             re: x,
             d: 1.0,
@@ -90,7 +85,7 @@ impl OneHot2 {
 
     /// `-self`.
     #[inline(always)]
-    fn neg(self) -> Self {
+    pub(crate) fn neg(self) -> Self {
         OneHot2 {
             re: -self.re,
             d: -self.d,
@@ -105,7 +100,7 @@ impl OneHot2 {
     /// from the gradients before they are overwritten. `k` may be a run-time value (the
     /// backward pass) or a constant (the forward pass, one build per width anyway).
     #[inline(always)]
-    fn rotate_pair<const W: usize, const H: usize>(
+    pub(crate) fn rotate_pair<const W: usize, const H: usize>(
         self,
         s: OneHot2,
         k: usize,
@@ -164,6 +159,31 @@ impl OneHot2 {
             out.hess[tri(K, K)] += 2.0 * self.d * x.grad[K] + self.dd * x.re;
             for l in K + 1..W {
                 out.hess[tri(K, l)] += self.d * x.grad[l];
+            }
+        }
+    }
+}
+
+impl OneHot2 {
+    /// [`OneHot2::add_mul_to`] with the direction `k` a run-time value (`k >= W`: none, the
+    /// number acts as the constant `re`).
+    #[inline(always)]
+    pub(crate) fn add_mul_to_dir<const W: usize, const H: usize>(
+        self,
+        k: usize,
+        x: &Taylor2<W, H>,
+        out: &mut Taylor2<W, H>,
+    ) {
+        out.add_scaled(self.re, x);
+        if k < W {
+            out.grad[k] += self.d * x.re;
+            let col = &mut out.hess[tri(0, k)..][..k];
+            for (h, g) in col.iter_mut().zip(&x.grad) {
+                *h += self.d * g;
+            }
+            out.hess[tri(k, k)] += 2.0 * self.d * x.grad[k] + self.dd * x.re;
+            for l in k + 1..W {
+                out.hess[tri(k, l)] += self.d * x.grad[l];
             }
         }
     }
@@ -422,7 +442,13 @@ impl Chain2Buffers {
 /// `out` is stored once and needs no zeroing first. `x_c` may be wider than `out` (read
 /// through its prefix) or narrower (zero-padded).
 #[inline(always)]
-fn set_lin<const ADD: bool, const W: usize, const H: usize, const M: usize, const HM: usize>(
+pub(crate) fn set_lin<
+    const ADD: bool,
+    const W: usize,
+    const H: usize,
+    const M: usize,
+    const HM: usize,
+>(
     out: &mut Taylor2<W, H>,
     row: [f64; 6],
     x: [&Taylor2<M, HM>; 6],
@@ -462,7 +488,7 @@ fn set_lin<const ADD: bool, const W: usize, const H: usize, const M: usize, cons
 
 /// `[m_r0, m_r1, m_r2, n_r0, n_r1, n_r2]`: row `r` of the block row `[m n]`.
 #[inline(always)]
-fn row2(m: &[[f64; 3]; 3], n: &[[f64; 3]; 3], r: usize) -> [f64; 6] {
+pub(crate) fn row2(m: &[[f64; 3]; 3], n: &[[f64; 3]; 3], r: usize) -> [f64; 6] {
     [m[r][0], m[r][1], m[r][2], n[r][0], n[r][1], n[r][2]]
 }
 
@@ -470,7 +496,7 @@ fn row2(m: &[[f64; 3]; 3], n: &[[f64; 3]; 3], r: usize) -> [f64; 6] {
 /// parent's width `M` (a full-width buffer read through its prefix, or the parent's own
 /// narrower width, zero-padded).
 #[inline(always)]
-fn act_inv_motion<const W: usize, const H: usize, const M: usize, const HM: usize>(
+pub(crate) fn act_inv_motion<const W: usize, const H: usize, const M: usize, const HM: usize>(
     x: &Placement,
     m: &Sv<M, HM>,
     o: &mut Sv<W, H>,
@@ -486,7 +512,11 @@ fn act_inv_motion<const W: usize, const H: usize, const M: usize, const HM: usiz
 /// `o = (I_c w, m u_c)` with `u_c = u - c x w`: the momentum about the centre of mass `c` of
 /// the body moving with twist `v = (w, u)` (or, for an acceleration, `I_c alpha` and `m a_c`).
 #[inline(always)]
-fn central_mul<const W: usize, const H: usize>(y: &CentralInertia, v: &Sv<W, H>, o: &mut Sv<W, H>) {
+pub(crate) fn central_mul<const W: usize, const H: usize>(
+    y: &CentralInertia,
+    v: &Sv<W, H>,
+    o: &mut Sv<W, H>,
+) {
     let neg_mcx = Mat3::skew(&y.com).0.map(|r| r.map(|c| -y.mass * c));
     let mut m_one = [[0.0; 3]; 3];
     for r in 0..3 {
@@ -503,7 +533,7 @@ fn central_mul<const W: usize, const H: usize>(y: &CentralInertia, v: &Sv<W, H>,
 /// The base's acceleration in a root body's frame before its joint: at rest, accelerating by
 /// `-g` (gravity enters as a base acceleration), so `a = (0, R^T (-g))`.
 #[inline(always)]
-fn base_acceleration(xf: &Placement, gravity: &[f64; 3]) -> [f64; 3] {
+pub(crate) fn base_acceleration(xf: &Placement, gravity: &[f64; 3]) -> [f64; 3] {
     let mut a = [0.0; 3];
     for (ar, rt) in a.iter_mut().zip(&xf.rt) {
         for (&r, &g) in rt.iter().zip(gravity) {
@@ -530,7 +560,7 @@ fn q0_is_cyclic(base_acceleration_0: &[f64; 3]) -> bool {
 simd::dispatched! {
     /// `tau(q, qd, qdd)` with its gradient and Hessian in `(q, qd)` (interleaved directions, see
     /// the module doc; without `q_0` when it is cyclic, see [`q0_is_cyclic`]) into `buf`
-    /// ([`Chain2Buffers::tau`]), armature and friction included. Requires [`applies`]. Built for
+    /// ([`Chain2Buffers::tau`]), armature and friction included. Requires `Kernel::second` is `Chain` (`Model::kernel`). Built for
     /// each instruction set, run in the CPU's best ([`simd`]), bit for bit the baseline's.
     pub(crate) fn chain_rnea2['a][](
         model: &'a Model,

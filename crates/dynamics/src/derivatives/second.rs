@@ -1,20 +1,24 @@
 //! Second order: `d2 tau / dq2`, `d2 tau / dq dqd`, `d2 tau / dqd2` and `dM / dq`.
 //!
-//! The Hessian blocks of `tau` in `(q, qd)`: for up to six revolute z joints (every DH arm, the
-//! PUMA-560) one second-order chain pass on [`dual::Taylor2`] (`chain_pass2`); otherwise
+//! The Hessian blocks of `tau` in `(q, qd)`, by the model's kernel (`Model::kernel`): for up to
+//! six revolute joints (every 6-joint DH arm, the PUMA-560, the UR5) one second-order chain
+//! pass on [`dual::Taylor2`] (`chain_pass2`); for any other tree the tree passes
+//! (`tree_pass2`: the same number type over the joints of each root-to-leaf path); the
 //! hyper-dual RNEA passes over `(q, qd)` (blocks of `Dual<Dual<f64, 6>, 6>`, upper triangle of
-//! the symmetric Hessian), also available as [`Workspace::second_order_nested`] for checks.
-//! `dM / dq`: after the chain pass, from its `d2 tau / dqd2` by the Christoffel identity
-//! `dM_ij / dq_k = (d2 tau_i / dqd_j dqd_k + d2 tau_j / dqd_i dqd_k) / 2` (rigid-body part,
-//! before the motor's friction curvature is added), otherwise by a `Dual<f64, 6>` CRBA pass
-//! over `q`; the tests check the one against the other.
+//! the symmetric Hessian) only for a body without a centre of mass, and as
+//! [`Workspace::second_order_nested`], the reference every fast path is tested against.
+//! `dM / dq`: after the chain and tree passes, from their `d2 tau / dqd2` by the Christoffel
+//! identity `dM_ij / dq_k = (d2 tau_i / dqd_j dqd_k + d2 tau_j / dqd_i dqd_k) / 2` (rigid-body
+//! part, before the motor's friction curvature is added), otherwise by a `Dual<f64, 6>` CRBA
+//! pass over `q`; the tests check the one against the other.
 
-use super::chain_pass2::{self, Tau, WIDTH, WIDTH_CYCLIC, chain_rnea2};
+use super::chain_pass2::{Tau, WIDTH, WIDTH_CYCLIC, chain_rnea2};
 use super::seed::{HYPER_WIDTH, Hyper, chunks, seed1, seed2};
+use super::tree_pass2::tree_rnea2;
 use super::types::SecondOrder;
 use crate::algorithm::{crba_with, rnea_with};
 use crate::error::{DynamicsError, check_state};
-use crate::model::Model;
+use crate::model::{Model, SecondPass};
 use crate::workspace::Workspace;
 use dual::{Dual, Taylor2, tri};
 
@@ -31,18 +35,33 @@ impl Workspace {
         self.check(model)?;
         let n = self.n;
         check_state(n, q, qd, "qdd", qdd)?;
-        if chain_pass2::applies(model) {
-            let d = &mut self.deriv;
-            chain_rnea2(model, &mut d.chain2, q, qd, qdd);
-            let motor = &d.chain2.motor_curvature;
-            match d.chain2.tau() {
-                Tau::All(tau) => tensors_of::<0, WIDTH, _>(n, tau, motor, &mut d.so),
-                Tau::Cyclic(tau) => tensors_of::<1, WIDTH_CYCLIC, _>(n, tau, motor, &mut d.so),
+        match model.kernel.second() {
+            SecondPass::Chain => {
+                let sb = self.deriv.second(model);
+                chain_rnea2(model, &mut sb.chain2, q, qd, qdd);
+                let motor = &sb.chain2.motor_curvature;
+                match sb.chain2.tau() {
+                    Tau::All(tau) => tensors_of::<0, WIDTH, _>(n, tau, motor, &mut sb.so),
+                    Tau::Cyclic(tau) => tensors_of::<1, WIDTH_CYCLIC, _>(n, tau, motor, &mut sb.so),
+                }
             }
-            return self.check_second_order();
+            SecondPass::Tree => {
+                let sb = self.deriv.second(model);
+                tree_rnea2(
+                    model,
+                    &model.tree_plan,
+                    &mut sb.tree,
+                    q,
+                    qd,
+                    qdd,
+                    &mut sb.so,
+                );
+            }
+            SecondPass::Nested => {
+                self.hessian_blocks_nested(model, q, qd, qdd);
+                self.dm_dq_by_crba(model, q);
+            }
         }
-        self.hessian_blocks_nested(model, q, qd, qdd);
-        self.dm_dq_by_crba(model, q);
         self.check_second_order()
     }
 
@@ -69,11 +88,12 @@ impl Workspace {
     fn hessian_blocks_nested(&mut self, model: &Model, q: &[f64], qd: &[f64], qdd: &[f64]) {
         let n = self.n;
         let d = &mut self.deriv;
+        d.second(model);
+        let so = &mut d.second.as_mut().expect("allocated above").so;
         let [hq, hqd, hqdd] = &mut d.h_in;
         for i in 0..n {
             hqdd[i] = Hyper::constant(Dual::constant(qdd[i]));
         }
-        let so = &mut d.so;
         for a in chunks(2 * n, HYPER_WIDTH) {
             for b in chunks(2 * n, HYPER_WIDTH).filter(|&b| b >= a) {
                 for i in 0..n {
@@ -107,7 +127,8 @@ impl Workspace {
     fn dm_dq_by_crba(&mut self, model: &Model, q: &[f64]) {
         let n = self.n;
         let d = &mut self.deriv;
-        let so = &mut d.so;
+        d.second(model);
+        let so = &mut d.second.as_mut().expect("allocated above").so;
         // dM_ij / dq_k from the CRBA on dual q: n directions, so chunks of the hyper-dual's
         // inner width (6) rather than the 12 of the first-order pass (half of them unused).
         let tq = &mut d.q_in;
@@ -131,7 +152,12 @@ impl Workspace {
 
     /// The finiteness check of all four tensors.
     fn check_second_order(&self) -> Result<&SecondOrder, DynamicsError> {
-        let so = &self.deriv.so;
+        let so = &self
+            .deriv
+            .second
+            .as_ref()
+            .expect("allocated by the pass")
+            .so;
         if !(so.d2tau_dq2.all_finite()
             && so.d2tau_dq_dqd.all_finite()
             && so.d2tau_dqd2.all_finite()
@@ -141,7 +167,7 @@ impl Workspace {
                 what: "second_order",
             });
         }
-        Ok(&self.deriv.so)
+        Ok(so)
     }
 }
 

@@ -1,6 +1,6 @@
 //! The generic tree builder: bodies named, parents by name, validated into a [`Model`].
 
-use super::{Actuator, Body, CoulombMode, JointKind, JointLimits, Model};
+use super::{Actuator, Body, CoulombMode, JointKind, JointLimits, Kernel, Model};
 use crate::error::ModelError;
 use crate::spatial::{Inertia, Mat3, Transform, Vec3};
 
@@ -218,7 +218,8 @@ impl ModelBuilder {
             has_other_child: Vec::new(),
             only_child_is_next: Vec::new(),
             subspace: Vec::new(),
-            rev_z_perm_chain: false,
+            kernel: Kernel::Generic,
+            tree_plan: Vec::new(),
             central: None,
         };
         Ok(model.finish())

@@ -1,10 +1,12 @@
 //! The immutable robot description [`Model`] and its builders (generic tree, standard and
 //! modified DH, URDF) and variants.
 
+mod align;
 mod builder;
 mod consistency;
 mod dh;
 mod joint;
+mod kernel;
 mod urdf;
 mod variants;
 
@@ -12,6 +14,8 @@ pub use builder::{BodySpec, ModelBuilder};
 pub use consistency::ConsistencyWarning;
 pub use dh::{DhConvention, DhLink, DhModelBuilder};
 pub use joint::{Actuator, Coulomb, CoulombMode, JointKind, JointLimits};
+pub use kernel::Kernel;
+pub(crate) use kernel::SecondPass;
 pub use urdf::{from_urdf_file, from_urdf_str};
 
 use crate::spatial::{CentralInertia, ConstXf, Inertia, Placement, Transform, Vec3};
@@ -27,7 +31,8 @@ pub struct Body {
     pub parent: Option<usize>,
     /// Joint kind.
     pub kind: JointKind,
-    /// Unit joint axis in the joint frame.
+    /// Unit joint axis in the joint frame: `+z` once the model is built (every constructor
+    /// aligns the joint frame with the axis given, see `Model`).
     pub axis: Vec3<f64>,
     /// Placement of the joint frame in the parent joint frame at `q = 0` (`parentM_joint`).
     pub placement: Transform<f64>,
@@ -43,7 +48,11 @@ pub struct Body {
 
 /// An immutable fixed-base kinematic tree of revolute and prismatic joints, in topological
 /// order (parents before children). Build it with [`ModelBuilder`], [`DhModelBuilder`] or
-/// [`from_urdf_file`]; every constructor validates.
+/// [`from_urdf_file`]; every constructor validates, and turns each joint frame so that its
+/// axis is `+z` (Pinocchio's `RZ` / `PZ` joints; the rotation folded into the placements, the
+/// inertias, the link frames and the tool), so the fields of [`Body`] and
+/// [`crate::Data::joint_frames`] are in those aligned frames; link frames, the tool frame and
+/// every joint-space quantity are as given.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
     pub(crate) bodies: Vec<Body>,
@@ -65,9 +74,11 @@ pub struct Model {
     pub(crate) only_child_is_next: Vec<bool>,
     /// The joint subspace form of each body for the f64 kernels (derived in `finish`).
     pub(crate) subspace: Vec<crate::algorithm::Subspace>,
-    /// A serial revolute-z chain with signed-permutation placements, which the f64 chain
-    /// kernels take (derived in `finish`).
-    pub(crate) rev_z_perm_chain: bool,
+    /// The kernels every entry point runs: the one dispatch point (derived in `finish`).
+    pub(crate) kernel: Kernel,
+    /// The second-order tree passes' plan (derived in `finish`; empty unless the kernel
+    /// runs them).
+    pub(crate) tree_plan: Vec<crate::derivatives::TreePass>,
     /// Each body's inertia about its centre of mass (derived in `finish`); `None` if a body has
     /// a first moment without mass.
     pub(crate) central: Option<Vec<CentralInertia>>,
@@ -131,12 +142,20 @@ impl Model {
         self.bodies.iter().map(|b| b.name.as_str())
     }
 
+    /// The kernels this model's passes run, chosen when it was built.
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+
     /// Armature (reflected rotor inertia) per joint.
     pub fn armature(&self) -> impl Iterator<Item = f64> + '_ {
         self.bodies.iter().map(|b| b.actuator.armature)
     }
 
+    /// Derives everything the passes read from the bodies; first aligns every joint frame with
+    /// its axis ([`align`]), so every joint is about or along its frame's `z`.
     pub(crate) fn finish(mut self) -> Self {
+        align::align_joint_frames(&mut self.bodies, self.tool_body, &mut self.tool);
         self.torque_limits = self.bodies.iter().map(|b| b.limits.torque).collect();
         self.velocity_limits = self.bodies.iter().map(|b| b.limits.velocity).collect();
         self.position_limits = self.bodies.iter().map(|b| b.limits.position).collect();
@@ -166,12 +185,16 @@ impl Model {
             .iter()
             .map(crate::algorithm::Subspace::of)
             .collect();
-        self.rev_z_perm_chain = crate::algorithm::detect_rev_z_perm_chain(&self);
         self.central = self
             .bodies
             .iter()
             .map(|b| CentralInertia::of(&b.inertia))
             .collect();
+        self.kernel = Kernel::choose(&self);
+        self.tree_plan = match self.kernel.second() {
+            SecondPass::Tree => crate::derivatives::tree_plan(&self.bodies),
+            _ => Vec::new(),
+        };
         self
     }
 }

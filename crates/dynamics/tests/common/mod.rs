@@ -7,6 +7,7 @@ use dynamics::{Actuator, Coulomb, CoulombMode, DhLink, DhModelBuilder, Model};
 use proptest::prelude::*;
 
 pub mod chains;
+pub mod trees;
 
 /// One random link.
 #[derive(Clone, Debug)]

@@ -1,0 +1,555 @@
+//! The second-order pass for any tree of revolute and prismatic joints (every model whose
+//! bodies have a centre of mass): `tau(q, qd, qdd)` on the symmetric second-order Taylor number
+//! [`Taylor2`] over the directions `(q_j, qd_j)` of a set of up to [`PASS_JOINTS`] "active"
+//! joints per pass, giving the Hessian blocks of every `tau_i` in those joints.
+//!
+//! The passes follow the tree ([`plan`]):
+//! * `d2 tau_i / dz_j dz_k` is zero unless `j` and `k` lie on one root-to-leaf path: the
+//!   force a branch sends to a common ancestor depends on that branch's joints (and its
+//!   ancestors') only, so two arms on a torso have no cross terms. Every pair of joints on a
+//!   path is covered by one pass: the path itself when it has at most [`PASS_JOINTS`] joints,
+//!   else the pairs of its chunks of `PASS_JOINTS / 2`; passes whose union fits are merged.
+//! * Active joints are numbered in body order (`q_j -> 2 p`, `qd_j -> 2 p + 1` for the `p`-th),
+//!   so body `i`'s forward quantities, which depend on its ancestors' and its own joints only,
+//!   lie in a prefix of the directions: up to its deepest active ancestor-or-self (`fw`); its
+//!   accumulated force in the prefix that also covers its subtree (`bw`). Each body runs on
+//!   `Taylor2<W, ..>` of that width rounded up to a multiple of 4 (0 = plain values: a body no
+//!   active joint affects), in place in full-width buffers whose parts beyond the prefix are
+//!   kept zero.
+//! * Joint functions of `q_i` (`cos`, `sin`, the prismatic offset) and `qd_i` are [`OneHot2`]
+//!   numbers: one gradient and one Hessian entry, on a run-time direction.
+//!
+//! Motor terms depend on `qd_i` alone: their only second derivative, the friction curvature
+//! `d2 tau_i / dqd_i^2`, is added once after the passes. The recursion is that of
+//! [`crate::algorithm::rnea`] with the joint axis `+z` (`Model::finish` aligns every joint
+//! frame): revolute `v = Rz^T X^-1 v_p + z qd`, prismatic `v = T(-q z) X^-1 v_p + (0, z) qd`,
+//! `a` likewise with `v x S qd`, `f = I a + v x* I v`, `tau = S . f`, `f_p += X J f`; every
+//! derivative is that of the arithmetic rules of `Taylor2`, nothing written by hand.
+
+use super::chain_pass2::{
+    OneHot2, Sv, act_inv_motion, base_acceleration, central_mul, row2, set_lin,
+};
+use super::motor::motor_torque;
+use super::types::SecondOrder;
+use crate::model::{Body, JointKind, Model};
+use crate::spatial::{CentralInertia, Mat3, Placement};
+use dual::{Dual, Taylor2, tri};
+
+/// Most joints whose directions one pass carries.
+pub(crate) const PASS_JOINTS: usize = 10;
+/// The full width of a pass: two directions per active joint.
+const FW: usize = 2 * PASS_JOINTS;
+/// The packed Hessian length of the full width.
+const FH: usize = FW * (FW + 1) / 2;
+/// No direction in this pass.
+const NONE: usize = usize::MAX;
+
+/// One pass of the plan: its active joints (in body order) and, per body, the direction of
+/// `q_i` (`qd_i` the next one; [`NONE`] if inactive), the forward width `fw` (its ancestors'
+/// and its own directions) and the backward width `bw` (also its subtree's).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Pass {
+    pub(crate) joints: Vec<usize>,
+    dir: Vec<usize>,
+    fw: Vec<usize>,
+    bw: Vec<usize>,
+}
+
+/// The passes that cover every pair of joints on a common root-to-leaf path (see the module
+/// doc), for bodies in topological order.
+pub(crate) fn plan(bodies: &[Body]) -> Vec<Pass> {
+    let n = bodies.len();
+    let mut has_child = vec![false; n];
+    for p in bodies.iter().filter_map(|b| b.parent) {
+        has_child[p] = true;
+    }
+    let mut sets: Vec<Vec<usize>> = Vec::new();
+    for leaf in (0..n).filter(|&i| !has_child[i]) {
+        let mut path = Vec::new();
+        let mut at = Some(leaf);
+        while let Some(i) = at {
+            path.push(i);
+            at = bodies[i].parent;
+        }
+        path.reverse();
+        if path.len() <= PASS_JOINTS {
+            sets.push(path);
+        } else {
+            let chunks: Vec<&[usize]> = path.chunks(PASS_JOINTS / 2).collect();
+            for (a, ca) in chunks.iter().enumerate() {
+                for cb in &chunks[a + 1..] {
+                    sets.push([*ca, *cb].concat());
+                }
+            }
+        }
+    }
+    // Merge any two sets whose union fits in one pass (a subset always does), first fit.
+    'merge: loop {
+        for a in 0..sets.len() {
+            for b in a + 1..sets.len() {
+                let mut u = [sets[a].as_slice(), sets[b].as_slice()].concat();
+                u.sort_unstable();
+                u.dedup();
+                if u.len() <= PASS_JOINTS {
+                    sets[a] = u;
+                    sets.swap_remove(b);
+                    continue 'merge;
+                }
+            }
+        }
+        break;
+    }
+    sets.into_iter()
+        .map(|mut joints| {
+            joints.sort_unstable();
+            let mut dir = vec![NONE; n];
+            for (p, &j) in joints.iter().enumerate() {
+                dir[j] = 2 * p;
+            }
+            let mut fw = vec![0; n];
+            for (i, b) in bodies.iter().enumerate() {
+                let inherited = b.parent.map_or(0, |p| fw[p]);
+                fw[i] = if dir[i] == NONE {
+                    inherited
+                } else {
+                    dir[i] + 2
+                };
+            }
+            let mut bw = fw.clone();
+            for i in (0..n).rev() {
+                if let Some(p) = bodies[i].parent {
+                    bw[p] = bw[p].max(bw[i]);
+                }
+            }
+            let round = |w: &mut usize| *w = w.div_ceil(WIDTH_STEP) * WIDTH_STEP;
+            fw.iter_mut().chain(bw.iter_mut()).for_each(round);
+            Pass {
+                joints,
+                dir,
+                fw,
+                bw,
+            }
+        })
+        .collect()
+}
+
+/// One body's quantities on width `W` (every part overwritten before it is read).
+#[derive(Clone, Debug)]
+struct Scratch<const W: usize, const H: usize> {
+    v: Sv<W, H>,
+    a: Sv<W, H>,
+    hv: Sv<W, H>,
+    f: Sv<W, H>,
+}
+
+impl<const W: usize, const H: usize> Scratch<W, H> {
+    fn new() -> Self {
+        let z = [Taylor2::constant(0.0); 6];
+        Scratch {
+            v: z,
+            a: z,
+            hv: z,
+            f: z,
+        }
+    }
+}
+
+/// A [`Scratch`] per width of the pass's code: the prefixes rounded up to multiples of 4
+/// ([`WIDTH_STEP`]).
+#[derive(Clone, Debug)]
+struct Scratches {
+    s0: Scratch<0, 0>,
+    s4: Scratch<4, 10>,
+    s8: Scratch<8, 36>,
+    s12: Scratch<12, 78>,
+    s16: Scratch<16, 136>,
+    s20: Scratch<FW, FH>,
+}
+
+/// The widths the body code is built for are multiples of this: half the builds of every
+/// even width (the same arithmetic on the zero parts in between; the build time of eleven
+/// widths, each for two instruction sets, was minutes).
+const WIDTH_STEP: usize = 4;
+
+/// `$f::<W, H>($args.., scratch of width W)` for the run-time width `$w` (a multiple of
+/// [`WIDTH_STEP`]).
+macro_rules! by_width {
+    ($w:expr, $s:expr, $f:ident($($arg:expr),*)) => {
+        match $w {
+            0 => $f::<0, 0>($($arg,)* &mut $s.s0),
+            4 => $f::<4, 10>($($arg,)* &mut $s.s4),
+            8 => $f::<8, 36>($($arg,)* &mut $s.s8),
+            12 => $f::<12, 78>($($arg,)* &mut $s.s12),
+            16 => $f::<16, 136>($($arg,)* &mut $s.s16),
+            _ => $f::<FW, FH>($($arg,)* &mut $s.s20),
+        }
+    };
+}
+
+/// Per-pass state: every body's `v`, `a`, `f` at the full width, zero beyond what the pass
+/// wrote (`hi_*`: the widest prefix that may hold nonzero parts).
+#[derive(Clone, Debug)]
+pub(crate) struct TreeBuffers {
+    v: Vec<Sv<FW, FH>>,
+    a: Vec<Sv<FW, FH>>,
+    f: Vec<Sv<FW, FH>>,
+    hi_va: Vec<usize>,
+    hi_f: Vec<usize>,
+    /// `(sin q_i, cos q_i)` (revolute) or `(q_i, q_i)` (prismatic).
+    rot: Vec<(OneHot2, OneHot2)>,
+    scratch: Box<Scratches>,
+}
+
+impl TreeBuffers {
+    pub(crate) fn new(n: usize) -> Self {
+        let z = [Taylor2::constant(0.0); 6];
+        let (s, c) = OneHot2::sin_cos(0.0);
+        TreeBuffers {
+            v: vec![z; n],
+            a: vec![z; n],
+            f: vec![z; n],
+            hi_va: vec![0; n],
+            hi_f: vec![0; n],
+            rot: vec![(s, c); n],
+            scratch: Box::new(Scratches {
+                s0: Scratch::new(),
+                s4: Scratch::new(),
+                s8: Scratch::new(),
+                s12: Scratch::new(),
+                s16: Scratch::new(),
+                s20: Scratch::new(),
+            }),
+        }
+    }
+}
+
+/// The tensors' row-major storage, written by the passes.
+struct Out<'a> {
+    n: usize,
+    qq: &'a mut [f64],
+    qv: &'a mut [f64],
+    vv: &'a mut [f64],
+}
+
+simd::dispatched! {
+    /// The four tensors of [`SecondOrder`] at `(q, qd, qdd)` by the passes of `plan` (see the
+    /// module doc), armature and friction included. Requires `Kernel::second` is `Tree` (`Model::kernel`). Entries no pass
+    /// writes are zero by the tree's structure and stay as `so` holds them (zero from
+    /// [`SecondOrder::zeros`], or from an earlier call on the same model). Built for each
+    /// instruction set, run in the CPU's best ([`simd`]).
+    pub(crate) fn tree_rnea2['a][](
+        model: &'a Model,
+        plan: &'a [Pass],
+        buf: &'a mut TreeBuffers,
+        q: &'a [f64],
+        qd: &'a [f64],
+        qdd: &'a [f64],
+        so: &'a mut SecondOrder,
+    ) {
+        let n = model.bodies.len();
+        for (i, b) in model.bodies.iter().enumerate() {
+            buf.rot[i] = match b.kind {
+                JointKind::Revolute => OneHot2::sin_cos(q[i]),
+                JointKind::Prismatic => (OneHot2::variable(q[i]), OneHot2::variable(q[i])),
+            };
+        }
+        let mut out = Out {
+            n,
+            qq: so.d2tau_dq2.as_mut_slice(),
+            qv: so.d2tau_dq_dqd.as_mut_slice(),
+            vv: so.d2tau_dqd2.as_mut_slice(),
+        };
+        let central = model.central.as_deref().unwrap_or_default();
+        for pass in plan {
+            for i in 0..n {
+                let o = Forward {
+                    model,
+                    i,
+                    k: pass.dir[i],
+                    qd: qd[i],
+                    qdd: qdd[i],
+                    inertia: &central[i],
+                    rot: buf.rot[i],
+                };
+                let bufs = Buffers {
+                    v: &mut buf.v,
+                    a: &mut buf.a,
+                    f: &mut buf.f,
+                    hi_va: &mut buf.hi_va,
+                    hi_f: &mut buf.hi_f,
+                };
+                by_width!(pass.fw[i], buf.scratch, forward_body(o, bufs, pass.bw[i]));
+            }
+            for i in (0..n).rev() {
+                let o = Backward {
+                    model,
+                    i,
+                    k: pass.dir[i],
+                    rot: buf.rot[i],
+                    joints: &pass.joints,
+                };
+                by_width!(pass.bw[i], buf.scratch, backward_body(o, &mut buf.f, &mut out));
+            }
+        }
+        finish(model, qd, qdd, so);
+    }
+}
+
+/// `dM / dq` from the rigid body's `d2 tau / dqd2` by the Christoffel identity (see
+/// `second::chain_tensors`), then the motors' curvature on the diagonal of `d2 tau / dqd2`.
+fn finish(model: &Model, qd: &[f64], qdd: &[f64], so: &mut SecondOrder) {
+    let n = model.bodies.len();
+    let vv = so.d2tau_dqd2.as_mut_slice();
+    let dm = so.dm_dq.as_mut_slice();
+    for i in 0..n {
+        for j in 0..n {
+            let (ij, ji) = ((i * n + j) * n, (j * n + i) * n);
+            for k in 0..n {
+                dm[ij + k] = 0.5 * (vv[ij + k] + vv[ji + k]);
+            }
+        }
+    }
+    for (i, b) in model.bodies.iter().enumerate() {
+        let x = Dual::new(Dual::variable(qd[i], 0), [Dual::constant(1.0)]);
+        let m: Dual<Dual<f64, 1>, 1> = motor_torque(model, &b.actuator, x, qdd[i]);
+        vv[(i * n + i) * n + i] += m.eps[0].eps[0];
+    }
+}
+
+/// Body `i`'s inputs in the forward pass.
+struct Forward<'a> {
+    model: &'a Model,
+    i: usize,
+    /// Direction of `q_i` ([`NONE`] if inactive), `qd_i` the next.
+    k: usize,
+    qd: f64,
+    qdd: f64,
+    inertia: &'a CentralInertia,
+    rot: (OneHot2, OneHot2),
+}
+
+/// Every body's full-width buffers and the prefixes that may be nonzero.
+struct Buffers<'a> {
+    v: &'a mut [Sv<FW, FH>],
+    a: &'a mut [Sv<FW, FH>],
+    f: &'a mut [Sv<FW, FH>],
+    hi_va: &'a mut [usize],
+    hi_f: &'a mut [usize],
+}
+
+/// Zeroes the parts of `x` between the prefix `W` and the prefix `hi` (a part a wider
+/// reader would otherwise see from an earlier pass).
+#[inline(always)]
+fn zero_beyond<const W: usize, const H: usize>(x: &mut Sv<FW, FH>, hi: usize) {
+    if hi > W {
+        for c in x {
+            c.grad[W..hi].fill(0.0);
+            c.hess[H..tri(0, hi)].fill(0.0);
+        }
+    }
+}
+
+/// Forward pass of body `i` on width `W`: `v`, `a` (written to the buffers for its children)
+/// and its own force `f`, written with zeros up to `bw` for the subtree's sums.
+#[inline(always)]
+fn forward_body<const W: usize, const H: usize>(
+    o: Forward<'_>,
+    bufs: Buffers<'_>,
+    bw: usize,
+    s: &mut Scratch<W, H>,
+) {
+    let Forward {
+        model,
+        i,
+        k,
+        qd,
+        qdd,
+        inertia,
+        rot: (sn, c),
+    } = o;
+    let b = &model.bodies[i];
+    let xf: &Placement = &model.placements[i];
+    let kd = k.saturating_add(1);
+    let Scratch { v, a, hv, f } = s;
+    match b.parent {
+        Some(p) => {
+            act_inv_motion(xf, &bufs.v[p], v);
+            act_inv_motion(xf, &bufs.a[p], a);
+        }
+        None => {
+            // The base: at rest, accelerating by -g (gravity as a base acceleration).
+            let base = base_acceleration(xf, &model.gravity.0);
+            for r in 0..3 {
+                v[r].set_constant(0.0);
+                v[3 + r].set_constant(0.0);
+                a[r].set_constant(0.0);
+                a[3 + r].set_constant(base[r]);
+            }
+        }
+    }
+    let qdk = OneHot2::variable(qd);
+    let nqdk = qdk.neg();
+    match b.kind {
+        JointKind::Revolute => {
+            // Rz^T x = (c x0 + s x1, c x1 - s x0, x2), in place.
+            for m in [&mut *v, &mut *a] {
+                let (x0, rest) = m.split_at_mut(1);
+                c.rotate_pair::<W, H>(sn, k, &mut x0[0], &mut rest[0]);
+                let (x3, rest) = m[3..].split_at_mut(1);
+                c.rotate_pair::<W, H>(sn, k, &mut x3[0], &mut rest[0]);
+            }
+            // + z qd_i; a: + z qdd_i + v x (z qd) = (w x z, u x z) qd, w x z = (w_y, -w_x, 0).
+            v[2].re += qd;
+            if kd < W {
+                v[2].grad[kd] += 1.0;
+            }
+            a[2].re += qdd;
+            qdk.add_mul_to_dir::<W, H>(kd, &v[1], &mut a[0]);
+            nqdk.add_mul_to_dir::<W, H>(kd, &v[0], &mut a[1]);
+            qdk.add_mul_to_dir::<W, H>(kd, &v[4], &mut a[3]);
+            nqdk.add_mul_to_dir::<W, H>(kd, &v[3], &mut a[4]);
+        }
+        JointKind::Prismatic => {
+            // The inverse translation by x = q_i along z: u += x (w_y, -w_x, 0).
+            let x = sn;
+            let nx = x.neg();
+            for m in [&mut *v, &mut *a] {
+                let (w, u) = m.split_at_mut(3);
+                x.add_mul_to_dir::<W, H>(k, &w[1], &mut u[0]);
+                nx.add_mul_to_dir::<W, H>(k, &w[0], &mut u[1]);
+            }
+            // + (0, z) qd_i; a: + (0, z) qdd_i + v x (0, z qd) = (0, w x z qd).
+            v[5].re += qd;
+            if kd < W {
+                v[5].grad[kd] += 1.0;
+            }
+            a[5].re += qdd;
+            qdk.add_mul_to_dir::<W, H>(kd, &v[1], &mut a[3]);
+            nqdk.add_mul_to_dir::<W, H>(kd, &v[0], &mut a[4]);
+        }
+    }
+    // f = I a + v x* I v about the centre of mass (see `chain_pass::body_force`):
+    // hv = (I_c w, m u_c), f_l = m a_c + w x m u_c, n = I_c alpha + w x I_c w + c x f_l.
+    central_mul(inertia, v, hv);
+    central_mul(inertia, a, f);
+    for r in 0..3 {
+        let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
+        f[r].add_mul_diff([(&v[r1], &hv[r2])], [(&v[r2], &hv[r1])]);
+        f[3 + r].add_mul_diff([(&v[r1], &hv[3 + r2])], [(&v[r2], &hv[3 + r1])]);
+    }
+    let (nf, fl) = f.split_at_mut(3);
+    let cx = Mat3::skew(&inertia.com).0;
+    let fl = [&fl[0], &fl[1], &fl[2], &fl[0], &fl[1], &fl[2]];
+    for (r, nr) in nf.iter_mut().enumerate() {
+        set_lin::<true, W, H, W, H>(nr, row2(&cx, &[[0.0; 3]; 3], r), fl);
+    }
+    // v, a for the children (read through the prefix of their own, wider or equal, width).
+    let next_is_child = model.bodies.get(i + 1).is_some_and(|c| c.parent == Some(i));
+    if next_is_child || model.has_other_child[i] {
+        let (vo, ao) = (&mut bufs.v[i], &mut bufs.a[i]);
+        zero_beyond::<W, H>(vo, bufs.hi_va[i]);
+        zero_beyond::<W, H>(ao, bufs.hi_va[i]);
+        for r in 0..6 {
+            v[r].copy_into_prefix(&mut vo[r]);
+            a[r].copy_into_prefix(&mut ao[r]);
+        }
+        bufs.hi_va[i] = W;
+    }
+    let fo = &mut bufs.f[i];
+    zero_beyond::<W, H>(fo, bufs.hi_f[i]);
+    for r in 0..6 {
+        f[r].copy_into_prefix(&mut fo[r]);
+    }
+    // The children add their forces on widths up to bw.
+    bufs.hi_f[i] = bw;
+}
+
+/// Body `i`'s inputs in the backward pass.
+struct Backward<'a> {
+    model: &'a Model,
+    i: usize,
+    k: usize,
+    rot: (OneHot2, OneHot2),
+    joints: &'a [usize],
+}
+
+/// Backward pass of body `i` on width `W` (its subtree's and ancestors' directions): the
+/// Hessian of `tau_i = S . f_i` into the tensors, then `f_p += X J f_i` with `J = Rz` (revolute)
+/// or the translation `q z` (prismatic: `n += q z x l`).
+#[inline(always)]
+fn backward_body<const W: usize, const H: usize>(
+    o: Backward<'_>,
+    f: &mut [Sv<FW, FH>],
+    out: &mut Out<'_>,
+    s: &mut Scratch<W, H>,
+) {
+    let Backward {
+        model,
+        i,
+        k,
+        rot: (sn, c),
+        joints,
+    } = o;
+    let b = &model.bodies[i];
+    let fi = &mut s.f;
+    for (x, y) in fi.iter_mut().zip(&f[i]) {
+        x.set_scaled_prefix(1.0, y);
+    }
+    let tau = match b.kind {
+        JointKind::Revolute => &fi[2],
+        JointKind::Prismatic => &fi[5],
+    };
+    store_hessian(out, i, &joints[..joints.len().min(W / 2)], tau);
+    let Some(p) = b.parent else { return };
+    match b.kind {
+        JointKind::Revolute => {
+            // Rz x = (c x0 - s x1, s x0 + c x1, x2), in place.
+            let (n0, rest) = fi.split_at_mut(1);
+            c.rotate_pair::<W, H>(sn.neg(), k, &mut n0[0], &mut rest[0]);
+            let (l0, rest) = fi[3..].split_at_mut(1);
+            c.rotate_pair::<W, H>(sn.neg(), k, &mut l0[0], &mut rest[0]);
+        }
+        JointKind::Prismatic => {
+            // n += x z x l = x (-l_y, l_x, 0).
+            let x = sn;
+            let (nn, l) = fi.split_at_mut(3);
+            x.neg().add_mul_to_dir::<W, H>(k, &l[1], &mut nn[0]);
+            x.add_mul_to_dir::<W, H>(k, &l[0], &mut nn[1]);
+        }
+    }
+    // n_p += R n + [p]x R l, l_p += R l, on the prefix W of the parent's buffer.
+    let xf = &model.placements[i];
+    let nl = [&fi[0], &fi[1], &fi[2], &fi[3], &fi[4], &fi[5]];
+    let zero = [[0.0; 3]; 3];
+    let fp = &mut f[p];
+    for r in 0..3 {
+        set_lin::<true, FW, FH, W, H>(&mut fp[r], row2(&xf.r, &xf.px_r, r), nl);
+        set_lin::<true, FW, FH, W, H>(&mut fp[3 + r], row2(&zero, &xf.r, r), nl);
+    }
+}
+
+/// `tau_i`'s Hessian blocks in the active joints `joints` (the first `W / 2` of the pass: the
+/// others are not in `tau_i`'s prefix, their entries zero) into the tensors.
+#[inline(always)]
+fn store_hessian<const W: usize, const H: usize>(
+    out: &mut Out<'_>,
+    i: usize,
+    joints: &[usize],
+    tau: &Taylor2<W, H>,
+) {
+    let n = out.n;
+    let base = i * n * n;
+    for (p, &j) in joints.iter().enumerate() {
+        for (p2, &k) in joints.iter().enumerate().skip(p) {
+            let (jk, kj) = (base + j * n + k, base + k * n + j);
+            let qq = tau.hess[tri(2 * p, 2 * p2)];
+            let vv = tau.hess[tri(2 * p + 1, 2 * p2 + 1)];
+            out.qq[jk] = qq;
+            out.qq[kj] = qq;
+            out.vv[jk] = vv;
+            out.vv[kj] = vv;
+            out.qv[jk] = tau.hess[tri(2 * p, 2 * p2 + 1)];
+            out.qv[kj] = tau.hess[tri(2 * p2, 2 * p + 1)];
+        }
+    }
+}

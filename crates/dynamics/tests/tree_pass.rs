@@ -1,0 +1,116 @@
+//! The second-order tree passes (`Workspace::second_order` on every model with a centre of
+//! mass per body that is not a revolute tree of at most six joints) against the generic
+//! hyper-dual passes (`Workspace::second_order_nested`), on random trees and chains of up to
+//! 14 bodies with revolute and prismatic joints about z, -x and arbitrary axes: more joints
+//! than one pass carries, so the plans of several passes (chunk pairs, merged paths) are
+//! exercised. And which kernel each kind of model gets.
+
+mod common;
+use common::rel;
+use common::trees::{Gen, as_chain, body_gen, model};
+use dynamics::{Kernel, Workspace};
+use proptest::prelude::*;
+
+/// Largest `|a - b| / max(1, |b|)` over the four tensors.
+fn tensors_rel(a: &dynamics::SecondOrder, b: &dynamics::SecondOrder) -> f64 {
+    [
+        rel(a.d2tau_dq2.as_slice(), b.d2tau_dq2.as_slice()),
+        rel(a.d2tau_dq_dqd.as_slice(), b.d2tau_dq_dqd.as_slice()),
+        rel(a.d2tau_dqd2.as_slice(), b.d2tau_dqd2.as_slice()),
+        rel(a.dm_dq.as_slice(), b.dm_dq.as_slice()),
+    ]
+    .into_iter()
+    .fold(0.0, f64::max)
+}
+
+type Case = (Vec<Gen>, bool, bool, Vec<[Vec<f64>; 3]>);
+
+/// A tree or a chain of 1..=14 bodies and three states.
+fn cases() -> impl Strategy<Value = Case> {
+    (
+        prop::collection::vec(body_gen(), 1..=14),
+        prop::bool::ANY,
+        prop::bool::ANY,
+    )
+        .prop_flat_map(|(g, smooth, chain)| {
+            let n = g.len();
+            let v = move |r: f64| prop::collection::vec(-r..r, n);
+            let state = (v(1.5), v(2.0), v(3.0)).prop_map(|(a, b, c)| [a, b, c]);
+            (
+                Just(g),
+                Just(smooth),
+                Just(chain),
+                prop::collection::vec(state, 3),
+            )
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(40))]
+
+    /// Equal to rounding, and one workspace reused across states (the entries no pass writes
+    /// stay exactly zero).
+    #[test]
+    fn tree_passes_match_nested_duals((gens, smooth, chain, states) in cases()) {
+        let gens = if chain { as_chain(gens) } else { gens };
+        let m = model(&gens, smooth);
+        prop_assert_ne!(m.kernel(), Kernel::Generic);
+        let (mut fast, mut slow) = (Workspace::new(&m), Workspace::new(&m));
+        for [q, qd, qdd] in &states {
+            let a = fast.second_order(&m, q, qd, qdd).unwrap().clone();
+            let b = slow.second_order_nested(&m, q, qd, qdd).unwrap();
+            let e = tensors_rel(&a, b);
+            prop_assert!(e < 1e-11, "{:?}: {e:e}", m.kernel());
+        }
+    }
+}
+
+fn robot(name: &str) -> dynamics::Model {
+    let path = format!(
+        "{}/../../../shared/robots/{name}.urdf",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    dynamics::from_urdf_file(&path).unwrap()
+}
+
+/// The one dispatch point: the kernel each kind of model gets when it is built.
+#[test]
+fn each_model_gets_its_kernel() {
+    let puma = dynamics::from_urdf_file(format!(
+        "{}/../puma560/urdf/puma560.urdf",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    assert_eq!(puma.kernel(), Kernel::PermChain6);
+    // Axes along z and y in the file, aligned to z: six revolute joints (its placements'
+    // rotations by rpy = pi/2 are not exact signed permutations in floating point).
+    assert_eq!(robot("ur5").kernel(), Kernel::Revolute6);
+    // Seven revolute joints and two prismatic fingers on the hand: a tree.
+    assert_eq!(robot("panda").kernel(), Kernel::Tree);
+    let gens: Vec<Gen> = (0..9)
+        .map(|i| Gen {
+            parent: 0.0,
+            prismatic: i == 8,
+            axis_kind: (i % 3) as u8,
+            dir: [0.0, 1.0, 0.0],
+            rpy: [0.3 * i as f64, 0.0, 0.0],
+            xyz: [0.0, 0.1, 0.2],
+            mass: 1.0,
+            com: [0.0, 0.0, 0.1],
+            moments: [0.1, 0.1, 0.5],
+            axes: [0.0; 3],
+            act: [0.0; 4],
+        })
+        .collect();
+    // Six revolute joints, any placements, as a chain and as a tree (all on the base).
+    assert_eq!(
+        model(&as_chain(gens[..6].to_vec()), false).kernel(),
+        Kernel::Revolute6
+    );
+    assert_eq!(model(&gens[..6], false).kernel(), Kernel::Revolute6);
+    assert_eq!(
+        model(&as_chain(gens[..8].to_vec()), false).kernel(),
+        Kernel::Tree
+    );
+    assert_eq!(model(&as_chain(gens.clone()), false).kernel(), Kernel::Tree);
+}
