@@ -47,13 +47,13 @@ fn urdf(robot: &str, links: &[Link<'_>]) -> String {
         let axis = ["1 0 0", "0 1 0", "0 0 1"][l.axis];
         let kind = if l.prismatic { "prismatic" } else { "revolute" };
         let m = l.mass;
-        let (ix, iy, iz) = (0.02 * m, 0.025 * m, 0.015 * m);
+        let (ix, iy, iz, ixy, iyz) = (0.02 * m, 0.025 * m, 0.015 * m, 0.001 * m, 0.0005 * m);
         let [x, y, z] = l.xyz;
         let _ = write!(
             s,
             "<link name=\"{n}\"><inertial><origin xyz=\"0.01 0.02 0.05\" rpy=\"0 0 0\"/>\
-             <mass value=\"{m}\"/><inertia ixx=\"{ix}\" ixy=\"0.001\" ixz=\"0\" iyy=\"{iy}\" \
-             iyz=\"0.0005\" izz=\"{iz}\"/></inertial></link>\n\
+             <mass value=\"{m}\"/><inertia ixx=\"{ix}\" ixy=\"{ixy}\" ixz=\"0\" iyy=\"{iy}\" \
+             iyz=\"{iyz}\" izz=\"{iz}\"/></inertial></link>\n\
              <joint name=\"j{i}_{n}\" type=\"{kind}\"><parent link=\"{p}\"/><child link=\"{n}\"/>\
              <origin xyz=\"{x} {y} {z}\" rpy=\"0 0 0\"/><axis xyz=\"{axis}\"/>\
              <limit effort=\"100\" velocity=\"3\" lower=\"-3\" upper=\"3\"/></joint>\n",
