@@ -163,7 +163,7 @@ fn run(
     g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
     id: BenchmarkId,
     m: &Model,
-    mut f: impl FnMut(&mut Workspace, &Model, &[f64], &[f64], &[f64]),
+    f: Entry,
 ) {
     let pts = states(m.dof());
     let mut ws = Workspace::new(m);
@@ -177,72 +177,42 @@ fn run(
     });
 }
 
+/// One entry point, timed on a workspace at a state `(q, qd, qdd or tau)`.
+type Entry = fn(&mut Workspace, &Model, &[f64], &[f64], &[f64]);
+
+const ENTRIES: [(&str, Entry); 5] = [
+    ("inverse_dynamics", |ws, m, q, qd, a| {
+        black_box(ws.inverse_dynamics(m, q, qd, a).unwrap());
+    }),
+    ("mass_matrix", |ws, m, q, _, _| {
+        black_box(ws.mass_matrix(m, q).unwrap());
+    }),
+    ("forward_dynamics", |ws, m, q, qd, tau| {
+        black_box(ws.forward_dynamics(m, q, qd, tau).unwrap());
+    }),
+    ("linearize", |ws, m, q, qd, a| {
+        black_box(ws.linearize(m, q, qd, a).unwrap());
+    }),
+    ("second_order", |ws, m, q, qd, a| {
+        black_box(ws.second_order(m, q, qd, a).unwrap());
+    }),
+];
+
 fn bench(c: &mut Criterion) {
     let all = models();
-    let mut g = c.benchmark_group("robots");
-    for (name, m) in all.iter().filter(|(n, _)| !n.starts_with("chain")) {
-        run(
-            &mut g,
-            BenchmarkId::new("inverse_dynamics", name),
-            m,
-            |ws, m, q, qd, a| {
-                black_box(ws.inverse_dynamics(m, q, qd, a).unwrap());
-            },
-        );
-        run(
-            &mut g,
-            BenchmarkId::new("mass_matrix", name),
-            m,
-            |ws, m, q, _, _| {
-                black_box(ws.mass_matrix(m, q).unwrap());
-            },
-        );
-        run(
-            &mut g,
-            BenchmarkId::new("forward_dynamics", name),
-            m,
-            |ws, m, q, qd, t| {
-                black_box(ws.forward_dynamics(m, q, qd, t).unwrap());
-            },
-        );
-        run(
-            &mut g,
-            BenchmarkId::new("linearize", name),
-            m,
-            |ws, m, q, qd, a| {
-                black_box(ws.linearize(m, q, qd, a).unwrap());
-            },
-        );
-        run(
-            &mut g,
-            BenchmarkId::new("second_order", name),
-            m,
-            |ws, m, q, qd, a| {
-                black_box(ws.second_order(m, q, qd, a).unwrap());
-            },
-        );
+    // Group `robots`: every entry point on each robot; `growth`: the derivatives on the chains.
+    for (group, chains, entries) in [
+        ("robots", false, &ENTRIES[..]),
+        ("growth", true, &ENTRIES[3..]),
+    ] {
+        let mut g = c.benchmark_group(group);
+        for (name, m) in all.iter().filter(|(n, _)| n.starts_with("chain") == chains) {
+            for &(entry, f) in entries {
+                run(&mut g, BenchmarkId::new(entry, name), m, f);
+            }
+        }
+        g.finish();
     }
-    g.finish();
-    let mut g = c.benchmark_group("growth");
-    for (name, m) in all.iter().filter(|(n, _)| n.starts_with("chain")) {
-        run(
-            &mut g,
-            BenchmarkId::new("linearize", name),
-            m,
-            |ws, m, q, qd, a| {
-                black_box(ws.linearize(m, q, qd, a).unwrap());
-            },
-        );
-        run(
-            &mut g,
-            BenchmarkId::new("second_order", name),
-            m,
-            |ws, m, q, qd, a| {
-                black_box(ws.second_order(m, q, qd, a).unwrap());
-            },
-        );
-    }
-    g.finish();
 }
 
 criterion_group!(benches, bench);

@@ -10,18 +10,6 @@ use dynamics::Workspace;
 use dynamics::spatial::{Mat3, Transform, Vec3};
 use proptest::prelude::*;
 
-/// Largest `|a - b| / max(1, |b|)` over the four tensors.
-fn tensors_rel(a: &dynamics::SecondOrder, b: &dynamics::SecondOrder) -> f64 {
-    [
-        rel(a.d2tau_dq2.as_slice(), b.d2tau_dq2.as_slice()),
-        rel(a.d2tau_dq_dqd.as_slice(), b.d2tau_dq_dqd.as_slice()),
-        rel(a.d2tau_dqd2.as_slice(), b.d2tau_dqd2.as_slice()),
-        rel(a.dm_dq.as_slice(), b.dm_dq.as_slice()),
-    ]
-    .into_iter()
-    .fold(0.0, f64::max)
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
 

@@ -6,22 +6,10 @@
 //! exercised. And which kernel each kind of model gets.
 
 mod common;
-use common::rel;
+use common::tensors_rel;
 use common::trees::{Gen, as_chain, body_gen, model};
 use dynamics::{Kernel, Workspace};
 use proptest::prelude::*;
-
-/// Largest `|a - b| / max(1, |b|)` over the four tensors.
-fn tensors_rel(a: &dynamics::SecondOrder, b: &dynamics::SecondOrder) -> f64 {
-    [
-        rel(a.d2tau_dq2.as_slice(), b.d2tau_dq2.as_slice()),
-        rel(a.d2tau_dq_dqd.as_slice(), b.d2tau_dq_dqd.as_slice()),
-        rel(a.d2tau_dqd2.as_slice(), b.d2tau_dqd2.as_slice()),
-        rel(a.dm_dq.as_slice(), b.dm_dq.as_slice()),
-    ]
-    .into_iter()
-    .fold(0.0, f64::max)
-}
 
 type Case = (Vec<Gen>, bool, bool, Vec<[Vec<f64>; 3]>);
 

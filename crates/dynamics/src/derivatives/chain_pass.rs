@@ -101,14 +101,9 @@ simd::dispatched! {
         for (i, ((b, xf), y)) in bodies.enumerate() {
             let kq = q_direction(i, j0);
             let qi = OneHot::variable(q[i], kq);
-            let joint = match b.kind {
-                JointKind::Revolute => Joint::Revolute(qi.sin_cos()),
-                JointKind::Prismatic => Joint::Prismatic(qi),
-            };
-            buf.rot[i] = match joint {
-                Joint::Revolute(sc) => sc,
-                Joint::Prismatic(x) => (x, x),
-            };
+            let prismatic = b.kind == JointKind::Prismatic;
+            let joint = if prismatic { (qi, qi) } else { qi.sin_cos() };
+            buf.rot[i] = joint;
             let qdi = OneHot::variable(qd[i], kq.saturating_add(1));
             // Parents come first: split so the parent is read while body i is written in place.
             let (v_done, v_rest) = buf.v.split_at_mut(i);
@@ -132,11 +127,18 @@ simd::dispatched! {
                 b.parent.filter(|_| i > j0).map_or(0, |p| buf.width[p])
             };
             buf.width[i] = width;
-            match width {
-                0 => forward_body::<0>(args),
-                2 | 4 => forward_body::<4>(args),
-                6 | 8 => forward_body::<8>(args),
-                _ => forward_body::<FIRST_WIDTH>(args),
+            // The joint kind a compile-time branch: the revolute body code is the same as
+            // without prismatic joints (a run-time branch in it measured 15 % slower on the
+            // PUMA-560).
+            match (width, prismatic) {
+                (0, false) => forward_body::<0, false>(args),
+                (2 | 4, false) => forward_body::<4, false>(args),
+                (6 | 8, false) => forward_body::<8, false>(args),
+                (_, false) => forward_body::<FIRST_WIDTH, false>(args),
+                (0, true) => forward_body::<0, true>(args),
+                (2 | 4, true) => forward_body::<4, true>(args),
+                (6 | 8, true) => forward_body::<8, true>(args),
+                (_, true) => forward_body::<FIRST_WIDTH, true>(args),
             }
         }
         for i in (0..model.bodies.len()).rev() {
@@ -182,19 +184,13 @@ fn backward_body(model: &Model, buf: &mut ChainBuffers, i: usize, qd: f64, qdd: 
     }
 }
 
-/// A joint's function of `q_i`: `(sin q_i, cos q_i)` or `q_i` itself.
-#[derive(Clone, Copy)]
-enum Joint {
-    Revolute((OneHot, OneHot)),
-    Prismatic(OneHot),
-}
-
-/// The inputs of [`forward_body`]: body inertia, placement, the joint's function of `q`, parent
-/// velocity and acceleration, `qd` (one-hot), `qdd`, outputs.
+/// The inputs of [`forward_body`]: body inertia, placement, the joint's function of `q`
+/// (`(sin q_i, cos q_i)`, or `(q_i, q_i)` for a prismatic joint), parent velocity and
+/// acceleration, `qd` (one-hot), `qdd`, outputs.
 type BodyArgs<'a> = (
     &'a CentralInertia,
     &'a ConstXf,
-    Joint,
+    (OneHot, OneHot),
     &'a Motion<Tangent>,
     &'a Motion<Tangent>,
     OneHot,
@@ -216,32 +212,32 @@ type D<const W: usize> = Dual<f64, W>;
 /// prismatic the same with the translation `q z` for `Rz` and `z` in the linear part;
 /// `f = I a + v x* I v`.
 #[inline(always)]
-fn forward_body<const W: usize>((y, xf, joint, vp, ap, qd, qdd, out): BodyArgs<'_>) {
+fn forward_body<const W: usize, const PRISMATIC: bool>(
+    (y, xf, (s, c), vp, ap, qd, qdd, out): BodyArgs<'_>,
+) {
     let vp = act_inv_narrow::<W>(xf, vp);
     let ap = act_inv_narrow::<W>(xf, ap);
-    let (v, a) = match joint {
-        Joint::Revolute((s, c)) => {
-            let mut v = Motion::new(rz_t(c, s, &vp.angular), rz_t(c, s, &vp.linear));
-            v.angular.0[2] = qd.add_to(v.angular.0[2]);
-            let mut a = Motion::new(rz_t(c, s, &ap.angular), rz_t(c, s, &ap.linear));
-            a.angular.0[2].re += qdd;
-            // v x (z qd) = (w x z, u x z) qd, with w x z = (w_y, -w_x, 0).
-            a.angular.0[0] += qd.mul(v.angular.0[1]);
-            a.angular.0[1] -= qd.mul(v.angular.0[0]);
-            a.linear.0[0] += qd.mul(v.linear.0[1]);
-            a.linear.0[1] -= qd.mul(v.linear.0[0]);
-            (v, a)
-        }
-        Joint::Prismatic(x) => {
-            let mut v = translate_inv(x, &vp);
-            v.linear.0[2] = qd.add_to(v.linear.0[2]);
-            let mut a = translate_inv(x, &ap);
-            a.linear.0[2].re += qdd;
-            // v x (0, z qd) = (0, w x z qd).
-            a.linear.0[0] += qd.mul(v.angular.0[1]);
-            a.linear.0[1] -= qd.mul(v.angular.0[0]);
-            (v, a)
-        }
+    let (v, a) = if !PRISMATIC {
+        let mut v = Motion::new(rz_t(c, s, &vp.angular), rz_t(c, s, &vp.linear));
+        v.angular.0[2] = qd.add_to(v.angular.0[2]);
+        let mut a = Motion::new(rz_t(c, s, &ap.angular), rz_t(c, s, &ap.linear));
+        a.angular.0[2].re += qdd;
+        // v x (z qd) = (w x z, u x z) qd, with w x z = (w_y, -w_x, 0).
+        a.angular.0[0] += qd.mul(v.angular.0[1]);
+        a.angular.0[1] -= qd.mul(v.angular.0[0]);
+        a.linear.0[0] += qd.mul(v.linear.0[1]);
+        a.linear.0[1] -= qd.mul(v.linear.0[0]);
+        (v, a)
+    } else {
+        let x = s;
+        let mut v = translate_inv(x, &vp);
+        v.linear.0[2] = qd.add_to(v.linear.0[2]);
+        let mut a = translate_inv(x, &ap);
+        a.linear.0[2].re += qdd;
+        // v x (0, z qd) = (0, w x z qd).
+        a.linear.0[0] += qd.mul(v.angular.0[1]);
+        a.linear.0[1] -= qd.mul(v.angular.0[0]);
+        (v, a)
     };
     let f = body_force(y, &v, &a);
     pad6(&v.angular, &v.linear, &mut out.v.angular, &mut out.v.linear);

@@ -193,19 +193,19 @@ impl OneHot2 {
 /// overwritten before it is read, so no zeroed temporaries (a 91-part number is 728 bytes; the
 /// zero fills and by-value copies were a quarter of the pass).
 #[derive(Clone, Debug)]
-struct Scratch<const W: usize, const H: usize> {
+pub(crate) struct Scratch<const W: usize, const H: usize> {
     /// `v` (after the joint rotation and `z qd`).
-    v: Sv<W, H>,
+    pub(crate) v: Sv<W, H>,
     /// `a`.
-    a: Sv<W, H>,
+    pub(crate) a: Sv<W, H>,
     /// `I v`.
-    hv: Sv<W, H>,
+    pub(crate) hv: Sv<W, H>,
     /// `f = I a + v x* I v`.
-    f: Sv<W, H>,
+    pub(crate) f: Sv<W, H>,
 }
 
 impl<const W: usize, const H: usize> Scratch<W, H> {
-    fn new() -> Self {
+    pub(crate) fn new() -> Self {
         let z = [Taylor2::constant(0.0); 6];
         Scratch {
             v: z,

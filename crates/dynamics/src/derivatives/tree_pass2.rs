@@ -27,7 +27,7 @@
 //! derivative is that of the arithmetic rules of `Taylor2`, nothing written by hand.
 
 use super::chain_pass2::{
-    OneHot2, Sv, act_inv_motion, base_acceleration, central_mul, row2, set_lin,
+    OneHot2, Scratch, Sv, act_inv_motion, base_acceleration, central_mul, row2, set_lin,
 };
 use super::motor::motor_torque;
 use super::types::SecondOrder;
@@ -131,27 +131,6 @@ pub(crate) fn plan(bodies: &[Body]) -> Vec<Pass> {
             }
         })
         .collect()
-}
-
-/// One body's quantities on width `W` (every part overwritten before it is read).
-#[derive(Clone, Debug)]
-struct Scratch<const W: usize, const H: usize> {
-    v: Sv<W, H>,
-    a: Sv<W, H>,
-    hv: Sv<W, H>,
-    f: Sv<W, H>,
-}
-
-impl<const W: usize, const H: usize> Scratch<W, H> {
-    fn new() -> Self {
-        let z = [Taylor2::constant(0.0); 6];
-        Scratch {
-            v: z,
-            a: z,
-            hv: z,
-            f: z,
-        }
-    }
 }
 
 /// A [`Scratch`] per width of the pass's code: the prefixes rounded up to multiples of 4

@@ -194,3 +194,15 @@ pub fn cases(max: usize) -> impl Strategy<Value = Case> {
         (Just(r), state(n, 1.5), state(n, 2.0), state(n, 3.0))
     })
 }
+
+/// Largest `|a - b| / max(1, |b|)` over the four second-order tensors.
+pub fn tensors_rel(a: &dynamics::SecondOrder, b: &dynamics::SecondOrder) -> f64 {
+    [
+        rel(a.d2tau_dq2.as_slice(), b.d2tau_dq2.as_slice()),
+        rel(a.d2tau_dq_dqd.as_slice(), b.d2tau_dq_dqd.as_slice()),
+        rel(a.d2tau_dqd2.as_slice(), b.d2tau_dqd2.as_slice()),
+        rel(a.dm_dq.as_slice(), b.dm_dq.as_slice()),
+    ]
+    .into_iter()
+    .fold(0.0, f64::max)
+}
