@@ -3,6 +3,20 @@
 //! time scale `t_f - t` near `t_f`, so the last knot intervals get graded extra substeps
 //! ([`SweepOptions::terminal_refinement`]).
 //!
+//! # Stiffness
+//! The Riccati equation is stiff where the optimal closed loop is fast: its linearization has
+//! eigenvalues up to about twice the fastest closed-loop pole, `~ 2 sqrt(‖D‖ ‖E‖)` with
+//! `D = G H_ττ⁻¹ Gᵀ`, and for a light distal body (`G`'s velocity block is `A⁻¹`) that is far
+//! above `1 / h` of any knot grid: the rigid PUMA-560 (no motor armature) has a wrist pole near
+//! 4e4 /s. Explicit RK4 with a step beyond its stability limit (`h ρ = 2.78`) then grows the
+//! round-off of the fast modes geometrically, until `P` (or `S̄`) is no longer positive definite
+//! and a reachable constraint looks unreachable (or `S` overflows). So every RK4 step is limited
+//! to `h ≤ stiff_step / ρ`, `ρ` a bound on the spectral radius of the linearized equation formed
+//! from the step's first stage (`2 ‖T J T⁻¹‖₁`, `J = M + PE` or `SD - Mᵀ`, `T` balancing;
+//! [`SweepOptions::stiff_step`]). Where the knot
+//! grid is finer than that bound (the built-in PUMA-560 with armature: `ρ` of order 1e2 /s) the
+//! steps are those of the grid, unchanged.
+//!
 //! # Behaviour near `t_f`
 //! `Q(t) = -∫ₜ^{t_f} Rᵀ D R ds` is integrated from `Q(t_f) = 0` (so its relative accuracy near `t_f`
 //! is that of a smooth quadrature, not of a singular solve), and `S̄ = S - R Q⁻¹ Rᵀ` is formed with a
@@ -122,6 +136,32 @@ struct RhsWork<B: LinAlg> {
     f: B::Mat,
     /// n×n scratch.
     f2: B::Mat,
+    /// n×n scratch of the stiffness bound.
+    bal: B::Mat,
+}
+
+/// The most RK4 steps one knot interval may take before the sweep gives up with
+/// [`SweepError::TooStiff`] (1e6 steps is about a second of work per interval).
+const MAX_STIFF_STEPS: f64 = 1e6;
+
+/// A bound on the stiffness of the Riccati equation at the state whose right-hand side `w` was
+/// just formed: the spectral radius of its linearization. In either formulation the state's
+/// perturbation obeys `δẊ = J δX + δX Jᵀ` (`J = M + PE` for `P`; for `S` the same with
+/// `J = SD - Mᵀ`, whose eigenvalues are minus those of `M - DS`; `R`, `W` and the quadrature
+/// `Q` follow `J` too), whose eigenvalues are `λᵢ(J) + λⱼ(J)`, so `ρ ≤ 2 ‖T J T⁻¹‖₁` for any
+/// diagonal `T`: here the balancing one, so that the bound does not grow when a state is
+/// measured in other units. Near the quasi-steady value `‖PE‖ ~ sqrt(‖D‖‖E‖)`, the optimal
+/// closed loop's fastest pole: for a light distal body `D = G H_ττ⁻¹ Gᵀ ~ A⁻² / r` is large
+/// (the rigid PUMA-560's wrist: `ρ ≈ 1e5 /s`), and classical RK4 is stable only for
+/// `h ρ < 2.78`.
+fn stiffness<B: LinAlg>(c: &Coeffs<B>, w: &mut RhsWork<B>, inverse: bool) -> f64 {
+    if inverse {
+        la::add_scaled::<B>(&mut w.bal, &c.mm, 1.0, &w.sd);
+    } else {
+        la::transpose_into::<B>(&mut w.f, &c.mm);
+        la::add_scaled::<B>(&mut w.bal, &w.sd, -1.0, &w.f);
+    }
+    2.0 * la::balanced_norm1::<B>(&mut w.bal, 4)
 }
 
 /// Eq. (34)-(36): `Ṡ = -MᵀS - SM + SDS - E`, `Ṙ = (SD - Mᵀ)R`, `Q̇ = RᵀDR`.
@@ -306,6 +346,7 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
         dr: B::zeros(n, p),
         f: B::zeros(n, n),
         f2: B::zeros(n, n),
+        bal: B::zeros(n, n),
     };
     let mut gw = GainWork::<B>::new(n, m, p);
     let inverse = match opts.formulation {
@@ -353,22 +394,39 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
     }
     for idx in (0..nk - 1).rev() {
         let (ta, tb) = (grid[idx + 1], grid[idx]);
-        let steps = opts.steps_graded(ta - tb, nk - 1 - idx, p > 0);
-        let h = (ta - tb) / steps as f64;
-        for s in 0..steps {
-            let t_hi = ta - s as f64 * h;
+        // The interval is cut into `steps` equal RK4 steps from `base` down to `tb`; a step
+        // that the stiffness bound shortens re-cuts the rest of the interval from its start.
+        let mut steps = opts.steps_graded(ta - tb, nk - 1 - idx, p > 0);
+        let (mut base, mut h) = (ta, (ta - tb) / steps as f64);
+        let mut s = 0;
+        while s < steps {
+            let t_hi = base - s as f64 * h;
+            // k₁ first: its scratch holds `SD` (or `PE`), from which the stiffness is bounded.
+            rhs_fn(&cs[i_start], &y, &mut rw, &mut k[0]);
+            let h_stiff = opts.stiff_step / stiffness(&cs[i_start], &mut rw, inverse);
+            if h > h_stiff {
+                let left = ((t_hi - tb) / h_stiff).ceil();
+                if left.is_nan() || left > MAX_STIFF_STEPS {
+                    return Err(SweepError::TooStiff {
+                        t: t_hi,
+                        rate: opts.stiff_step / h_stiff,
+                        steps: left,
+                    });
+                }
+                (base, steps, s) = (t_hi, left as usize, 0);
+                h = (t_hi - tb) / left;
+            }
             let t_lo = if s + 1 == steps {
                 tb
             } else {
-                ta - (s + 1) as f64 * h
+                base - (s + 1) as f64 * h
             };
             let hh = t_hi - t_lo;
             ev.eval(t_hi - 0.5 * hh, &mut cs[1])?;
             ev.eval(t_lo, &mut cs[i_end])?;
-            let (c0, c1, c2) = (&cs[i_start], &cs[1], &cs[i_end]);
+            let (c1, c2) = (&cs[1], &cs[i_end]);
             // Classical RK4 with step -hh.
             let [k1, k2, k3, k4] = &mut k;
-            rhs_fn(c0, &y, &mut rw, k1);
             tmp.set_combo(&y, -0.5 * hh, k1);
             rhs_fn(c1, &tmp, &mut rw, k2);
             tmp.set_combo(&y, -0.5 * hh, k2);
@@ -389,6 +447,7 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
                 });
             }
             std::mem::swap(&mut i_start, &mut i_end);
+            s += 1;
         }
         record(idx, &y, &mut trace);
         gains_fn(&cs[i_start], &y, &mut gw, opts.q_rcond_min)?;

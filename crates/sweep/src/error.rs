@@ -66,6 +66,19 @@ pub enum SweepError {
         /// The configured bound.
         bound: f64,
     },
+    /// The continuous sweep's stiffness bound (see [`crate::continuous`]) asks for more than a
+    /// million RK4 steps in one knot interval.
+    #[error(
+        "Riccati equation too stiff at t = {t}: rate {rate:e} /s needs {steps:e} RK4 steps in one knot interval; use the discrete sweep"
+    )]
+    TooStiff {
+        /// Start of the step.
+        t: f64,
+        /// The bound on the spectral radius of the linearized equation, 1/s.
+        rate: f64,
+        /// The RK4 steps the rest of the interval would need.
+        steps: f64,
+    },
     /// The time grid is unusable.
     #[error("invalid time grid: {0}")]
     InvalidGrid(String),

@@ -47,6 +47,12 @@ pub struct SweepOptions {
     pub terminal_refinement: usize,
     /// Upper bound on the RK4 step length (seconds); more substeps are used where needed.
     pub max_step: f64,
+    /// Stiffness bound of the continuous sweep: every RK4 step has `h ρ ≤ stiff_step`, `ρ` a
+    /// bound on the spectral radius of the Riccati equation's linearization at the step's start
+    /// (see [`crate::continuous`]); steps are shortened where the knot spacing would exceed it.
+    /// RK4 is stable on the negative real axis up to `h ρ = 2.78`; at 1 its damping of the fast
+    /// modes is within 2 % of the exact one. Must be in (0, 2.5].
+    pub stiff_step: f64,
     /// The sweep fails with [`SweepError::BlowUp`] when a max-abs entry of S, R or Q exceeds this.
     pub blowup_bound: f64,
     /// `-Q` (or `P` in the inverse formulation) is declared singular ([`SweepError::QSingular`])
@@ -63,6 +69,7 @@ impl Default for SweepOptions {
             substeps: 4,
             terminal_refinement: 8,
             max_step: f64::INFINITY,
+            stiff_step: 1.0,
             blowup_bound: 1e15,
             q_rcond_min: 1e-13,
         }
@@ -76,6 +83,11 @@ impl SweepOptions {
         }
         if self.max_step.is_nan() || self.max_step <= 0.0 {
             return Err(SweepError::InvalidOptions("max_step must be > 0".into()));
+        }
+        if self.stiff_step.is_nan() || self.stiff_step <= 0.0 || self.stiff_step > 2.5 {
+            return Err(SweepError::InvalidOptions(
+                "stiff_step must be in (0, 2.5]".into(),
+            ));
         }
         if self.blowup_bound.is_nan()
             || self.blowup_bound <= 0.0

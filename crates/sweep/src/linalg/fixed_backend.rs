@@ -174,10 +174,11 @@ simd::dispatched! {
         a: &'a mut SMatrix<f64, N, N>,
     ) -> Option<f64> {
         let cols = &mut a.data.0;
-        let (mut dmin, mut dmax) = (f64::INFINITY, 0.0_f64);
+        let mut rc = 1.0_f64;
         for k in 0..D {
             let (left, right) = cols.split_at_mut(k);
             let ck = &mut right[0];
+            let akk = ck[k];
             // Left-looking on column k: a[k.., k] -= sum_{j<k} L[k.., j] L[k, j].
             for cj in left.iter() {
                 let lkj = cj[k];
@@ -191,9 +192,8 @@ simd::dispatched! {
             if !(d > 0.0 && d.is_finite()) {
                 return None;
             }
+            rc = rc.min(d / akk);
             let l = d.sqrt();
-            dmin = dmin.min(l);
-            dmax = dmax.max(l);
             ck[k] = l;
             for v in &mut ck[k + 1..D] {
                 *v /= l;
@@ -202,7 +202,7 @@ simd::dispatched! {
                 *v = 0.0;
             }
         }
-        Some(if D == 0 { 1.0 } else { (dmin / dmax).powi(2) })
+        Some(rc)
     }
 }
 

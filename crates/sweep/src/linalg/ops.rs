@@ -167,6 +167,41 @@ pub(crate) fn max_abs<B: LinAlg>(a: &B::Mat) -> f64 {
     }
 }
 
+/// The 1-norm `max_j Σ_i |a_ij|` (an induced norm: it bounds the spectral radius).
+pub(crate) fn norm1<B: LinAlg>(a: &B::Mat) -> f64 {
+    let (_, c) = B::shape(a);
+    (0..c)
+        .map(|j| B::col(a, j).iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
+/// A bound on the spectral radius of the square `a` that does not depend on the units of the
+/// states: `‖T a T⁻¹‖₁` for the diagonal `T` of `sweeps` passes of Osborne's balancing (each
+/// index in turn gets equal off-diagonal row and column sums). `a` is overwritten by `T a T⁻¹`,
+/// which has `a`'s eigenvalues; a diagonal rescaling of the states before balancing changes
+/// the result only by what the few passes leave unbalanced.
+pub(crate) fn balanced_norm1<B: LinAlg>(a: &mut B::Mat, sweeps: usize) -> f64 {
+    let (n, _) = B::shape(a);
+    for _ in 0..sweeps {
+        for i in 0..n {
+            let (mut c, mut r) = (0.0, 0.0);
+            for j in (0..n).filter(|&j| j != i) {
+                c += get::<B>(a, j, i).abs();
+                r += get::<B>(a, i, j).abs();
+            }
+            if !(c > 0.0 && r > 0.0 && c.is_finite() && r.is_finite()) {
+                continue;
+            }
+            let f = (r / c).sqrt();
+            for j in 0..n {
+                set::<B>(a, j, i, get::<B>(a, j, i) * f);
+                set::<B>(a, i, j, get::<B>(a, i, j) / f);
+            }
+        }
+    }
+    norm1::<B>(a)
+}
+
 /// `dst = src` from an nalgebra matrix of the same shape.
 pub(crate) fn load<B: LinAlg>(dst: &mut B::Mat, src: &DMatrix<f64>) {
     debug_assert_eq!(B::shape(dst), src.shape());
@@ -238,8 +273,16 @@ pub(crate) fn scale_cols<B: LinAlg + ?Sized>(a: &mut B::Mat, s: f64) {
 }
 
 /// In-place lower Cholesky `a = L Lᵀ` (reads the lower triangle, zeroes the strict upper one).
-/// Returns the reciprocal-condition estimate `(min Lᵢᵢ / max Lᵢᵢ)²`, or `None` if a pivot is not
+/// Returns the reciprocal-condition estimate `min_k L_kk² / a_kk`, or `None` if a pivot is not
 /// positive and finite.
+///
+/// `L_kk² / a_kk` is the share of `a_kk` not explained by the variables before `k` (the pivot
+/// of the Jacobi-scaled matrix `D^-1/2 a D^-1/2`, `D = diag(a)`), in (0, 1], 0 exactly when
+/// column `k` depends on the earlier ones. Unlike `(min Lᵢᵢ / max Lᵢᵢ)²` it does not change when
+/// a state is measured in other units: a sweep's `P` near `t_f` has blocks of order
+/// `(t_f - t)³ A⁻²` and `(t_f - t) A⁻²` (positions, velocities; `A` the mass matrix), a diagonal
+/// spread of 1e-6 per millisecond and the square of the inertia spread, which says nothing
+/// about singularity, and Cholesky's accuracy depends on the scaled matrix only.
 pub(crate) fn cholesky<B: LinAlg>(a: &mut B::Mat) -> Option<f64> {
     B::cholesky(a)
 }
@@ -247,8 +290,10 @@ pub(crate) fn cholesky<B: LinAlg>(a: &mut B::Mat) -> Option<f64> {
 /// [`cholesky`] on columns (the default of [`LinAlg::cholesky`]).
 pub(crate) fn cholesky_cols<B: LinAlg + ?Sized>(a: &mut B::Mat) -> Option<f64> {
     let (n, _) = B::shape(a);
-    let (mut dmin, mut dmax) = (f64::INFINITY, 0.0_f64);
+    let mut rc = 1.0_f64;
     for k in 0..n {
+        // Column k is untouched before step k: its diagonal is still a_kk.
+        let akk = get::<B>(a, k, k);
         // Left-looking on column k: a[k.., k] -= sum_{j<k} L[k.., j] L[k, j].
         for j in 0..k {
             let lkj = get::<B>(a, k, j);
@@ -263,9 +308,8 @@ pub(crate) fn cholesky_cols<B: LinAlg + ?Sized>(a: &mut B::Mat) -> Option<f64> {
         if !(d > 0.0 && d.is_finite()) {
             return None;
         }
+        rc = rc.min(d / akk);
         let l = d.sqrt();
-        dmin = dmin.min(l);
-        dmax = dmax.max(l);
         let col = B::col_mut(a, k);
         col[k] = l;
         for v in &mut col[k + 1..] {
@@ -275,7 +319,7 @@ pub(crate) fn cholesky_cols<B: LinAlg + ?Sized>(a: &mut B::Mat) -> Option<f64> {
             *v = 0.0;
         }
     }
-    Some(if n == 0 { 1.0 } else { (dmin / dmax).powi(2) })
+    Some(rc)
 }
 
 /// Solves `L Lᵀ X = B` in place (`b` becomes `X`), `l` from [`cholesky`].
