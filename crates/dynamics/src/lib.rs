@@ -34,7 +34,8 @@ pub use derivatives::{CostateHessian, Linearization, SecondOrder, StateSpace, Te
 pub use error::{DynamicsError, ModelError};
 pub use model::{
     Actuator, Body, BodySpec, ConsistencyWarning, Coulomb, CoulombMode, DhConvention, DhLink,
-    DhModelBuilder, JointKind, JointLimits, Model, ModelBuilder, from_urdf_file, from_urdf_str,
+    DhModelBuilder, JointKind, JointLimits, Model, ModelBuilder, UrdfWarning, from_urdf_file,
+    from_urdf_str,
 };
 pub use scalar::Real;
 pub use workspace::Workspace;

@@ -210,6 +210,7 @@ impl ModelBuilder {
             tool_body,
             tool,
             warnings: Vec::new(),
+            urdf_warnings: Vec::new(),
             torque_limits: Vec::new(),
             velocity_limits: Vec::new(),
             position_limits: Vec::new(),

@@ -12,7 +12,7 @@ pub use builder::{BodySpec, ModelBuilder};
 pub use consistency::ConsistencyWarning;
 pub use dh::{DhConvention, DhLink, DhModelBuilder};
 pub use joint::{Actuator, Coulomb, CoulombMode, JointKind, JointLimits};
-pub use urdf::{from_urdf_file, from_urdf_str};
+pub use urdf::{UrdfWarning, from_urdf_file, from_urdf_str};
 
 use crate::spatial::{CentralInertia, ConstXf, Inertia, Placement, Transform, Vec3};
 
@@ -52,6 +52,8 @@ pub struct Model {
     pub(crate) tool_body: usize,
     pub(crate) tool: Transform<f64>,
     pub(crate) warnings: Vec<ConsistencyWarning>,
+    /// What the URDF loader noticed (empty for other builders).
+    pub(crate) urdf_warnings: Vec<UrdfWarning>,
     pub(crate) torque_limits: Vec<f64>,
     pub(crate) velocity_limits: Vec<f64>,
     pub(crate) position_limits: Vec<[f64; 2]>,
@@ -126,9 +128,21 @@ impl Model {
         &self.warnings
     }
 
-    /// Link names.
+    /// What the URDF loader noticed in the file (links without inertial data, mimic joints);
+    /// empty for models not read from URDF.
+    pub fn urdf_warnings(&self) -> &[UrdfWarning] {
+        &self.urdf_warnings
+    }
+
+    /// Link names, in the order of the degrees of freedom.
     pub fn link_names(&self) -> impl Iterator<Item = &str> {
         self.bodies.iter().map(|b| b.name.as_str())
+    }
+
+    /// Joint names, in the order of the degrees of freedom: `q[i]` is the coordinate of joint
+    /// `joint_names().nth(i)` (for URDF models see [`from_urdf_str`] for the order).
+    pub fn joint_names(&self) -> impl Iterator<Item = &str> {
+        self.bodies.iter().map(|b| b.joint_name.as_str())
     }
 
     /// Armature (reflected rotor inertia) per joint.

@@ -9,11 +9,58 @@
 //! friction; `<limit>` becomes position (not for continuous), velocity and effort limits
 //! (0 or missing = unlimited). The tool frame is the last link of the tree (in depth-first
 //! order), so a trailing fixed `tool` link sets it.
+//!
+//! # Joint order
+//! Depth-first from the root link, each link's child joints in file order, a body numbered when
+//! its joint is visited (preorder): `q[i]` belongs to [`Model::joint_names`]`()[i]`. For the
+//! Panda: `panda_joint1..7, panda_finger_joint1, panda_finger_joint2`. This is Pinocchio's
+//! order for files whose sibling joints are written in name order (Pinocchio takes the tree from
+//! urdfdom, which keeps a link's child joints in a map sorted by joint name).
+//!
+//! # Warnings
+//! [`Model::urdf_warnings`] lists what loads but may not be what the file's author meant:
+//! a moving body without inertial data ([`UrdfWarning::NoInertial`]: a joint whose bodies have
+//! nothing on its axis makes the mass matrix singular), and a `<mimic>` joint, kept as an independent
+//! degree of freedom ([`UrdfWarning::MimicJoint`], Pinocchio's default).
 
 use super::{Actuator, BodySpec, Coulomb, JointKind, JointLimits, Model, ModelBuilder};
 use crate::error::ModelError;
 use crate::spatial::{Inertia, Mat3, Transform, Vec3};
 use std::collections::HashMap;
+
+/// Something a URDF file loads with that may not be what its author meant
+/// ([`Model::urdf_warnings`]; module docs).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum UrdfWarning {
+    /// A link carried by a moving joint has no inertial data (no `<inertial>`, or zero mass
+    /// and inertia), nor has any link fixed to it: a massless body.
+    NoInertial {
+        /// Link name (the body's link, the child of its moving joint).
+        link: String,
+    },
+    /// A joint with `<mimic>`, kept as an independent joint.
+    MimicJoint {
+        /// Joint name.
+        joint: String,
+        /// The joint it mimics in the file.
+        mimicked: String,
+    },
+}
+
+impl std::fmt::Display for UrdfWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::NoInertial { link } => write!(
+                f,
+                "link `{link}` has no <inertial> (nor any link fixed to it): a massless body (a joint carrying only massless bodies makes the mass matrix singular)"
+            ),
+            Self::MimicJoint { joint, mimicked } => write!(
+                f,
+                "joint `{joint}` mimics `{mimicked}`: kept as an independent joint (the mimic relation is ignored)"
+            ),
+        }
+    }
+}
 
 /// Reads and builds a URDF file. Errors name the offending link or joint; a missing file is
 /// [`ModelError::MissingFile`].
@@ -137,76 +184,92 @@ fn build(robot: &urdf_rs::Robot) -> Result<Model, ModelError> {
             });
         }
     };
-    // Depth-first walk: each link is attached to a moving body (None = base) at `body_m_link`.
+    // Depth-first walk in Pinocchio's order: a joint's body gets its index when the joint is
+    // visited (preorder), and a link's child joints are visited in file order, so siblings and
+    // their subtrees come out in the order they are written. Each pending joint carries the
+    // moving body its parent link is attached to (None = base) and the parent link's frame in
+    // that body's joint frame (`body_m_link`).
     struct Pending {
         spec: BodySpec,
         inertia: Inertia<f64>,
     }
+    let mut children: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
+    for j in &robot.joints {
+        children.entry(j.parent.link.as_str()).or_default().push(j);
+    }
+    let child_joints = |link: &str| children.get(link).map(Vec::as_slice).unwrap_or(&[]);
     let mut bodies: Vec<Pending> = Vec::new();
-    let mut visited = 0usize;
+    let mut warnings: Vec<UrdfWarning> = Vec::new();
+    let mut visited = 1usize;
     let mut last: (Option<usize>, Transform<f64>) = (None, Transform::identity());
-    let mut stack: Vec<(&str, Option<usize>, Transform<f64>)> =
-        vec![(root.name.as_str(), None, Transform::identity())];
-    while let Some((link, body, body_m_link)) = stack.pop() {
+    // A stack of joints still to visit; pushed in reverse so the first child pops first.
+    let mut stack: Vec<(&urdf_rs::Joint, Option<usize>, Transform<f64>)> = child_joints(&root.name)
+        .iter()
+        .rev()
+        .map(|j| (*j, None, Transform::identity()))
+        .collect();
+    while let Some((j, body, body_m_link)) = stack.pop() {
         visited += 1;
-        last = (body, body_m_link);
-        let children: Vec<&urdf_rs::Joint> = robot
-            .joints
-            .iter()
-            .filter(|j| j.parent.link == link)
-            .collect();
-        // Push in reverse so the first child is visited first.
-        for j in children.into_iter().rev() {
-            let child = j.child.link.as_str();
-            let placement = body_m_link * pose(&j.origin);
-            let kind = match j.joint_type {
-                urdf_rs::JointType::Fixed => None,
-                urdf_rs::JointType::Prismatic => Some(JointKind::Prismatic),
-                _ => Some(JointKind::Revolute),
-            };
-            match kind {
-                None => {
-                    if let Some(b) = body {
-                        bodies[b].inertia += placement.act_inertia(&inertias[child]);
-                    }
-                    stack.push((child, body, placement));
+        let child = j.child.link.as_str();
+        let placement = body_m_link * pose(&j.origin);
+        let kind = match j.joint_type {
+            urdf_rs::JointType::Fixed => None,
+            urdf_rs::JointType::Prismatic => Some(JointKind::Prismatic),
+            _ => Some(JointKind::Revolute),
+        };
+        // The child link's body and its frame in that body's joint frame.
+        let (child_body, body_m_child) = match kind {
+            None => {
+                if let Some(b) = body {
+                    bodies[b].inertia += placement.act_inertia(&inertias[child]);
                 }
-                Some(kind) => {
-                    let lim = &j.limit;
-                    let continuous = matches!(j.joint_type, urdf_rs::JointType::Continuous);
-                    let unlimited = |v: f64| if v > 0.0 { v } else { f64::INFINITY };
-                    let limits = JointLimits {
-                        position: if continuous {
-                            [f64::NEG_INFINITY, f64::INFINITY]
-                        } else {
-                            [lim.lower, lim.upper]
-                        },
-                        velocity: unlimited(lim.velocity),
-                        torque: unlimited(lim.effort),
-                    };
-                    let actuator = match &j.dynamics {
-                        Some(d) => Actuator {
-                            armature: 0.0,
-                            viscous: d.damping,
-                            coulomb: Coulomb::symmetric(d.friction),
-                        },
-                        None => Actuator::default(),
-                    };
-                    let mut spec = BodySpec::new(child);
-                    spec.joint_name = j.name.clone();
-                    spec.parent = body.map(|b| bodies[b].spec.name.clone());
-                    spec.kind = kind;
-                    spec.axis = j.axis.xyz.0;
-                    spec.placement = placement;
-                    spec.actuator = actuator;
-                    spec.limits = limits;
-                    bodies.push(Pending {
-                        spec,
-                        inertia: inertias[child],
-                    });
-                    stack.push((child, Some(bodies.len() - 1), Transform::identity()));
-                }
+                (body, placement)
             }
+            Some(kind) => {
+                if let Some(mimic) = &j.mimic {
+                    warnings.push(UrdfWarning::MimicJoint {
+                        joint: j.name.clone(),
+                        mimicked: mimic.joint.clone(),
+                    });
+                }
+                let lim = &j.limit;
+                let continuous = matches!(j.joint_type, urdf_rs::JointType::Continuous);
+                let unlimited = |v: f64| if v > 0.0 { v } else { f64::INFINITY };
+                let limits = JointLimits {
+                    position: if continuous {
+                        [f64::NEG_INFINITY, f64::INFINITY]
+                    } else {
+                        [lim.lower, lim.upper]
+                    },
+                    velocity: unlimited(lim.velocity),
+                    torque: unlimited(lim.effort),
+                };
+                let actuator = match &j.dynamics {
+                    Some(d) => Actuator {
+                        armature: 0.0,
+                        viscous: d.damping,
+                        coulomb: Coulomb::symmetric(d.friction),
+                    },
+                    None => Actuator::default(),
+                };
+                let mut spec = BodySpec::new(child);
+                spec.joint_name = j.name.clone();
+                spec.parent = body.map(|b| bodies[b].spec.name.clone());
+                spec.kind = kind;
+                spec.axis = j.axis.xyz.0;
+                spec.placement = placement;
+                spec.actuator = actuator;
+                spec.limits = limits;
+                bodies.push(Pending {
+                    spec,
+                    inertia: inertias[child],
+                });
+                (Some(bodies.len() - 1), Transform::identity())
+            }
+        };
+        last = (child_body, body_m_child);
+        for c in child_joints(child).iter().rev() {
+            stack.push((*c, child_body, body_m_child));
         }
     }
     if visited != robot.links.len() {
@@ -221,6 +284,16 @@ fn build(robot: &urdf_rs::Robot) -> Result<Model, ModelError> {
     if bodies.is_empty() {
         return Err(ModelError::Empty);
     }
+    // A moving body whose link, and every link fixed to it, has no inertial data is massless;
+    // massless frame links fixed to a massive one (a flange, a tool point) are not reported.
+    for p in &bodies {
+        let i = &p.inertia;
+        if i.mass == 0.0 && i.rot_origin.0.iter().flatten().all(|v| *v == 0.0) {
+            warnings.push(UrdfWarning::NoInertial {
+                link: p.spec.name.clone(),
+            });
+        }
+    }
     let mut builder = ModelBuilder::new();
     for p in &bodies {
         let mut spec = p.spec.clone();
@@ -233,7 +306,9 @@ fn build(robot: &urdf_rs::Robot) -> Result<Model, ModelError> {
         (Some(b), t) => (b, t),
         (None, _) => (bodies.len() - 1, Transform::identity()),
     };
-    builder
+    let mut model = builder
         .tool(bodies[tool_body].spec.name.clone(), tool)
-        .build()
+        .build()?;
+    model.urdf_warnings = warnings;
+    Ok(model)
 }
