@@ -150,7 +150,7 @@ const MAX_STIFF_STEPS: f64 = 1e6;
 /// `J = SD - Mᵀ`, whose eigenvalues are minus those of `M - DS`; `R`, `W` and the quadrature
 /// `Q` follow `J` too), whose eigenvalues are `λᵢ(J) + λⱼ(J)`, so `ρ ≤ 2 ‖T J T⁻¹‖₁` for any
 /// diagonal `T`: here the balancing one, so that the bound does not grow when a state is
-/// measured in other units. Near the quasi-steady value `‖PE‖ ~ sqrt(‖D‖‖E‖)`, the optimal
+/// measured in other units; and, ahead of the state, by the quasi-steady `2 (‖M‖ + sqrt(ρ(DE)))`. Near the quasi-steady value `‖PE‖ ~ sqrt(‖D‖‖E‖)`, the optimal
 /// closed loop's fastest pole: for a light distal body `D = G H_ττ⁻¹ Gᵀ ~ A⁻² / r` is large
 /// (the rigid PUMA-560's wrist: `ρ ≈ 1e5 /s`), and classical RK4 is stable only for
 /// `h ρ < 2.78`.
@@ -161,8 +161,20 @@ fn stiffness<B: LinAlg>(c: &Coeffs<B>, w: &mut RhsWork<B>, inverse: bool) -> f64
         la::transpose_into::<B>(&mut w.f, &c.mm);
         la::add_scaled::<B>(&mut w.bal, &w.sd, -1.0, &w.f);
     }
-    2.0 * la::balanced_norm1::<B>(&mut w.bal, 4)
+    let now = la::balanced_norm1::<B>(&mut w.bal, BALANCING_SWEEPS);
+    // From `P = 0` at `t_f` the fast modes of `P` settle within one step of a coarse grid, so
+    // the state at a step's start does not see the stiffness the step runs into. `P` grows
+    // toward the quasi-steady value where `P E P ≈ D`, `ρ(PE) ≈ sqrt(ρ(DE))` (in the scalar case
+    // exactly), so that value bounds the rate ahead.
+    la::copy::<B>(&mut w.bal, &c.mm);
+    let m = la::balanced_norm1::<B>(&mut w.bal, BALANCING_SWEEPS);
+    B::mul(&mut w.bal, false, 1.0, &c.d, false, &c.e);
+    let de = la::balanced_norm1::<B>(&mut w.bal, BALANCING_SWEEPS);
+    2.0 * now.max(m + de.sqrt())
 }
+
+/// Passes of Osborne's balancing in [`stiffness`].
+const BALANCING_SWEEPS: usize = 4;
 
 /// Eq. (34)-(36): `Ṡ = -MᵀS - SM + SDS - E`, `Ṙ = (SD - Mᵀ)R`, `Q̇ = RᵀDR`.
 fn rhs<B: LinAlg>(c: &Coeffs<B>, y: &Srq<B>, w: &mut RhsWork<B>, dy: &mut Srq<B>) {
