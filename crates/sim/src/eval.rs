@@ -1,7 +1,8 @@
 //! `dualtrack eval`: dynamics and derivatives at user points, as JSON.
 //!
 //! Input `{"points": [{"q": [..], "qd": [..], "qdd": [..]}, ...]}` (other fields ignored, so the
-//! reference vectors file is valid input). Output `{"points": [...]}` in input order with `tau`,
+//! reference vectors file is valid input). Output `{"joint_names": [..], "points": [...]}`, the
+//! joint names in the order of the entries, the points in input order with `tau`,
 //! `mass_matrix`, `gravity`, `coriolis`, `dtau_dq`, `dtau_dqd`, `ddq_dq`, `ddq_dqd`, `minv`
 //! and, with `--second-order`, `d2tau_dq2`, `d2tau_dq_dqd`, `d2tau_dqd2`, `dM_dq`.
 //! Conventions of `shared/reference/README.md`: `J[i][j] = d out_i / d x_j`; tensors
@@ -105,6 +106,9 @@ pub struct EvalPoint {
 /// The output file.
 #[derive(Debug, Clone, Serialize)]
 pub struct EvalOutput {
+    /// The model's joint names in the order of every vector's entries and every matrix's rows
+    /// and columns ([`Model::joint_names`]).
+    pub joint_names: Vec<String>,
     /// Points in input order.
     pub points: Vec<EvalPoint>,
 }
@@ -156,5 +160,8 @@ pub fn evaluate(model: &Model, points: &[Point], second_order: bool) -> Result<E
         }
         out.push(e);
     }
-    Ok(EvalOutput { points: out })
+    Ok(EvalOutput {
+        joint_names: model.joint_names().map(str::to_owned).collect(),
+        points: out,
+    })
 }

@@ -109,6 +109,21 @@ fn load(path: &Option<PathBuf>, method: Option<Method>) -> Result<Scenario> {
     Ok(s)
 }
 
+/// Prints what the URDF loader noticed in the robot's file (links without inertial data, mimic
+/// joints) on standard error; the run goes on.
+fn warn_about(robot: &str, model: &dynamics::Model) {
+    for w in model.urdf_warnings() {
+        eprintln!("dualtrack: warning: {robot}: {w}");
+    }
+}
+
+/// The scenario's robot, its URDF warnings printed.
+fn robot_of(s: &Scenario) -> Result<ModelRobot> {
+    let robot = ModelRobot::from_spec(&s.robot)?;
+    warn_about(&s.robot.name, &robot.full);
+    Ok(robot)
+}
+
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Run {
@@ -117,7 +132,7 @@ fn run(cli: Cli) -> Result<()> {
             method,
         } => {
             let s = load(&scenario, method)?;
-            let robot = ModelRobot::from_spec(&s.robot)?;
+            let robot = robot_of(&s)?;
             let res = study::run_study(&s, &robot, true)?;
             output::write_all(&res, &out)?;
             print!("{}", output::summary(&res, &out));
@@ -128,7 +143,7 @@ fn run(cli: Cli) -> Result<()> {
             output,
         } => {
             let s = load(&scenario, method)?;
-            let robot = ModelRobot::from_spec(&s.robot)?;
+            let robot = robot_of(&s)?;
             let nominal = study::prepare(&s, &robot)?;
             let sched = gains::gain_schedule(&robot.control, &s, &nominal, s.cost.method)?;
             let json = sched
@@ -154,6 +169,7 @@ fn run(cli: Cli) -> Result<()> {
                 SimError::Invalid { message, .. } => SimError::invalid("--robot", message),
                 e => e,
             })?;
+            warn_about(&robot, &full);
             let m = match model {
                 ModelKind::Rigid => full.rigid(),
                 ModelKind::Full => full,
@@ -180,7 +196,7 @@ fn run(cli: Cli) -> Result<()> {
             tolerance,
         } => {
             let s = load(&scenario, None)?;
-            let robot = ModelRobot::from_spec(&s.robot)?;
+            let robot = robot_of(&s)?;
             let opts = montecarlo::StudyOptions {
                 samples,
                 seed,

@@ -40,7 +40,10 @@ pub struct Scenario {
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct RobotSpec {
-    /// `puma560` or a path to a URDF file.
+    /// `puma560` or a path to a URDF file (ending in `.urdf`). A relative path in a scenario
+    /// read by [`Scenario::from_file`] is relative to the scenario file's folder (it is joined
+    /// to that folder when the file is read); in TOML text ([`Scenario::from_toml`]), to the
+    /// working directory.
     pub name: String,
     /// Control model includes the motor armature (reflected inertia).
     #[serde(default = "yes")]
@@ -48,6 +51,18 @@ pub struct RobotSpec {
     /// Control model includes joint friction.
     #[serde(default)]
     pub friction: bool,
+}
+
+impl RobotSpec {
+    /// `name` with a relative URDF path joined to `folder` (other names unchanged).
+    fn resolved_name(&self, folder: &std::path::Path) -> String {
+        let path = std::path::Path::new(&self.name);
+        if self.name.ends_with(".urdf") && path.is_relative() {
+            folder.join(path).display().to_string()
+        } else {
+            self.name.clone()
+        }
+    }
 }
 
 fn yes() -> bool {
@@ -255,13 +270,17 @@ impl Scenario {
         Self::from_toml(BUILTIN_PAPER)
     }
 
-    /// Reads and parses a scenario file.
+    /// Reads and parses a scenario file; a relative URDF path in `robot.name` is taken relative
+    /// to the file's folder, so the scenario runs from any working directory.
     pub fn from_file(path: &std::path::Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| SimError::Io {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;
-        Self::from_toml(&text)
+        let mut s = Self::from_toml(&text)?;
+        let folder = path.parent().unwrap_or(std::path::Path::new(""));
+        s.robot.name = s.robot.resolved_name(folder);
+        Ok(s)
     }
 
     /// Checks everything that does not need the robot model, given its number of joints `n`,

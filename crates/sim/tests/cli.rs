@@ -204,3 +204,72 @@ fn invalid_scenario_exits_with_code_2_naming_the_key() {
     assert!(!dir.join("g.json").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+const SHARED_ROBOTS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/robots");
+
+/// `eval` on the Panda: the output names the joints in the order of its entries (Pinocchio's,
+/// as in the points file), and the mimic finger is reported on standard error.
+#[test]
+fn eval_names_the_joints_and_reports_urdf_warnings() {
+    let dir = tmp("names");
+    let out = dir.join("out.json");
+    let points = format!("{SHARED_ROBOTS}/panda_points.json");
+    let o = exe()
+        .args(["eval", "--robot", &format!("{SHARED_ROBOTS}/panda.urdf")])
+        .args(["--model", "rigid", "--input", &points])
+        .arg("--output")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let ours: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let file: Value = serde_json::from_str(&std::fs::read_to_string(&points).unwrap()).unwrap();
+    assert_eq!(ours["joint_names"], file["joint_names"]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("warning") && stderr.contains("`panda_finger_joint2` mimics"),
+        "{stderr}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A scenario naming `arm.urdf` finds it next to itself, from any working directory, whether
+/// the scenario's own path is given relative or absolute.
+#[test]
+fn scenario_paths_are_relative_to_the_scenario_file() {
+    let dir = tmp("paths");
+    let sub = dir.join("arm");
+    std::fs::create_dir_all(&sub).unwrap();
+    std::fs::write(sub.join("arm.urdf"), puma560::URDF).unwrap();
+    let text = dualtrack_sim::scenario::BUILTIN_PAPER
+        .replace(r#"name = "puma560""#, r#"name = "arm.urdf""#)
+        .replace("armature = true", "armature = false")
+        .replace("rate_hz = 1000.0", "rate_hz = 100.0");
+    assert!(text.contains("arm.urdf"));
+    std::fs::write(sub.join("scenario.toml"), text).unwrap();
+    let elsewhere = dir.join("elsewhere");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    for (cwd, scenario) in [
+        (&dir, PathBuf::from("arm/scenario.toml")),
+        (&elsewhere, sub.join("scenario.toml")),
+    ] {
+        let out = dir.join("g.json");
+        let _ = std::fs::remove_file(&out);
+        let o = exe()
+            .current_dir(cwd)
+            .arg("gains")
+            .arg(&scenario)
+            .args(["--method", "discrete", "--output"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{}: {}",
+            scenario.display(),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(out.exists());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
