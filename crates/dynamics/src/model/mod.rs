@@ -16,7 +16,7 @@ pub use dh::{DhConvention, DhLink, DhModelBuilder};
 pub use joint::{Actuator, Coulomb, CoulombMode, JointKind, JointLimits};
 pub use kernel::Kernel;
 pub(crate) use kernel::SecondPass;
-pub use urdf::{from_urdf_file, from_urdf_str};
+pub use urdf::{UrdfWarning, from_urdf_file, from_urdf_str};
 
 use crate::spatial::{CentralInertia, ConstXf, Inertia, Placement, Transform, Vec3};
 
@@ -61,6 +61,8 @@ pub struct Model {
     pub(crate) tool_body: usize,
     pub(crate) tool: Transform<f64>,
     pub(crate) warnings: Vec<ConsistencyWarning>,
+    /// What the URDF loader noticed (empty for other builders).
+    pub(crate) urdf_warnings: Vec<UrdfWarning>,
     pub(crate) torque_limits: Vec<f64>,
     pub(crate) velocity_limits: Vec<f64>,
     pub(crate) position_limits: Vec<[f64; 2]>,
@@ -137,7 +139,13 @@ impl Model {
         &self.warnings
     }
 
-    /// Link names.
+    /// What the URDF loader noticed in the file (links without inertial data, mimic joints);
+    /// empty for models not read from URDF.
+    pub fn urdf_warnings(&self) -> &[UrdfWarning] {
+        &self.urdf_warnings
+    }
+
+    /// Link names, in the order of the degrees of freedom.
     pub fn link_names(&self) -> impl Iterator<Item = &str> {
         self.bodies.iter().map(|b| b.name.as_str())
     }
@@ -145,6 +153,12 @@ impl Model {
     /// The kernels this model's passes run, chosen when it was built.
     pub fn kernel(&self) -> Kernel {
         self.kernel
+    }
+
+    /// Joint names, in the order of the degrees of freedom: `q[i]` is the coordinate of joint
+    /// `joint_names().nth(i)` (for URDF models see [`from_urdf_str`] for the order).
+    pub fn joint_names(&self) -> impl Iterator<Item = &str> {
+        self.bodies.iter().map(|b| b.joint_name.as_str())
     }
 
     /// Armature (reflected rotor inertia) per joint.
