@@ -530,6 +530,33 @@ pub(crate) fn central_mul<const W: usize, const H: usize>(
     }
 }
 
+/// `f = I a + v x* I v` about the centre of mass (see `chain_pass::body_force`), `hv` a
+/// temporary: `hv = (I_c w, m u_c)`, `f_l = m a_c + w x m u_c`,
+/// `n = I_c alpha + w x I_c w + c x f_l`.
+#[inline(always)]
+pub(crate) fn body_force<const W: usize, const H: usize>(
+    inertia: &CentralInertia,
+    v: &Sv<W, H>,
+    a: &Sv<W, H>,
+    hv: &mut Sv<W, H>,
+    f: &mut Sv<W, H>,
+) {
+    central_mul(inertia, v, hv);
+    central_mul(inertia, a, f);
+    for r in 0..3 {
+        let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
+        // (x x y)_r = x_r1 y_r2 - x_r2 y_r1.
+        f[r].add_mul_diff([(&v[r1], &hv[r2])], [(&v[r2], &hv[r1])]);
+        f[3 + r].add_mul_diff([(&v[r1], &hv[3 + r2])], [(&v[r2], &hv[3 + r1])]);
+    }
+    let (n, fl) = f.split_at_mut(3);
+    let cx = Mat3::skew(&inertia.com).0;
+    let fl = [&fl[0], &fl[1], &fl[2], &fl[0], &fl[1], &fl[2]];
+    for (r, nr) in n.iter_mut().enumerate() {
+        set_lin::<true, W, H, W, H>(nr, row2(&cx, &[[0.0; 3]; 3], r), fl);
+    }
+}
+
 /// The base's acceleration in a root body's frame before its joint: at rest, accelerating by
 /// `-g` (gravity enters as a base acceleration), so `a = (0, R^T (-g))`.
 #[inline(always)]
@@ -766,22 +793,7 @@ fn forward_body<
     nqdk.add_mul_to::<KD, W, H>(&v[0], &mut a[1]);
     qdk.add_mul_to::<KD, W, H>(&v[4], &mut a[3]);
     nqdk.add_mul_to::<KD, W, H>(&v[3], &mut a[4]);
-    // f = I a + v x* I v about the centre of mass (see `chain_pass::body_force`):
-    // hv = (I_c w, m u_c), f_l = m a_c + w x m u_c, n = I_c alpha + w x I_c w + c x f_l.
-    central_mul(inertia, v, hv);
-    central_mul(inertia, a, f);
-    for r in 0..3 {
-        let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
-        // (x x y)_r = x_r1 y_r2 - x_r2 y_r1.
-        f[r].add_mul_diff([(&v[r1], &hv[r2])], [(&v[r2], &hv[r1])]);
-        f[3 + r].add_mul_diff([(&v[r1], &hv[3 + r2])], [(&v[r2], &hv[3 + r1])]);
-    }
-    let (n, fl) = f.split_at_mut(3);
-    let cx = Mat3::skew(&inertia.com).0;
-    let fl = [&fl[0], &fl[1], &fl[2], &fl[0], &fl[1], &fl[2]];
-    for (r, nr) in n.iter_mut().enumerate() {
-        set_lin::<true, W, H, W, H>(nr, row2(&cx, &[[0.0; 3]; 3], r), fl);
-    }
+    body_force(inertia, v, a, hv, f);
     // v and a: prefix only (their tails stay zero, see `Chain2Buffers`), and only for a child
     // other than i + 1; f: zero-padded.
     if full {

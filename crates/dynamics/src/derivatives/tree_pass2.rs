@@ -27,12 +27,12 @@
 //! derivative is that of the arithmetic rules of `Taylor2`, nothing written by hand.
 
 use super::chain_pass2::{
-    OneHot2, Scratch, Sv, act_inv_motion, base_acceleration, central_mul, row2, set_lin,
+    OneHot2, Scratch, Sv, act_inv_motion, base_acceleration, body_force, row2, set_lin,
 };
 use super::motor::motor_torque;
 use super::types::SecondOrder;
 use crate::model::{Body, JointKind, Model};
-use crate::spatial::{CentralInertia, Mat3, Placement};
+use crate::spatial::{CentralInertia, Placement};
 use dual::{Dual, Taylor2, tri};
 
 /// Most joints whose directions one pass carries.
@@ -407,21 +407,7 @@ fn forward_body<const W: usize, const H: usize>(
             nqdk.add_mul_to_dir::<W, H>(kd, &v[0], &mut a[4]);
         }
     }
-    // f = I a + v x* I v about the centre of mass (see `chain_pass::body_force`):
-    // hv = (I_c w, m u_c), f_l = m a_c + w x m u_c, n = I_c alpha + w x I_c w + c x f_l.
-    central_mul(inertia, v, hv);
-    central_mul(inertia, a, f);
-    for r in 0..3 {
-        let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
-        f[r].add_mul_diff([(&v[r1], &hv[r2])], [(&v[r2], &hv[r1])]);
-        f[3 + r].add_mul_diff([(&v[r1], &hv[3 + r2])], [(&v[r2], &hv[3 + r1])]);
-    }
-    let (nf, fl) = f.split_at_mut(3);
-    let cx = Mat3::skew(&inertia.com).0;
-    let fl = [&fl[0], &fl[1], &fl[2], &fl[0], &fl[1], &fl[2]];
-    for (r, nr) in nf.iter_mut().enumerate() {
-        set_lin::<true, W, H, W, H>(nr, row2(&cx, &[[0.0; 3]; 3], r), fl);
-    }
+    body_force(inertia, v, a, hv, f);
     // v, a for the children (read through the prefix of their own, wider or equal, width).
     let next_is_child = model.bodies.get(i + 1).is_some_and(|c| c.parent == Some(i));
     if next_is_child || model.has_other_child[i] {
