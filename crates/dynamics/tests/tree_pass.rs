@@ -102,3 +102,42 @@ fn each_model_gets_its_kernel() {
     );
     assert_eq!(model(&as_chain(gens.clone()), false).kernel(), Kernel::Tree);
 }
+
+/// One workspace handed two models of the same dof whose second-order kernels differ (the
+/// chain pass, then the tree passes, then the chain pass again) gives each model's tensors.
+#[test]
+fn a_workspace_follows_models_with_other_kernels() {
+    let gens: Vec<Gen> = (0..6)
+        .map(|i| Gen {
+            parent: 0.0,
+            prismatic: i == 5,
+            axis_kind: (i % 3) as u8,
+            dir: [0.0, 1.0, 0.0],
+            rpy: [0.3 * i as f64, 0.1, 0.0],
+            xyz: [0.0, 0.1, 0.2],
+            mass: 1.0 + i as f64,
+            com: [0.0, 0.05, 0.1],
+            moments: [0.1, 0.1, 0.5],
+            axes: [0.0; 3],
+            act: [0.1; 4],
+        })
+        .collect();
+    let mut revolute = gens.clone();
+    revolute[5].prismatic = false;
+    let (chain, tree) = (
+        model(&as_chain(revolute), false),
+        model(&as_chain(gens), false),
+    );
+    assert_eq!(chain.kernel(), Kernel::Revolute6);
+    assert_eq!(tree.kernel(), Kernel::Tree);
+    let (q, qd, qdd) = ([0.3; 6], [-0.2; 6], [0.5; 6]);
+    let mut shared = Workspace::new(&chain);
+    for m in [&chain, &tree, &chain] {
+        let got = shared.second_order(m, &q, &qd, &qdd).unwrap().clone();
+        let want = Workspace::new(m)
+            .second_order_nested(m, &q, &qd, &qdd)
+            .unwrap()
+            .clone();
+        assert!(tensors_rel(&got, &want) < 1e-11, "{:?}", m.kernel());
+    }
+}

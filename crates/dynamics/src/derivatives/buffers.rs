@@ -6,7 +6,7 @@ use super::seed::{HYPER_WIDTH, Hyper, Tangent};
 use super::tree_pass2::TreeBuffers;
 use super::types::{CostateHessian, Linearization, SecondOrder, StateSpace};
 use crate::data::Data;
-use crate::model::{Model, SecondPass};
+use crate::model::Model;
 use dual::Dual;
 
 /// Everything the derivative passes need, allocated once per model size.
@@ -64,19 +64,14 @@ pub(crate) struct SecondBuffers {
 }
 
 impl DerivativeBuffers {
-    /// The second-order state, allocated on first use (the passes' buffers for the
-    /// model's kernel only).
+    /// The second-order state, allocated on first use. Both passes' buffers are sized for
+    /// `n`: a workspace may be handed another model of the same dof whose kernel differs.
     pub(crate) fn second(&mut self, model: &Model) -> &mut SecondBuffers {
         self.second.get_or_insert_with(|| {
             let n = model.dof();
-            let (chain, tree) = match model.kernel.second() {
-                SecondPass::Chain => (n, 0),
-                SecondPass::Tree => (0, n),
-                SecondPass::Nested => (0, 0),
-            };
             Box::new(SecondBuffers {
-                chain2: Chain2Buffers::new(chain),
-                tree: TreeBuffers::new(tree),
+                chain2: Chain2Buffers::new(n),
+                tree: TreeBuffers::new(n),
                 so: SecondOrder::zeros(n),
             })
         })
