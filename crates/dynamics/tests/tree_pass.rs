@@ -3,7 +3,8 @@
 //! hyper-dual passes (`Workspace::second_order_nested`), on random trees and chains of up to
 //! 14 bodies with revolute and prismatic joints about z, -x and arbitrary axes: more joints
 //! than one pass carries, so the plans of several passes (chunk pairs, merged paths) are
-//! exercised. And which kernel each kind of model gets.
+//! exercised; the first-order chain pass on the same trees against the generic dual RNEA. And
+//! which kernel each kind of model gets.
 
 mod common;
 use common::tensors_rel;
@@ -49,6 +50,60 @@ proptest! {
             let b = slow.second_order_nested(&m, q, qd, qdd).unwrap();
             let e = tensors_rel(&a, b);
             prop_assert!(e < 1e-11, "{:?}: {e:e}", m.kernel());
+        }
+    }
+}
+
+/// `tau`, `B` and `C` (column-major) by the generic RNEA on one dual over all of `(q, qd)`.
+fn generic_linearization(
+    m: &dynamics::Model,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    type D = dual::Dual<f64, 28>;
+    let n = m.dof();
+    let dq: Vec<D> = (0..n).map(|i| D::variable(q[i], i)).collect();
+    let dqd: Vec<D> = (0..n).map(|i| D::variable(qd[i], n + i)).collect();
+    let dqdd: Vec<D> = qdd.iter().map(|&x| D::constant(x)).collect();
+    let mut data = dynamics::Data::<D>::new(m);
+    let tau = dynamics::algorithm::rnea(m, &mut data, &dq, &dqd, &dqdd).unwrap();
+    let (mut b, mut c) = (vec![0.0; n * n], vec![0.0; n * n]);
+    for i in 0..n {
+        for j in 0..n {
+            c[j * n + i] = tau[i].eps[j];
+            b[j * n + i] = tau[i].eps[n + j];
+        }
+    }
+    (tau.iter().map(|t| t.re).collect(), b, c)
+}
+
+fn rel(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(1.0f64, |s, x| s.max(x.abs()));
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |e, (x, y)| e.max((x - y).abs()))
+        / scale
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(40))]
+
+    /// The first-order chain pass on trees (widths that follow the ancestors and the subtree,
+    /// prismatic joints, up to three chunks whose later ones reuse the first one's plain
+    /// values), one workspace across states: `Workspace::linearize` equals the generic dual
+    /// RNEA to rounding.
+    #[test]
+    fn tree_linearization_matches_generic_duals((gens, smooth, chain, states) in cases()) {
+        let gens = if chain { as_chain(gens) } else { gens };
+        let m = model(&gens, smooth);
+        let mut ws = Workspace::new(&m);
+        for [q, qd, qdd] in &states {
+            let lin = ws.linearize(&m, q, qd, qdd).unwrap();
+            let (tau, b, c) = generic_linearization(&m, q, qd, qdd);
+            prop_assert!(rel(&lin.tau, &tau) < 1e-13);
+            prop_assert!(rel(lin.b.as_slice(), &b) < 1e-13, "B {:?} vs {:?}", lin.b.as_slice(), b);
+            prop_assert!(rel(lin.c.as_slice(), &c) < 1e-13, "C {:?} vs {:?}", lin.c.as_slice(), c);
         }
     }
 }

@@ -9,8 +9,9 @@
 //! the chunk), 48 of the 72 dense body-widths for six joints. The exact widths 2, 4, ..., 12 do
 //! less arithmetic (42) but need six builds of the body code instead of three, and measured
 //! slower: here less code ran faster than less arithmetic (BENCHMARKS.md, "Smaller code").
-//! The backward pass accumulates the subtree forces and needs every direction
-//! (`Dual<f64, 12>`), one build for all bodies.
+//! The backward pass accumulates the subtree forces: body `i`'s force and `tau_i` lie in the
+//! prefix of its own and its subtree's forward widths (on a tree, a body beside the chunk's
+//! branch runs narrow or on plain values), rounded the same way.
 //!
 //! Joint rotations and joint rates are [`OneHot`] duals (`cos q_i`, `sin q_i`, `qd_i` have one
 //! nonzero derivative, on a lane chosen at run time), so `Rz(q_i)` and `v x S qd_i` cost a
@@ -50,8 +51,17 @@ pub(crate) struct ChainBuffers {
     /// `(sin q_i, cos q_i)` of a revolute joint, `(q_i, q_i)` of a prismatic one, as one-hot
     /// duals.
     rot: Vec<(OneHot, OneHot)>,
+    /// `(sin q_i, cos q_i)` of every joint, set once per `q` by [`ChainBuffers::set_angles`]
+    /// for all the chunks' passes.
+    sin_cos: Vec<(f64, f64)>,
     /// Each body's forward-pass width in the current chunk.
     width: Vec<usize>,
+    /// Each body's backward-pass width: its own and its subtree's forward widths.
+    sub: Vec<usize>,
+    /// The plain values of each body's own force and of the force it sends to its parent, from
+    /// the chunk at `j0 = 0`, for the later chunks' bodies that no direction reaches.
+    own_f: Vec<Force<f64>>,
+    trans_f: Vec<Force<f64>>,
     /// `tau` of the last pass.
     pub(crate) tau: Vec<Tangent>,
 }
@@ -63,8 +73,21 @@ impl ChainBuffers {
             a: vec![Motion::zeros(); n],
             f: vec![Force::zeros(); n],
             rot: vec![(OneHot::variable(0.0, 0), OneHot::variable(1.0, 0)); n],
+            sin_cos: vec![(0.0, 1.0); n],
             width: vec![0; n],
+            sub: vec![0; n],
+            own_f: vec![Force::zeros(); n],
+            trans_f: vec![Force::zeros(); n],
             tau: vec![Tangent::constant(0.0); n],
+        }
+    }
+}
+
+impl ChainBuffers {
+    /// The joint angles' sines and cosines for [`chain_rnea`] at `q`.
+    pub(crate) fn set_angles(&mut self, q: &[f64]) {
+        for (sc, &x) in self.sin_cos.iter_mut().zip(q) {
+            *sc = x.sin_cos();
         }
     }
 }
@@ -83,7 +106,8 @@ pub(crate) fn q_direction(i: usize, j0: usize) -> usize {
 simd::dispatched! {
     /// `tau(q, qd, qdd)` on `Dual<f64, 12>` with the derivatives along the joints `j0 .. j0 + 6`
     /// (interleaved, see the module doc) into `buf.tau`. `motor` adds armature and friction.
-    /// Requires [`applies`]. Built for each instruction set, run in the CPU's best ([`simd`]),
+    /// Requires [`applies`], and `buf.set_angles(q)` first; a call with `j0 > 0` reuses the
+    /// plain values of the last call with `j0 = 0`, which must have had the same state. Built for each instruction set, run in the CPU's best ([`simd`]),
     /// bit for bit the baseline's.
     pub(crate) fn chain_rnea['a][](
         model: &'a Model,
@@ -100,9 +124,13 @@ simd::dispatched! {
         let bodies = model.bodies.iter().zip(&model.xf).zip(central);
         for (i, ((b, xf), y)) in bodies.enumerate() {
             let kq = q_direction(i, j0);
-            let qi = OneHot::variable(q[i], kq);
             let prismatic = b.kind == JointKind::Prismatic;
-            let joint = if prismatic { (qi, qi) } else { qi.sin_cos() };
+            let joint = if prismatic {
+                let qi = OneHot::variable(q[i], kq);
+                (qi, qi)
+            } else {
+                OneHot::sin_cos_of_variable(buf.sin_cos[i], kq)
+            };
             buf.rot[i] = joint;
             let qdi = OneHot::variable(qd[i], kq.saturating_add(1));
             // Parents come first: split so the parent is read while body i is written in place.
@@ -117,7 +145,6 @@ simd::dispatched! {
                 a: &mut a_rest[0],
                 f: &mut buf.f[i],
             };
-            let args = (y, xf, joint, vp, ap, qdi, qdd[i], out);
             // Width of body i: the directions of its ancestors and itself in the chunk. Its own
             // are the last of them when it is in the chunk; past the chunk, its parent's (a
             // body on another branch than the chunk's joints needs none).
@@ -126,7 +153,26 @@ simd::dispatched! {
             } else {
                 b.parent.filter(|_| i > j0).map_or(0, |p| buf.width[p])
             };
+            let was = buf.width[i];
             buf.width[i] = width;
+            buf.sub[i] = width;
+            if width == 0 && j0 > 0 {
+                // No direction of this chunk reaches the body: its plain values are the first
+                // chunk's (the same state). v, a stay; the force restarts from its own.
+                if was > 0 {
+                    zero_eps(&mut out.v.angular, &mut out.v.linear);
+                    zero_eps(&mut out.a.angular, &mut out.a.linear);
+                }
+                let own = &buf.own_f[i];
+                for (o, x) in out.f.angular.0.iter_mut().zip(&own.angular.0) {
+                    *o = Tangent::constant(*x);
+                }
+                for (o, x) in out.f.linear.0.iter_mut().zip(&own.linear.0) {
+                    *o = Tangent::constant(*x);
+                }
+                continue;
+            }
+            let args = (y, xf, joint, vp, ap, qdi, qdd[i], out);
             // The joint kind a compile-time branch: the revolute body code is the same as
             // without prismatic joints (a run-time branch in it measured 15 % slower on the
             // PUMA-560).
@@ -140,48 +186,92 @@ simd::dispatched! {
                 (6 | 8, true) => forward_body::<8, true>(args),
                 (_, true) => forward_body::<FIRST_WIDTH, true>(args),
             }
+            if j0 == 0 {
+                let f = &buf.f[i];
+                buf.own_f[i] = Force::new(Vec3(f.angular.0.map(|x| x.re)), Vec3(f.linear.0.map(|x| x.re)));
+            }
         }
         for i in (0..model.bodies.len()).rev() {
-            backward_body(model, buf, i, qd[i], qdd[i]);
+            // Width of body i's accumulated force: its own and its subtree's (the children,
+            // later in the order, have raised it).
+            let w = buf.sub[i];
+            if let Some(p) = model.bodies[i].parent {
+                buf.sub[p] = buf.sub[p].max(w);
+            }
+            if w == 0 && j0 > 0 {
+                // Plain values only, the first chunk's: tau_i and the force sent to the parent.
+                buf.tau[i].eps = [0.0; FIRST_WIDTH];
+                if let Some(p) = model.bodies[i].parent {
+                    let (t, fp) = (&buf.trans_f[i], &mut buf.f[p]);
+                    for (o, x) in fp.angular.0.iter_mut().zip(&t.angular.0) {
+                        o.re += x;
+                    }
+                    for (o, x) in fp.linear.0.iter_mut().zip(&t.linear.0) {
+                        o.re += x;
+                    }
+                }
+                continue;
+            }
+            let args = (model, &mut *buf, i, qd[i], qdd[i]);
+            match (w, model.bodies[i].kind == JointKind::Prismatic) {
+                (0, false) => backward_body::<0, false>(args),
+                (2 | 4, false) => backward_body::<4, false>(args),
+                (6 | 8, false) => backward_body::<8, false>(args),
+                (_, false) => backward_body::<FIRST_WIDTH, false>(args),
+                (0, true) => backward_body::<0, true>(args),
+                (2 | 4, true) => backward_body::<4, true>(args),
+                (6 | 8, true) => backward_body::<8, true>(args),
+                (_, true) => backward_body::<FIRST_WIDTH, true>(args),
+            }
         }
     }
 }
 
-/// Backward pass of body `i` (full width): `tau_i = S . f_i` plus the motor terms,
-/// `f_p += pX_i^* f_i`.
+/// Backward pass of body `i` on width `W` (the directions of its ancestors and its subtree;
+/// the force's parts beyond are zero): `tau_i = S . f_i` plus the motor terms,
+/// `f_p += pX_i^* f_i` on the parent's prefix `W`.
 #[inline(always)]
-fn backward_body(model: &Model, buf: &mut ChainBuffers, i: usize, qd: f64, qdd: f64) {
+fn backward_body<const W: usize, const PRISMATIC: bool>(
+    (model, buf, i, qd, qdd): (&Model, &mut ChainBuffers, usize, f64, f64),
+) {
     let b = &model.bodies[i];
     let (f_done, f_rest) = buf.f.split_at_mut(i);
-    let fi = &f_rest[0];
+    let fi = narrow_force::<W>(&f_rest[0]);
     let (s, c) = buf.rot[i];
-    // `qd_i` follows `q_i`.
-    let qdi = OneHot::variable(qd, s.k.saturating_add(1)).to_dual::<FIRST_WIDTH>();
+    // `qd_i` follows `q_i` (inside the prefix `W` when `q_i` is a direction of the chunk).
+    let qdi = OneHot::variable(qd, s.k.saturating_add(1)).to_dual::<W>();
     let motor = motor_torque(model, &b.actuator, qdi, qdd);
-    // S . f with S = (z, 0) (revolute) or (0, z) (prismatic); the force in the parent's joint
-    // frame before the placement: `Rz f`, or `(n + q z x l, l)`.
-    let transmitted = match b.kind {
-        JointKind::Revolute => {
-            buf.tau[i] = fi.angular.0[2] + motor;
-            Force {
-                angular: rz(c, s, &fi.angular),
-                linear: rz(c, s, &fi.linear),
-            }
+    // S . f with S = (z, 0) (revolute) or (0, z) (prismatic).
+    let tau = if PRISMATIC {
+        fi.linear.0[2] + motor
+    } else {
+        fi.angular.0[2] + motor
+    };
+    pad(&tau, &mut buf.tau[i]);
+    let Some(p) = b.parent else { return };
+    // The force in the parent's joint frame before the placement: `Rz f`, or
+    // `(n + q z x l, l)`.
+    let transmitted = if PRISMATIC {
+        let [n0, n1, n2] = fi.angular.0;
+        let [l0, l1, _] = fi.linear.0;
+        // z x l = (-l_y, l_x, 0).
+        Force {
+            angular: Vec3([n0 - s.mul(l1), n1 + s.mul(l0), n2]),
+            linear: fi.linear,
         }
-        JointKind::Prismatic => {
-            buf.tau[i] = fi.linear.0[2] + motor;
-            let [n0, n1, n2] = fi.angular.0;
-            let [l0, l1, _] = fi.linear.0;
-            // z x l = (-l_y, l_x, 0).
-            Force {
-                angular: Vec3([n0 - s.mul(l1), n1 + s.mul(l0), n2]),
-                linear: fi.linear,
-            }
+    } else {
+        Force {
+            angular: rz(c, s, &fi.angular),
+            linear: rz(c, s, &fi.linear),
         }
     };
-    if let Some(p) = b.parent {
-        f_done[p] += model.xf[i].act_force(&transmitted);
-    }
+    let t = model.xf[i].act_force(&transmitted);
+    buf.trans_f[i] = Force::new(
+        Vec3(t.angular.0.map(|x| x.re)),
+        Vec3(t.linear.0.map(|x| x.re)),
+    );
+    let fp = &mut f_done[p];
+    add_prefix6(&t.angular, &t.linear, &mut fp.angular, &mut fp.linear);
 }
 
 /// The inputs of [`forward_body`]: body inertia, placement, the joint's function of `q`
@@ -318,6 +408,41 @@ fn narrow_motion<const W: usize>(m: &Motion<Tangent>) -> Motion<D<W>> {
         Vec3([narrow(a0), narrow(a1), narrow(a2)]),
         Vec3([narrow(l0), narrow(l1), narrow(l2)]),
     )
+}
+
+#[inline(always)]
+fn narrow_force<const W: usize>(f: &Force<Tangent>) -> Force<D<W>> {
+    let [a0, a1, a2] = &f.angular.0;
+    let [l0, l1, l2] = &f.linear.0;
+    Force::new(
+        Vec3([narrow(a0), narrow(a1), narrow(a2)]),
+        Vec3([narrow(l0), narrow(l1), narrow(l2)]),
+    )
+}
+
+/// `out += x` on the prefix `W` (the parts beyond are zero in `x`).
+#[inline(always)]
+fn add_prefix6<const W: usize>(
+    x: &Vec3<D<W>>,
+    y: &Vec3<D<W>>,
+    ox: &mut Vec3<Tangent>,
+    oy: &mut Vec3<Tangent>,
+) {
+    for (xs, os) in [(x, ox), (y, oy)] {
+        for (a, o) in xs.0.iter().zip(os.0.iter_mut()) {
+            o.re += a.re;
+            for (e, oe) in a.eps.iter().zip(&mut o.eps[..W]) {
+                *oe += e;
+            }
+        }
+    }
+}
+
+#[inline(always)]
+fn zero_eps(x: &mut Vec3<Tangent>, y: &mut Vec3<Tangent>) {
+    for e in x.0.iter_mut().chain(y.0.iter_mut()) {
+        e.eps = [0.0; FIRST_WIDTH];
+    }
 }
 
 /// Stores `x` zero-padded to the full width.

@@ -73,6 +73,8 @@ fn the_chain_passes_give_the_same_bits_on_every_instruction_set() {
     // Both layouts of the second-order pass: q_0 cyclic, and not (tilted gravity).
     let tilted = arm_with([0.5, 0.0, -9.8], Transform::identity());
     for [q, qd, qdd] in states(50) {
+        base.set_angles(&q);
+        fast.set_angles(&q);
         baseline(&mut || chain_rnea(&model, &mut base, &q, &qd, &qdd, 0));
         chain_rnea(&model, &mut fast, &q, &qd, &qdd, 0);
         for (a, b) in base.tau.iter().zip(&fast.tau) {

@@ -54,6 +54,7 @@ impl Workspace {
         let n = self.n;
         let d = &mut self.deriv;
         if chain_pass::applies(model) {
+            d.chain.set_angles(q);
             for j0 in chunks(n, CHUNK_JOINTS) {
                 chain_rnea(model, &mut d.chain, q, qd, qdd, j0);
                 // Column-major stores: direction 2 (j - j0) is column j of C, the next one of B

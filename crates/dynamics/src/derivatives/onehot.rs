@@ -32,22 +32,11 @@ impl OneHot {
         OneHot { re: x, d: 1.0, k }
     }
 
-    /// `(sin x, cos x)` by the chain rule: `sin x + cos(x) x' e_k`, `cos x - sin(x) x' e_k`.
+    /// `(sin x, cos x)` of `x + 1 e_k` by the chain rule, from `sin_cos = (sin x, cos x)`:
+    /// `sin x + cos(x) e_k`, `cos x - sin(x) e_k`.
     #[inline(always)]
-    pub(crate) fn sin_cos(self) -> (Self, Self) {
-        let (s, c) = self.re.sin_cos();
-        (
-            OneHot {
-                re: s,
-                d: c * self.d,
-                k: self.k,
-            },
-            OneHot {
-                re: c,
-                d: -s * self.d,
-                k: self.k,
-            },
-        )
+    pub(crate) fn sin_cos_of_variable((s, c): (f64, f64), k: usize) -> (Self, Self) {
+        (OneHot { re: s, d: c, k }, OneHot { re: c, d: -s, k })
     }
 
     /// The product rule `self * x = re x + (re x' + x d e_k)`.
@@ -148,7 +137,10 @@ mod tests {
     #[test]
     fn product_matches_dense_dual() {
         let x = Dual::<f64, 4>::new(0.7, [1.0, -2.0, 0.5, 3.0]);
-        let (s, c) = OneHot::variable(0.3, 2).sin_cos();
+        let (s, c) = OneHot::sin_cos_of_variable(0.3f64.sin_cos(), 2);
+        // The chain rule of the dense dual.
+        let (ds, dc) = Dual::<f64, 4>::variable(0.3, 2).sin_cos();
+        assert_eq!((s.to_dual(), c.to_dual()), (ds, dc));
         for h in [s, c] {
             let dense: Dual<f64, 4> = h.to_dual();
             assert_eq!(h.mul(x), dense * x);

@@ -56,13 +56,15 @@ impl Workspace {
                     qdd,
                     &mut sb.so,
                 );
+                // dM/dq is the mean of finite `vv` entries (`tree_pass2::finish`).
+                return self.check_second_order(false);
             }
             SecondPass::Nested => {
                 self.hessian_blocks_nested(model, q, qd, qdd);
                 self.dm_dq_by_crba(model, q);
             }
         }
-        self.check_second_order()
+        self.check_second_order(true)
     }
 
     /// [`Workspace::second_order`] by the generic hyper-dual passes only (never the chain
@@ -80,7 +82,7 @@ impl Workspace {
         check_state(n, q, qd, "qdd", qdd)?;
         self.hessian_blocks_nested(model, q, qd, qdd);
         self.dm_dq_by_crba(model, q);
-        self.check_second_order()
+        self.check_second_order(true)
     }
 
     /// The three Hessian blocks of `tau` by `Dual<Dual<f64, 6>, 6>` RNEA passes over pairs of
@@ -151,7 +153,8 @@ impl Workspace {
     }
 
     /// The finiteness check of all four tensors.
-    fn check_second_order(&self) -> Result<&SecondOrder, DynamicsError> {
+    /// The finiteness check of the tensors (`dm_dq` too unless it is known finite from `vv`).
+    fn check_second_order(&self, check_dm: bool) -> Result<&SecondOrder, DynamicsError> {
         let so = &self
             .deriv
             .second
@@ -161,7 +164,7 @@ impl Workspace {
         if !(so.d2tau_dq2.all_finite()
             && so.d2tau_dq_dqd.all_finite()
             && so.d2tau_dqd2.all_finite()
-            && so.dm_dq.all_finite())
+            && (!check_dm || so.dm_dq.all_finite()))
         {
             return Err(DynamicsError::NonFiniteOutput {
                 what: "second_order",

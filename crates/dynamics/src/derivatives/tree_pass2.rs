@@ -13,7 +13,7 @@
 //!   so body `i`'s forward quantities, which depend on its ancestors' and its own joints only,
 //!   lie in a prefix of the directions: up to its deepest active ancestor-or-self (`fw`); its
 //!   accumulated force in the prefix that also covers its subtree (`bw`). Each body runs on
-//!   `Taylor2<W, ..>` of that width rounded up to a multiple of 4 (0 = plain values: a body no
+//!   `Taylor2<W, ..>` of that width rounded up to a built width (`built_width`; 0 = plain values: a body no
 //!   active joint affects), in place in full-width buffers whose parts beyond the prefix are
 //!   kept zero.
 //! * Joint functions of `q_i` (`cos`, `sin`, the prismatic offset) and `qd_i` are [`OneHot2`]
@@ -121,7 +121,7 @@ pub(crate) fn plan(bodies: &[Body]) -> Vec<Pass> {
                     bw[p] = bw[p].max(bw[i]);
                 }
             }
-            let round = |w: &mut usize| *w = w.div_ceil(WIDTH_STEP) * WIDTH_STEP;
+            let round = |w: &mut usize| *w = built_width(*w);
             fw.iter_mut().chain(bw.iter_mut()).for_each(round);
             Pass {
                 joints,
@@ -134,7 +134,7 @@ pub(crate) fn plan(bodies: &[Body]) -> Vec<Pass> {
 }
 
 /// A [`Scratch`] per width of the pass's code: the prefixes rounded up to multiples of 4
-/// ([`WIDTH_STEP`]).
+/// ([`built_width`]).
 #[derive(Clone, Debug)]
 struct Scratches {
     s0: Scratch<0, 0>,
@@ -142,16 +142,27 @@ struct Scratches {
     s8: Scratch<8, 36>,
     s12: Scratch<12, 78>,
     s16: Scratch<16, 136>,
+    s18: Scratch<18, 171>,
     s20: Scratch<FW, FH>,
 }
 
 /// The widths the body code is built for are multiples of this: half the builds of every
 /// even width (the same arithmetic on the zero parts in between; the build time of eleven
-/// widths, each for two instruction sets, was minutes).
+/// widths, each for two instruction sets, was minutes)...
 const WIDTH_STEP: usize = 4;
 
-/// `$f::<W, H>($args.., scratch of width W)` for the run-time width `$w` (a multiple of
-/// [`WIDTH_STEP`]).
+/// ... and 18, the width of a 9-joint path (a 7-joint arm with two fingers, or on a torso
+/// with one): the widest bodies dominate a pass, and 20 would carry 23 % more Hessian parts.
+fn built_width(w: usize) -> usize {
+    if w == 18 {
+        18
+    } else {
+        w.div_ceil(WIDTH_STEP) * WIDTH_STEP
+    }
+}
+
+/// `$f::<W, H>($args.., scratch of width W)` for the run-time width `$w` (one of
+/// [`built_width`]).
 macro_rules! by_width {
     ($w:expr, $s:expr, $f:ident($($arg:expr),*)) => {
         match $w {
@@ -160,6 +171,7 @@ macro_rules! by_width {
             8 => $f::<8, 36>($($arg,)* &mut $s.s8),
             12 => $f::<12, 78>($($arg,)* &mut $s.s12),
             16 => $f::<16, 136>($($arg,)* &mut $s.s16),
+            18 => $f::<18, 171>($($arg,)* &mut $s.s18),
             _ => $f::<FW, FH>($($arg,)* &mut $s.s20),
         }
     };
@@ -196,6 +208,7 @@ impl TreeBuffers {
                 s8: Scratch::new(),
                 s12: Scratch::new(),
                 s16: Scratch::new(),
+                s18: Scratch::new(),
                 s20: Scratch::new(),
             }),
         }
@@ -280,11 +293,17 @@ fn finish(model: &Model, qd: &[f64], qdd: &[f64], so: &mut SecondOrder) {
     let n = model.bodies.len();
     let vv = so.d2tau_dqd2.as_mut_slice();
     let dm = so.dm_dq.as_mut_slice();
+    // `dM / dq_k` is symmetric in `(i, j)`: the rows `j >= i`, each copied to `(j, i)`. Halves
+    // first, so that finite entries give a finite mean (the output check reads `vv` only).
     for i in 0..n {
-        for j in 0..n {
+        for j in i..n {
             let (ij, ji) = ((i * n + j) * n, (j * n + i) * n);
-            for k in 0..n {
-                dm[ij + k] = 0.5 * (vv[ij + k] + vv[ji + k]);
+            let row = dm[ij..ij + n].iter_mut();
+            for ((d, x), y) in row.zip(&vv[ij..ij + n]).zip(&vv[ji..ji + n]) {
+                *d = 0.5 * x + 0.5 * y;
+            }
+            if j > i {
+                dm.copy_within(ij..ij + n, ji);
             }
         }
     }
