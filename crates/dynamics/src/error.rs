@@ -57,6 +57,24 @@ pub enum ModelError {
         /// Joint name.
         joint: String,
     },
+    /// A NaN or infinite parameter of a joint (its axis, placement, actuator or limits).
+    #[error("joint `{joint}`: non-finite value in `{field}`")]
+    JointNonFinite {
+        /// Joint name.
+        joint: String,
+        /// Which parameter.
+        field: &'static str,
+    },
+    /// A joint parameter outside its admissible range (negative friction, inverted limits, ...).
+    #[error("joint `{joint}`: invalid `{field}`: {reason}")]
+    InvalidJointParameter {
+        /// Joint name.
+        joint: String,
+        /// Which parameter.
+        field: &'static str,
+        /// Why.
+        reason: String,
+    },
     /// A link whose parent does not exist.
     #[error("link `{link}`: unknown parent link `{parent}`")]
     UnknownParent {
@@ -71,7 +89,30 @@ pub enum ModelError {
         /// Link name.
         link: String,
     },
-    /// The parent relation is not a tree (a cycle, or a link with two parents).
+    /// A URDF joint naming a parent or child link the file does not define.
+    #[error("joint `{joint}`: {role} link `{link}` is not defined")]
+    UndefinedLink {
+        /// Joint name.
+        joint: String,
+        /// `parent` or `child`.
+        role: &'static str,
+        /// The missing link's name.
+        link: String,
+    },
+    /// A URDF link that is the child of two joints (a tree gives each link one parent).
+    #[error("link `{link}` is the child of two joints, `{first}` and `{second}`")]
+    TwoParents {
+        /// Link name.
+        link: String,
+        /// The first joint naming it as its child.
+        first: String,
+        /// The second.
+        second: String,
+    },
+    /// A URDF file without any `<link>`.
+    #[error("the robot has no links")]
+    NoLinks,
+    /// The parent relation has a cycle (every link on it has a parent).
     #[error("kinematic loop through link `{link}`")]
     KinematicLoop {
         /// A link on the loop.
@@ -99,6 +140,23 @@ pub enum ModelError {
         /// The parser's message.
         message: String,
     },
+    /// A URDF with more joints than the caller allows (`UrdfLimits::max_joints`).
+    #[error("the robot has {count} joints (fixed ones included), more than the limit of {limit}")]
+    TooManyJoints {
+        /// Joints in the file.
+        count: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// The URDF text nests elements deeper than the parser is allowed to recurse (it recurses
+    /// once per element, so the depth is checked before it sees the text).
+    #[error("URDF elements nest deeper than {limit} levels (line {line}); a URDF needs about 6")]
+    XmlTooDeep {
+        /// The depth limit.
+        limit: usize,
+        /// 1-based line of the element that exceeds it.
+        line: usize,
+    },
 }
 
 /// A failure of a dynamics algorithm.
@@ -122,10 +180,14 @@ pub enum DynamicsError {
         /// The component.
         index: usize,
     },
-    /// The mass matrix is singular or not positive definite (Cholesky pivot `pivot`).
-    #[error("mass matrix is not positive definite (Cholesky pivot {pivot} = {value:e})")]
+    /// The mass matrix is singular or not positive definite: the Cholesky (or articulated
+    /// inertia) pivot of joint `pivot` (0-based index; the message counts from 1) is `value`.
+    #[error(
+        "mass matrix is not positive definite: pivot {value:e} at joint {} (counting from 1)",
+        pivot + 1
+    )]
     SingularMassMatrix {
-        /// Index of the failing pivot.
+        /// 0-based index of the joint whose pivot failed.
         pivot: usize,
         /// Its value.
         value: f64,

@@ -34,8 +34,9 @@ pub use derivatives::{CostateHessian, Linearization, SecondOrder, StateSpace, Te
 pub use error::{DynamicsError, ModelError};
 pub use model::{
     Actuator, Body, BodySpec, ConsistencyWarning, Coulomb, CoulombMode, DhConvention, DhLink,
-    DhModelBuilder, JointKind, JointLimits, Kernel, Model, ModelBuilder, UrdfWarning,
-    from_urdf_file, from_urdf_str,
+    DhModelBuilder, JointKind, JointLimits, Kernel, MAX_URDF_JOINTS, MAX_XML_DEPTH, Model,
+    ModelBuilder, UrdfLimits, UrdfWarning, check_xml_depth, from_urdf_file, from_urdf_str,
+    from_urdf_str_with,
 };
 pub use scalar::Real;
 pub use workspace::Workspace;

@@ -91,7 +91,7 @@ fn actuator_and_limit_errors() {
     });
     assert!(matches!(
         two_links(bad_visc).unwrap_err(),
-        ModelError::InvalidParameter {
+        ModelError::InvalidJointParameter {
             field: "viscous",
             ..
         }
@@ -99,7 +99,7 @@ fn actuator_and_limit_errors() {
     let bad_arm = good().armature(-0.1);
     assert!(matches!(
         two_links(bad_arm).unwrap_err(),
-        ModelError::InvalidParameter {
+        ModelError::InvalidJointParameter {
             field: "armature",
             ..
         }
@@ -113,7 +113,7 @@ fn actuator_and_limit_errors() {
     );
     assert!(matches!(
         two_links(bad_c).unwrap_err(),
-        ModelError::InvalidParameter {
+        ModelError::InvalidJointParameter {
             field: "coulomb",
             ..
         }
@@ -124,7 +124,7 @@ fn actuator_and_limit_errors() {
     });
     assert!(matches!(
         two_links(bad_lim).unwrap_err(),
-        ModelError::InvalidParameter {
+        ModelError::InvalidJointParameter {
             field: "limits.position",
             ..
         }
@@ -223,8 +223,8 @@ fn tree_errors() {
     p.placement = Transform::trans_x(f64::NAN);
     assert_eq!(
         ModelBuilder::new().body(p).build().unwrap_err(),
-        ModelError::NonFinite {
-            link: "p".into(),
+        ModelError::JointNonFinite {
+            joint: "p_joint".into(),
             field: "placement"
         }
     );
@@ -267,10 +267,63 @@ fn urdf_errors() {
     let t = urdf(&joint("j1", "revolute", "ghost", "a"), &["base", "a"]);
     assert_eq!(
         dynamics::from_urdf_str(&t).unwrap_err(),
-        ModelError::UnknownParent {
-            link: "a".into(),
-            parent: "ghost".into()
+        ModelError::UndefinedLink {
+            joint: "j1".into(),
+            role: "parent",
+            link: "ghost".into()
         }
+    );
+    let t = urdf(&joint("j1", "revolute", "base", "ghost"), &["base", "a"]);
+    let e = dynamics::from_urdf_str(&t).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "joint `j1`: child link `ghost` is not defined"
+    );
+    assert_eq!(
+        dynamics::from_urdf_str(r#"<robot name="empty"/>"#).unwrap_err(),
+        ModelError::NoLinks
+    );
+    let nan =
+        joint("j1", "revolute", "base", "a").replace("<axis", r#"<origin xyz="0 NaN 0"/><axis"#);
+    let e = dynamics::from_urdf_str(&urdf(&nan, &["base", "a"])).unwrap_err();
+    assert_eq!(e.to_string(), "joint `j1`: non-finite value in `origin`");
+    let deep = format!(
+        r#"<robot name="t">{}{}</robot>"#,
+        "<a>".repeat(100_000),
+        "</a>".repeat(100_000)
+    );
+    assert!(matches!(
+        dynamics::from_urdf_str(&deep).unwrap_err(),
+        ModelError::XmlTooDeep {
+            limit: dynamics::MAX_XML_DEPTH,
+            line: 1
+        }
+    ));
+    let two = urdf(
+        &format!(
+            "{}{}",
+            joint("j1", "revolute", "base", "a"),
+            joint("j2", "revolute", "a", "b")
+        ),
+        &["base", "a", "b"],
+    );
+    let one = dynamics::UrdfLimits {
+        max_joints: 1,
+        ..Default::default()
+    };
+    assert_eq!(
+        dynamics::from_urdf_str_with(&two, &one).unwrap_err(),
+        ModelError::TooManyJoints { count: 2, limit: 1 }
+    );
+    // Comments, quoted `>` and self-closing elements do not count as nesting.
+    let flat = format!(
+        "<robot name=\"t\">\n{}</robot>",
+        r#"<!-- <a><b><c> --><link name="x>y"/><link name='z'/>"#.repeat(10)
+    );
+    dynamics::check_xml_depth(&flat, 1).unwrap();
+    assert_eq!(
+        dynamics::check_xml_depth("<a>\n<b>\n<c/></b></a>", 1).unwrap_err(),
+        ModelError::XmlTooDeep { limit: 1, line: 2 }
     );
     let loops = format!(
         "{}{}{}",
@@ -279,10 +332,23 @@ fn urdf_errors() {
         joint("j3", "revolute", "b", "a")
     );
     let e = dynamics::from_urdf_str(&urdf(&loops, &["base", "a", "b"])).unwrap_err();
-    assert!(
-        matches!(e, ModelError::KinematicLoop { ref link } if link == "a"),
-        "{e}"
+    assert_eq!(
+        e,
+        ModelError::TwoParents {
+            link: "a".into(),
+            first: "j1".into(),
+            second: "j3".into()
+        }
     );
+    // A cycle beside a root: every link on it has one parent, none is reached from the root.
+    let cycle = format!(
+        "{}{}{}",
+        joint("j1", "revolute", "base", "a"),
+        joint("j2", "revolute", "b", "c"),
+        joint("j3", "revolute", "c", "b")
+    );
+    let e = dynamics::from_urdf_str(&urdf(&cycle, &["base", "a", "b", "c"])).unwrap_err();
+    assert_eq!(e, ModelError::KinematicLoop { link: "b".into() });
     let bad = r#"<robot name="t"><link name="base"/><link name="a"><inertial><mass value="-3"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>"#.to_string()
         + &joint("j1", "revolute", "base", "a")
         + "</robot>";
@@ -378,6 +444,13 @@ fn dynamics_errors() {
             .unwrap_err(),
         DynamicsError::SingularMassMatrix { pivot: 0, .. }
     ));
+    let e = wg
+        .forward_dynamics(&ghost, &[0.0], &[0.0], &[1.0])
+        .unwrap_err();
+    assert!(
+        e.to_string().contains("at joint 1 (counting from 1)"),
+        "{e}"
+    );
     assert!(matches!(
         wg.state_space(&ghost, &[0.0], &[0.0], &[1.0]).unwrap_err(),
         DynamicsError::SingularMassMatrix { .. }

@@ -319,18 +319,23 @@ fn min_eigenvalue(m: &[[f64; 3]; 3]) -> f64 {
 fn validate_spec(s: &BodySpec) -> Result<(), ModelError> {
     let link = s.name.as_str();
     validate_inertial(link, s.mass, &s.com, &s.inertia)?;
+    // The axis, placement, actuator and limits belong to the body's joint: errors name it.
+    let joint = s.joint_name.as_str();
+    let non_finite = |field: &'static str| ModelError::JointNonFinite {
+        joint: joint.into(),
+        field,
+    };
     if s.axis.iter().any(|a| !a.is_finite()) {
-        return Err(ModelError::NonFinite {
-            link: s.joint_name.clone(),
-            field: "axis",
-        });
+        return Err(non_finite("axis"));
     }
     if Vec3(s.axis).norm() < 1e-12 {
         return Err(ModelError::ZeroAxis {
             joint: s.joint_name.clone(),
         });
     }
-    check_transform(link, "placement", &s.placement)?;
+    if !s.placement.is_finite() {
+        return Err(non_finite("placement"));
+    }
     check_transform(link, "frame", &s.frame)?;
     let act = &s.actuator;
     for (field, v) in [
@@ -340,15 +345,12 @@ fn validate_spec(s: &BodySpec) -> Result<(), ModelError> {
         ("coulomb.negative", act.coulomb.negative),
     ] {
         if !v.is_finite() {
-            return Err(ModelError::NonFinite {
-                link: link.into(),
-                field,
-            });
+            return Err(non_finite(field));
         }
     }
     let bad = |field: &'static str, reason: String| {
-        Err(ModelError::InvalidParameter {
-            link: link.into(),
+        Err(ModelError::InvalidJointParameter {
+            joint: joint.into(),
             field,
             reason,
         })
@@ -370,10 +372,7 @@ fn validate_spec(s: &BodySpec) -> Result<(), ModelError> {
     }
     let l = &s.limits;
     if l.position.iter().any(|p| p.is_nan()) || l.velocity.is_nan() || l.torque.is_nan() {
-        return Err(ModelError::NonFinite {
-            link: link.into(),
-            field: "limits",
-        });
+        return bad("limits", "a limit is NaN".into());
     }
     if l.position[0] > l.position[1] {
         return bad(

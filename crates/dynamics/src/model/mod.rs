@@ -16,7 +16,10 @@ pub use dh::{DhConvention, DhLink, DhModelBuilder};
 pub use joint::{Actuator, Coulomb, CoulombMode, JointKind, JointLimits};
 pub use kernel::Kernel;
 pub(crate) use kernel::SecondPass;
-pub use urdf::{UrdfWarning, from_urdf_file, from_urdf_str};
+pub use urdf::{
+    MAX_URDF_JOINTS, MAX_XML_DEPTH, UrdfLimits, UrdfWarning, check_xml_depth, from_urdf_file,
+    from_urdf_str, from_urdf_str_with,
+};
 
 use crate::spatial::{CentralInertia, ConstXf, Inertia, Placement, Transform, Vec3};
 

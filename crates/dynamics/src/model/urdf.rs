@@ -65,6 +65,7 @@ impl std::fmt::Display for UrdfWarning {
 /// Reads and builds a URDF file. Errors name the offending link or joint; a missing file is
 /// [`ModelError::MissingFile`].
 pub fn from_urdf_file(path: impl AsRef<std::path::Path>) -> Result<Model, ModelError> {
+    // The text is read whole: callers facing untrusted files bound its size first.
     let path = path.as_ref();
     let text = std::fs::read_to_string(path).map_err(|e| ModelError::MissingFile {
         path: path.display().to_string(),
@@ -73,12 +74,124 @@ pub fn from_urdf_file(path: impl AsRef<std::path::Path>) -> Result<Model, ModelE
     from_urdf_str(&text)
 }
 
-/// Builds a model from URDF text.
+/// The element depth [`UrdfLimits::default`] accepts: a URDF nests about 6 deep
+/// (`robot/link/visual/geometry/mesh`), vendor extensions a few more.
+pub const MAX_XML_DEPTH: usize = 64;
+
+/// The joint count (fixed joints included) [`UrdfLimits::default`] accepts.
+pub const MAX_URDF_JOINTS: usize = 1024;
+
+/// Bounds on a URDF text that keep its parsing and building within a small stack, memory and
+/// time ([`from_urdf_str_with`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct UrdfLimits {
+    /// Deepest element nesting ([`ModelError::XmlTooDeep`]).
+    pub max_depth: usize,
+    /// Most `<joint>`s of the robot, fixed ones included ([`ModelError::TooManyJoints`]).
+    pub max_joints: usize,
+}
+
+impl Default for UrdfLimits {
+    fn default() -> Self {
+        Self {
+            max_depth: MAX_XML_DEPTH,
+            max_joints: MAX_URDF_JOINTS,
+        }
+    }
+}
+
+/// Builds a model from URDF text within [`UrdfLimits::default`].
 pub fn from_urdf_str(text: &str) -> Result<Model, ModelError> {
+    from_urdf_str_with(text, &UrdfLimits::default())
+}
+
+/// Builds a model from URDF text within `limits`. The parser recurses once per element, so the
+/// depth is checked before it sees the text ([`check_xml_depth`]); the joint count before the
+/// tree is built.
+pub fn from_urdf_str_with(text: &str, limits: &UrdfLimits) -> Result<Model, ModelError> {
+    check_xml_depth(text, limits.max_depth)?;
     let robot = urdf_rs::read_from_string(text).map_err(|e| ModelError::UrdfParse {
-        message: e.to_string(),
+        // The parser's messages can span lines; an error is reported on one.
+        message: e
+            .to_string()
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" "),
     })?;
+    if robot.joints.len() > limits.max_joints {
+        return Err(ModelError::TooManyJoints {
+            count: robot.joints.len(),
+            limit: limits.max_joints,
+        });
+    }
     build(&robot)
+}
+
+/// Rejects XML whose elements nest deeper than `limit`. A conservative scan: comments, CDATA,
+/// processing instructions, declarations and quoted attribute values are skipped, and every
+/// other `<name` opens an element that `/>` or `</name>` closes. Malformed text that this scan
+/// misreads is left to the parser, which reports it.
+pub fn check_xml_depth(text: &str, limit: usize) -> Result<(), ModelError> {
+    let b = text.as_bytes();
+    let (mut i, mut depth, mut line) = (0usize, 0usize, 1usize);
+    let skip_to = |from: usize, end: &[u8]| -> usize {
+        b[from..]
+            .windows(end.len())
+            .position(|w| w == end)
+            .map_or(b.len(), |p| from + p + end.len())
+    };
+    while i < b.len() {
+        match b[i] {
+            b'\n' => {
+                line += 1;
+                i += 1;
+            }
+            b'<' => {
+                let rest = &b[i..];
+                let next = if rest.starts_with(b"<!--") {
+                    skip_to(i + 4, b"-->")
+                } else if rest.starts_with(b"<![CDATA[") {
+                    skip_to(i + 9, b"]]>")
+                } else if rest.starts_with(b"<?") {
+                    skip_to(i + 2, b"?>")
+                } else if rest.starts_with(b"<!") {
+                    skip_to(i + 2, b">")
+                } else if rest.starts_with(b"</") {
+                    depth = depth.saturating_sub(1);
+                    skip_to(i + 2, b">")
+                } else {
+                    // An opening tag: scan to its `>`, skipping quoted attribute values.
+                    let mut j = i + 1;
+                    let mut quote = None;
+                    while j < b.len() {
+                        match (quote, b[j]) {
+                            (None, q @ (b'"' | b'\'')) => quote = Some(q),
+                            (Some(q), c) if c == q => quote = None,
+                            (None, b'>') => break,
+                            _ => {}
+                        }
+                        j += 1;
+                    }
+                    let self_closing = j > i + 1 && j < b.len() && b[j - 1] == b'/';
+                    if !self_closing {
+                        depth += 1;
+                        if depth > limit {
+                            return Err(ModelError::XmlTooDeep { limit, line });
+                        }
+                    }
+                    j + 1
+                };
+                // Lines inside the skipped span still count.
+                line += b[i..next.min(b.len())]
+                    .iter()
+                    .filter(|&&c| c == b'\n')
+                    .count();
+                i = next;
+            }
+            _ => i += 1,
+        }
+    }
+    Ok(())
 }
 
 fn pose(p: &urdf_rs::Pose) -> Transform<f64> {
@@ -111,6 +224,9 @@ fn link_inertia(l: &urdf_rs::Link) -> Result<Inertia<f64>, ModelError> {
 }
 
 fn build(robot: &urdf_rs::Robot) -> Result<Model, ModelError> {
+    if robot.links.is_empty() {
+        return Err(ModelError::NoLinks);
+    }
     let mut links: HashMap<&str, &urdf_rs::Link> = HashMap::new();
     for l in &robot.links {
         if links.insert(l.name.as_str(), l).is_some() {
@@ -132,26 +248,25 @@ fn build(robot: &urdf_rs::Robot) -> Result<Model, ModelError> {
             }
             _ => {}
         }
-        if !links.contains_key(j.child.link.as_str()) {
-            return Err(ModelError::UnknownParent {
-                link: j.child.link.clone(),
-                parent: format!("(child of joint `{}`)", j.name),
-            });
+        for (role, link) in [("parent", &j.parent.link), ("child", &j.child.link)] {
+            if !links.contains_key(link.as_str()) {
+                return Err(ModelError::UndefinedLink {
+                    joint: j.name.clone(),
+                    role,
+                    link: link.clone(),
+                });
+            }
         }
-        if !links.contains_key(j.parent.link.as_str()) {
-            return Err(ModelError::UnknownParent {
+        if let Some(first) = parent_joint.insert(j.child.link.as_str(), j) {
+            return Err(ModelError::TwoParents {
                 link: j.child.link.clone(),
-                parent: j.parent.link.clone(),
-            });
-        }
-        if parent_joint.insert(j.child.link.as_str(), j).is_some() {
-            return Err(ModelError::KinematicLoop {
-                link: j.child.link.clone(),
+                first: first.name.clone(),
+                second: j.name.clone(),
             });
         }
         if !finite_pose(&j.origin) {
-            return Err(ModelError::NonFinite {
-                link: j.name.clone(),
+            return Err(ModelError::JointNonFinite {
+                joint: j.name.clone(),
                 field: "origin",
             });
         }
@@ -167,13 +282,11 @@ fn build(robot: &urdf_rs::Robot) -> Result<Model, ModelError> {
         .filter(|l| !parent_joint.contains_key(l.name.as_str()))
         .collect();
     let root = match roots.as_slice() {
+        // Every link has a parent: the links are non-empty (checked above) and on cycles.
         [] => {
-            let name = robot
-                .links
-                .first()
-                .map(|l| l.name.clone())
-                .unwrap_or_default();
-            return Err(ModelError::KinematicLoop { link: name });
+            return Err(ModelError::KinematicLoop {
+                link: robot.links[0].name.clone(),
+            });
         }
         [r] => *r,
         [_, second, ..] => {
@@ -200,7 +313,7 @@ fn build(robot: &urdf_rs::Robot) -> Result<Model, ModelError> {
     let child_joints = |link: &str| children.get(link).map(Vec::as_slice).unwrap_or(&[]);
     let mut bodies: Vec<Pending> = Vec::new();
     let mut warnings: Vec<UrdfWarning> = Vec::new();
-    let mut visited = 1usize;
+    let mut reached: std::collections::HashSet<&str> = [root.name.as_str()].into();
     let mut last: (Option<usize>, Transform<f64>) = (None, Transform::identity());
     // A stack of joints still to visit; pushed in reverse so the first child pops first.
     let mut stack: Vec<(&urdf_rs::Joint, Option<usize>, Transform<f64>)> = child_joints(&root.name)
@@ -209,8 +322,8 @@ fn build(robot: &urdf_rs::Robot) -> Result<Model, ModelError> {
         .map(|j| (*j, None, Transform::identity()))
         .collect();
     while let Some((j, body, body_m_link)) = stack.pop() {
-        visited += 1;
         let child = j.child.link.as_str();
+        reached.insert(child);
         let placement = body_m_link * pose(&j.origin);
         let kind = match j.joint_type {
             urdf_rs::JointType::Fixed => None,
@@ -272,13 +385,14 @@ fn build(robot: &urdf_rs::Robot) -> Result<Model, ModelError> {
             stack.push((*c, child_body, body_m_child));
         }
     }
-    if visited != robot.links.len() {
-        let stray = robot
-            .links
-            .iter()
-            .find(|l| l.name != root.name && parent_joint.contains_key(l.name.as_str()));
+    // Links with one parent each, one root, yet not reached from it: they lie on a cycle.
+    if let Some(stray) = robot
+        .links
+        .iter()
+        .find(|l| !reached.contains(l.name.as_str()))
+    {
         return Err(ModelError::KinematicLoop {
-            link: stray.map(|l| l.name.clone()).unwrap_or_default(),
+            link: stray.name.clone(),
         });
     }
     if bodies.is_empty() {
