@@ -39,13 +39,26 @@ impl Nominal {
             });
         }
         let h = path.final_time() / intervals as f64;
-        let len = (intervals + 1) * n;
-        let (mut q, mut qd, mut qdd, mut tau0) = (
-            vec![0.0; len],
-            vec![0.0; len],
-            vec![0.0; len],
-            vec![0.0; len],
-        );
+        // Scenario validation bounds the knots; a direct caller asking for more than memory
+        // holds gets an error, not an overflow or an abort.
+        let len = intervals
+            .checked_add(1)
+            .and_then(|k| k.checked_mul(n))
+            .ok_or_else(|| {
+                SimError::invalid("timing.rate_hz", format!("{intervals} intervals overflow"))
+            })?;
+        let table = || -> Result<Vec<f64>> {
+            let mut v = Vec::new();
+            v.try_reserve_exact(len).map_err(|e| {
+                SimError::invalid(
+                    "timing.rate_hz",
+                    format!("a table of {intervals} + 1 knots x {n} joints: {e}"),
+                )
+            })?;
+            v.resize(len, 0.0);
+            Ok(v)
+        };
+        let (mut q, mut qd, mut qdd, mut tau0) = (table()?, table()?, table()?, table()?);
         for k in 0..=intervals {
             let r = k * n..(k + 1) * n;
             path.eval(

@@ -6,6 +6,7 @@
 use dynamics::Model;
 
 use crate::error::{Result, SimError};
+use crate::limits::Limits;
 use crate::model_dynamics::ModelDynamics;
 use crate::nominal::Nominal;
 use crate::provider::{OptimalGains, RobotProvider};
@@ -25,13 +26,24 @@ fn model_err(key: &str, e: dynamics::ModelError) -> SimError {
     SimError::invalid(key, e.to_string())
 }
 
-/// The full model of a robot name: `puma560` or a URDF path.
+/// The full model of a robot name: `puma560` or a URDF path, within the [`Limits`] in force
+/// (file size, XML depth, joints).
 pub fn full_model(name: &str) -> Result<Model> {
+    full_model_within(name, &Limits::from_env()?)
+}
+
+/// [`full_model`] within explicit limits; errors name the key `robot.name`.
+pub fn full_model_within(name: &str, limits: &Limits) -> Result<Model> {
     if name == "puma560" {
         return Ok(puma560::model());
     }
     if name.ends_with(".urdf") {
-        return dynamics::from_urdf_file(name).map_err(|e| model_err("robot.name", e));
+        let text = limits.read_input("robot.name", std::path::Path::new(name))?;
+        let model = dynamics::from_urdf_str_with(&text, &limits.urdf()).map_err(|e| {
+            SimError::invalid("robot.name", format!("{name}: {e}{}", Limits::hint(&e)))
+        })?;
+        limits.check_joints("robot.name", model.dof())?;
+        return Ok(model);
     }
     Err(SimError::invalid(
         "robot.name",

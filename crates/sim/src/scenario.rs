@@ -7,6 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, SimError};
+use crate::limits::Limits;
 
 /// The paper's PUMA-560 study (`scenarios/puma560_paper.toml`), compiled into the program.
 pub const BUILTIN_PAPER: &str = include_str!("../../../scenarios/puma560_paper.toml");
@@ -262,7 +263,7 @@ impl ControllerSpec {
 impl Scenario {
     /// Parses TOML text; unknown keys and wrong types are errors naming the key.
     pub fn from_toml(text: &str) -> Result<Self> {
-        toml::from_str(text).map_err(|e| SimError::Parse(e.to_string()))
+        toml::from_str(text).map_err(|e| SimError::Parse(one_line_toml_error(text, &e)))
     }
 
     /// The built-in paper scenario.
@@ -272,12 +273,14 @@ impl Scenario {
 
     /// Reads and parses a scenario file; a relative URDF path in `robot.name` is taken relative
     /// to the file's folder, so the scenario runs from any working directory.
+    /// A file that cannot be read, or is larger than the [`Limits`] allow, is an input error
+    /// naming the key `scenario`.
     pub fn from_file(path: &std::path::Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| SimError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
+        let text = Limits::from_env()?.read_input("scenario", path)?;
+        let mut s = Self::from_toml(&text).map_err(|e| match e {
+            SimError::Parse(m) => SimError::Parse(format!("{}: {m}", path.display())),
+            e => e,
         })?;
-        let mut s = Self::from_toml(&text)?;
         let folder = path.parent().unwrap_or(std::path::Path::new(""));
         s.robot.name = s.robot.resolved_name(folder);
         Ok(s)
@@ -287,18 +290,19 @@ impl Scenario {
     /// and its joint position limits `(min, max)` per joint.
     pub fn validate(&self, n: usize, position_limits: &[(f64, f64)]) -> Result<()> {
         let tr = &self.trajectory;
-        if !(tr.tf.is_finite() && tr.tf > 0.0) {
-            return Err(SimError::invalid(
-                "trajectory.tf",
-                format!("must be > 0, got {}", tr.tf),
-            ));
-        }
+        positive("trajectory.tf", tr.tf)?;
         check_config("trajectory.q0", &tr.q0, n, position_limits)?;
         check_config("trajectory.qf", &tr.qf, n, position_limits)?;
         let mut last = 0.0;
         for (k, v) in tr.vias.iter().enumerate() {
             let key = format!("trajectory.vias[{k}]");
             check_config(&format!("{key}.q"), &v.q, n, position_limits)?;
+            if !v.t.is_finite() {
+                return Err(SimError::invalid(
+                    format!("{key}.t"),
+                    format!("must be finite, got {}", v.t),
+                ));
+            }
             if !(v.t > last && v.t < tr.tf) {
                 return Err(SimError::invalid(
                     format!("{key}.t"),
@@ -308,10 +312,10 @@ impl Scenario {
             last = v.t;
         }
         let tm = &self.timing;
-        if !(tm.rate_hz.is_finite() && tm.rate_hz > 0.0) {
-            return Err(SimError::invalid("timing.rate_hz", "must be > 0"));
-        }
+        positive("timing.rate_hz", tm.rate_hz)?;
         let ticks = tr.tf * tm.rate_hz;
+        // Before the whole-number test and any cast: 1e300 ticks would overflow a count.
+        Limits::from_env()?.check_knots("timing.rate_hz", ticks)?;
         if (ticks - ticks.round()).abs() > 1e-6 * ticks.max(1.0) || ticks.round() < 2.0 {
             return Err(SimError::invalid(
                 "timing.rate_hz",
@@ -335,16 +339,16 @@ impl Scenario {
         if d.magnitudes.is_empty() {
             return Err(SimError::invalid("disturbances.magnitudes", "is empty"));
         }
-        if let Some((k, _)) = d
-            .magnitudes
-            .iter()
-            .enumerate()
-            .find(|(_, m)| !m.is_finite() || **m < 0.0)
-        {
-            return Err(SimError::invalid(
-                format!("disturbances.magnitudes[{k}]"),
-                "must be finite and >= 0",
-            ));
+        for (k, &m) in d.magnitudes.iter().enumerate() {
+            let key = format!("disturbances.magnitudes[{k}]");
+            non_negative(&key, m)?;
+            // Each magnitude names its runs' output files: a repeat would overwrite them.
+            if let Some(first) = d.magnitudes[..k].iter().position(|&o| o == m) {
+                return Err(SimError::invalid(
+                    key,
+                    format!("{m} repeats disturbances.magnitudes[{first}]"),
+                ));
+            }
         }
         if let Some(m) = d.plot_magnitude
             && !d.magnitudes.contains(&m)
@@ -359,23 +363,11 @@ impl Scenario {
         }
         for (k, p) in self.plants.iter().enumerate() {
             let key = format!("plants[{k}]");
-            if !(p.mass_scale.is_finite() && p.mass_scale > 0.0) {
-                return Err(SimError::invalid(
-                    format!("{key}.mass_scale"),
-                    "must be > 0",
-                ));
-            }
-            if !(p.payload_mass.is_finite() && p.payload_mass >= 0.0) {
-                return Err(SimError::invalid(
-                    format!("{key}.payload_mass"),
-                    "must be >= 0",
-                ));
-            }
+            positive(&format!("{key}.mass_scale"), p.mass_scale)?;
+            non_negative(&format!("{key}.payload_mass"), p.payload_mass)?;
             check_len(&format!("{key}.payload_com"), &p.payload_com, 3)?;
             for (f, v) in [("noise_q", p.noise_q), ("noise_qd", p.noise_qd)] {
-                if !(v.is_finite() && v >= 0.0) {
-                    return Err(SimError::invalid(format!("{key}.{f}"), "must be >= 0"));
-                }
+                non_negative(&format!("{key}.{f}"), v)?;
             }
         }
         if let Some(pp) = &d.plot_plant
@@ -453,6 +445,58 @@ impl Scenario {
     }
 }
 
+/// The parser's error on one line: `line L, column C: message` (its own rendering quotes the
+/// source over several lines).
+fn one_line_toml_error(text: &str, e: &toml::de::Error) -> String {
+    let message = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
+    match e.span() {
+        Some(span) => {
+            let before = &text.as_bytes()[..span.start.min(text.len())];
+            let line = before.iter().filter(|&&c| c == b'\n').count() + 1;
+            let column = before.iter().rev().take_while(|&&c| c != b'\n').count() + 1;
+            // The text at the span names the key or value when the message does not.
+            let at: String = text
+                .get(span.clone())
+                .unwrap_or("")
+                .lines()
+                .next()
+                .unwrap_or("")
+                .trim()
+                .chars()
+                .take(40)
+                .collect();
+            if at.is_empty() || message.contains(&at) {
+                format!("line {line}, column {column}: {message}")
+            } else {
+                format!("line {line}, column {column}, at `{at}`: {message}")
+            }
+        }
+        None => message,
+    }
+}
+
+/// A finite number > 0; NaN and infinity are told apart from a bad sign.
+fn positive(key: &str, v: f64) -> Result<()> {
+    if !v.is_finite() {
+        return Err(SimError::invalid(key, format!("must be finite, got {v}")));
+    }
+    if v <= 0.0 {
+        return Err(SimError::invalid(key, format!("must be > 0, got {v}")));
+    }
+    Ok(())
+}
+
+/// A finite number >= 0.
+fn non_negative(key: &str, v: f64) -> Result<()> {
+    if !v.is_finite() {
+        return Err(SimError::invalid(key, format!("must be finite, got {v}")));
+    }
+    if v < 0.0 {
+        return Err(SimError::invalid(key, format!("must be >= 0, got {v}")));
+    }
+    Ok(())
+}
+
 fn check_len(key: &str, v: &[f64], n: usize) -> Result<()> {
     if v.len() != n {
         return Err(SimError::invalid(
@@ -461,7 +505,10 @@ fn check_len(key: &str, v: &[f64], n: usize) -> Result<()> {
         ));
     }
     if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-        return Err(SimError::invalid(format!("{key}[{i}]"), "is not finite"));
+        return Err(SimError::invalid(
+            format!("{key}[{i}]"),
+            format!("must be finite, got {}", v[i]),
+        ));
     }
     Ok(())
 }
