@@ -220,10 +220,10 @@ fn check_state(x: &[f64], t: f64, opts: &LoopOptions) -> Result<()> {
     Ok(())
 }
 
-/// Prefixes a dynamics error with the time of the failing step.
+/// A dynamics error with the time of the failing step.
 fn at_time(e: SimError, t: f64) -> SimError {
     match e {
-        SimError::Dynamics(m) => SimError::Dynamics(format!("at t = {t:.6} s: {m}")),
+        SimError::Dynamics(message) => SimError::StepFailed { t, message },
         e => e,
     }
 }

@@ -29,6 +29,15 @@ pub enum SimError {
         /// What was wrong (non-finite position, huge velocity, ...).
         what: String,
     },
+    /// The dynamics failed in a step of the closed loop (a singular mass matrix, a non-finite
+    /// acceleration): the simulation cannot go on from time `t`.
+    #[error("dynamics at t = {t:.6} s: {message}")]
+    StepFailed {
+        /// Start of the failing step, s.
+        t: f64,
+        /// The dynamics error.
+        message: String,
+    },
     /// The dynamics library reported an error.
     #[error("dynamics: {0}")]
     Dynamics(String),
@@ -72,7 +81,9 @@ impl SimError {
         }
     }
 
-    /// Process exit code: 2 for bad user input, 1 for everything else.
+    /// Process exit code: 2 for bad user input (files that cannot be read, limits exceeded,
+    /// output names that collide included), 1 for failures of the computation and of writing
+    /// the outputs.
     pub fn exit_code(&self) -> i32 {
         match self {
             SimError::Invalid { .. } | SimError::Parse(_) | SimError::Trajectory(_) => 2,

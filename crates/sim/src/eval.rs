@@ -15,7 +15,7 @@ use serde::Serialize;
 use serde_json::Value;
 
 use crate::error::{Result, SimError};
-use crate::model_dynamics::dyn_err;
+use crate::model_dynamics::describe;
 
 /// One input point.
 #[derive(Debug, Clone, PartialEq)]
@@ -125,15 +125,16 @@ pub fn evaluate(model: &Model, points: &[Point], second_order: bool) -> Result<E
     let mut ws = Workspace::new(model);
     let mut out = Vec::with_capacity(points.len());
     for (k, p) in points.iter().enumerate() {
-        let ctx =
-            |e: dynamics::DynamicsError| SimError::invalid(format!("points[{k}]"), e.to_string());
+        let ctx = |e: dynamics::DynamicsError| {
+            SimError::invalid(format!("points[{k}]"), describe(model, &e))
+        };
         let lin = ws
             .linearize(model, &p.q, &p.qd, &p.qdd)
             .map_err(ctx)?
             .clone();
-        let mass: DMatrix<f64> = ws.mass_matrix(model, &p.q).map_err(dyn_err)?.clone();
-        let gravity = ws.gravity_torques(model, &p.q).map_err(dyn_err)?.to_vec();
-        let coriolis = ws.coriolis(model, &p.q, &p.qd).map_err(dyn_err)?.to_vec();
+        let mass: DMatrix<f64> = ws.mass_matrix(model, &p.q).map_err(ctx)?.clone();
+        let gravity = ws.gravity_torques(model, &p.q).map_err(ctx)?.to_vec();
+        let coriolis = ws.coriolis(model, &p.q, &p.qd).map_err(ctx)?.to_vec();
         let ss = ws.state_space(model, &p.q, &p.qd, &lin.tau).map_err(ctx)?;
         let (ddq_dq, ddq_dqd, minv) = (rows(ss.ddq_dq()), rows(ss.ddq_dqd()), rows(ss.minv()));
         let mut e = EvalPoint {

@@ -34,6 +34,32 @@ pub fn dyn_err(e: DynamicsError) -> SimError {
     SimError::Dynamics(e.to_string())
 }
 
+/// A dynamics error's message with the joint it concerns named as in the model (the error
+/// itself carries a 0-based index).
+pub fn describe(model: &Model, e: &DynamicsError) -> String {
+    let name = |i: usize| {
+        model
+            .joint_names()
+            .nth(i)
+            .map_or_else(|| format!("{}", i + 1), |n| format!("`{n}`"))
+    };
+    match e {
+        DynamicsError::SingularMassMatrix { pivot, value } => format!(
+            "mass matrix is not positive definite: pivot {value:e} at joint {}",
+            name(*pivot)
+        ),
+        DynamicsError::NonFiniteInput { what, index } => {
+            format!("`{what}` of joint {} is not finite", name(*index))
+        }
+        e => e.to_string(),
+    }
+}
+
+/// Converts a dynamics error of `model`, its joint named ([`describe`]).
+pub fn model_err(model: &Model, e: DynamicsError) -> SimError {
+    SimError::Dynamics(describe(model, &e))
+}
+
 impl RobotDynamics for ModelDynamics {
     fn dof(&self) -> usize {
         self.model.dof()
@@ -48,7 +74,7 @@ impl RobotDynamics for ModelDynamics {
         let t = self
             .ws
             .inverse_dynamics(&self.model, q, qd, qdd)
-            .map_err(dyn_err)?;
+            .map_err(|e| model_err(&self.model, e))?;
         tau.copy_from_slice(t);
         Ok(())
     }
@@ -62,7 +88,7 @@ impl RobotDynamics for ModelDynamics {
         let a = self
             .ws
             .forward_dynamics(&self.model, q, qd, tau)
-            .map_err(dyn_err)?;
+            .map_err(|e| model_err(&self.model, e))?;
         qdd.copy_from_slice(a);
         Ok(())
     }

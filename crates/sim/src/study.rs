@@ -79,10 +79,44 @@ pub(crate) fn gains_if_needed(
         .iter()
         .any(|c| matches!(c, ControllerSpec::Optimal { .. }));
     Ok(if needed {
-        Some(robot.optimal_gains(s, nominal)?)
+        Some(
+            robot
+                .optimal_gains(s, nominal)
+                .map_err(|e| in_sweep(e, s.cost.method))?,
+        )
     } else {
         None
     })
+}
+
+/// A failure of the optimal-gain computation, naming the scenario keys it comes from.
+pub fn in_sweep(e: SimError, method: crate::scenario::SweepMethod) -> SimError {
+    let method = format!("{method:?}").to_lowercase();
+    let at = format!("optimal gains (cost.method = {method}, from the cost and trajectory keys)");
+    match e {
+        SimError::Sweep(m) => SimError::Sweep(format!("{at}: {m}")),
+        SimError::Dynamics(m) => SimError::Dynamics(format!("{at}: {m}")),
+        e => e,
+    }
+}
+
+/// A failure of one closed-loop run, naming its controller, plant and disturbance.
+pub(crate) fn in_run(e: SimError, controller: &str, plant: &str, d: f64) -> SimError {
+    let at = format!("controller `{controller}`, plant `{plant}`, d = {d}");
+    match e {
+        SimError::Diverged { t, joint, what } => SimError::Diverged {
+            t,
+            joint,
+            what: format!("{what}; {at}"),
+        },
+        SimError::StepFailed { t, message } => SimError::StepFailed {
+            t,
+            message: format!("{message}; {at}"),
+        },
+        SimError::Dynamics(m) => SimError::Dynamics(format!("{m}; {at}")),
+        SimError::Sweep(m) => SimError::Sweep(format!("{m}; {at}")),
+        e => e,
+    }
 }
 
 /// A progress bar on stderr over `len` runs labelled `message`, showing the indicatif key
@@ -171,16 +205,8 @@ pub fn run_study(s: &Scenario, robot: &dyn RobotProvider, progress: bool) -> Res
                 seed: p.seed,
                 ..LoopOptions::default()
             };
-            let trace = simulate(plant.as_mut(), ctrl.as_mut(), &nominal, &x0, &opts).map_err(
-                |e| match e {
-                    SimError::Diverged { t, joint, what } => SimError::Diverged {
-                        t,
-                        joint,
-                        what: format!("{what}; controller {}, plant {}, d = {d}", c.name(), p.name),
-                    },
-                    e => e,
-                },
-            )?;
+            let trace = simulate(plant.as_mut(), ctrl.as_mut(), &nominal, &x0, &opts)
+                .map_err(|e| in_run(e, c.name(), &p.name, *d))?;
             let m = metrics::compute(c.name(), &p.name, *d, &trace, &nominal, &limits);
             bar.inc(1);
             Ok(RunResult { metrics: m, trace })
