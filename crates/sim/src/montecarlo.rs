@@ -14,15 +14,16 @@ use std::path::Path;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::atomic;
+use crate::atomic::{self, Kind, OutputSet};
 use crate::closed_loop::{LoopOptions, simulate};
 use crate::error::{Result, SimError};
 use crate::heatmap::{self, HeatPanel};
+use crate::limits::Limits;
 use crate::metrics;
 use crate::provider::RobotProvider;
 use crate::rng::Gaussian;
 use crate::scenario::{PlantSpec, Scenario};
-use crate::study::{gains_if_needed, make_controller, prepare, progress_bar};
+use crate::study::{gains_if_needed, in_run, make_controller, prepare, progress_bar};
 
 /// Options of the robustness study.
 #[derive(Debug, Clone)]
@@ -87,12 +88,17 @@ pub struct Outcome {
     pub controller: String,
     /// Case index.
     pub case: usize,
-    /// Final position error (rad); infinite when diverged.
-    pub final_position_error: f64,
-    /// Max peak torque ratio over joints.
-    pub peak_torque_ratio: f64,
-    /// Diverged.
+    /// Final position error (rad); absent when the run diverged (JSON holds no null).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub final_position_error: Option<f64>,
+    /// Max peak torque ratio over joints; absent when the run diverged.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_torque_ratio: Option<f64>,
+    /// The run diverged (its state became huge or non-finite, or the dynamics failed).
     pub diverged: bool,
+    /// When it diverged (s); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub diverged_at: Option<f64>,
     /// Success by the study's criterion.
     pub success: bool,
 }
@@ -108,10 +114,15 @@ pub struct ControllerStats {
     pub converged_rate: f64,
     /// Fraction of cases that stayed within the torque limits (error ignored).
     pub within_limits_rate: f64,
-    /// Median final position error (rad).
-    pub median_final_error: f64,
-    /// 95th percentile of the final position error (rad).
-    pub p95_final_error: f64,
+    /// Cases whose run diverged (they count as failures in the rates).
+    pub diverged_cases: usize,
+    /// Median final position error (rad) of the cases that did not diverge; absent if all did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub median_final_error: Option<f64>,
+    /// 95th percentile of the final position error (rad) of the cases that did not diverge;
+    /// absent if all did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub p95_final_error: Option<f64>,
     /// Success rate per cell, `[disturbance][mass]`.
     pub cell_success: Vec<Vec<f64>>,
 }
@@ -177,12 +188,9 @@ pub fn draw_cases(n: usize, opts: &StudyOptions) -> Vec<Case> {
     cases
 }
 
-fn percentile(sorted: &[f64], p: f64) -> f64 {
-    if sorted.is_empty() {
-        return f64::NAN;
-    }
-    let i = ((sorted.len() - 1) as f64 * p).round() as usize;
-    sorted[i]
+fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
+    let last = sorted.len().checked_sub(1)?;
+    sorted.get((last as f64 * p).round() as usize).copied()
 }
 
 /// Runs the study.
@@ -190,9 +198,24 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
     if opts.samples == 0 || opts.disturbance_cells == 0 || opts.mass_cells == 0 {
         return Err(SimError::invalid("--samples", "must be >= 1"));
     }
-    if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
-        return Err(SimError::invalid("--tolerance", "must be > 0"));
+    if !opts.tolerance.is_finite() {
+        return Err(SimError::invalid(
+            "--tolerance",
+            format!("must be finite, got {}", opts.tolerance),
+        ));
     }
+    if opts.tolerance <= 0.0 {
+        return Err(SimError::invalid(
+            "--tolerance",
+            format!("must be > 0, got {}", opts.tolerance),
+        ));
+    }
+    // Before anything is computed: every case and outcome is held in memory.
+    let runs = opts.samples as f64
+        * opts.disturbance_cells as f64
+        * opts.mass_cells as f64
+        * s.controllers.len() as f64;
+    Limits::from_env()?.check_runs("--samples", runs)?;
     let start = std::time::Instant::now();
     let nominal = prepare(s, robot)?;
     let gains = gains_if_needed(s, robot, &nominal)?;
@@ -244,21 +267,25 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
                     Outcome {
                         controller: name,
                         case: k,
-                        final_position_error: m.final_position_error,
-                        peak_torque_ratio: peak,
+                        final_position_error: Some(m.final_position_error),
+                        peak_torque_ratio: Some(peak),
                         diverged: false,
+                        diverged_at: None,
                         success: m.final_position_error < opts.tolerance && peak <= 1.0,
                     }
                 }
-                Err(SimError::Diverged { .. }) | Err(SimError::Dynamics(_)) => Outcome {
-                    controller: name,
-                    case: k,
-                    final_position_error: f64::INFINITY,
-                    peak_torque_ratio: f64::INFINITY,
-                    diverged: true,
-                    success: false,
-                },
-                Err(e) => return Err(e),
+                Err(SimError::Diverged { t, .. }) | Err(SimError::StepFailed { t, .. }) => {
+                    Outcome {
+                        controller: name,
+                        case: k,
+                        final_position_error: None,
+                        peak_torque_ratio: None,
+                        diverged: true,
+                        diverged_at: Some(t),
+                        success: false,
+                    }
+                }
+                Err(e) => return Err(in_run(e, &name, &spec.name, case.disturbance)),
             };
             bar.inc(1);
             Ok(out)
@@ -275,7 +302,7 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
         let rate = |f: &dyn Fn(&Outcome) -> bool| {
             mine.iter().filter(|o| f(o)).count() as f64 / mine.len().max(1) as f64
         };
-        let mut errs: Vec<f64> = mine.iter().map(|o| o.final_position_error).collect();
+        let mut errs: Vec<f64> = mine.iter().filter_map(|o| o.final_position_error).collect();
         errs.sort_by(f64::total_cmp);
         let mut cell = vec![vec![0.0; opts.mass_cells]; opts.disturbance_cells];
         for o in &mine {
@@ -287,8 +314,11 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
         stats.push(ControllerStats {
             controller: c.name().to_string(),
             success_rate: rate(&|o: &Outcome| o.success),
-            converged_rate: rate(&|o: &Outcome| o.final_position_error < opts.tolerance),
-            within_limits_rate: rate(&|o: &Outcome| o.peak_torque_ratio <= 1.0),
+            converged_rate: rate(&|o: &Outcome| {
+                o.final_position_error.is_some_and(|e| e < opts.tolerance)
+            }),
+            within_limits_rate: rate(&|o: &Outcome| o.peak_torque_ratio.is_some_and(|p| p <= 1.0)),
+            diverged_cases: mine.iter().filter(|o| o.diverged).count(),
             median_final_error: percentile(&errs, 0.5),
             p95_final_error: percentile(&errs, 0.95),
             cell_success: cell,
@@ -314,18 +344,20 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
 /// Markdown table of the per-controller statistics.
 pub fn table(r: &StudyReport) -> String {
     let mut s = String::from(
-        "| controller | success rate | final error < tol | within torque limits | median final error (rad) | 95th pct final error (rad) |\n| --- | ---: | ---: | ---: | ---: | ---: |\n",
+        "| controller | success rate | final error < tol | within torque limits | diverged | median final error (rad) | 95th pct final error (rad) |\n| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n",
     );
+    let e = |v: Option<f64>| v.map_or_else(|| "-".to_string(), |v| format!("{v:.3e}"));
     for c in &r.stats {
         let _ = writeln!(
             s,
-            "| {} | {:.1}% | {:.1}% | {:.1}% | {:.3e} | {:.3e} |",
+            "| {} | {:.1}% | {:.1}% | {:.1}% | {} | {} | {} |",
             c.controller,
             100.0 * c.success_rate,
             100.0 * c.converged_rate,
             100.0 * c.within_limits_rate,
-            c.median_final_error,
-            c.p95_final_error
+            c.diverged_cases,
+            e(c.median_final_error),
+            e(c.p95_final_error)
         );
     }
     s
@@ -345,12 +377,46 @@ pub fn summary(r: &StudyReport) -> String {
     )
 }
 
-/// Writes `study.json`, `study.md` and `plots/robustness.{png,svg}` into `dir`.
+/// The top-level entries of `study`'s output set.
+pub const STUDY_ENTRIES: [(&str, Kind); 3] = [
+    ("study.json", Kind::File),
+    ("study.md", Kind::File),
+    ("plots", Kind::Dir),
+];
+
+/// Refuses, before the study, an output folder that cannot take its files.
+pub fn check_outputs(dir: &Path) -> Result<()> {
+    atomic::check_set_target("--out", dir, &STUDY_ENTRIES)
+}
+
+/// The first `null` in a JSON tree, as a path (serde writes a non-finite number as `null`).
+fn first_null(v: &serde_json::Value, at: &str) -> Option<String> {
+    match v {
+        serde_json::Value::Null => Some(at.to_string()),
+        serde_json::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .find_map(|(i, x)| first_null(x, &format!("{at}[{i}]"))),
+        serde_json::Value::Object(o) => o
+            .iter()
+            .find_map(|(k, x)| first_null(x, &format!("{at}.{k}"))),
+        _ => None,
+    }
+}
+
+/// Writes `study.json`, `study.md` and `plots/robustness.{png,svg}` into `dir`, all or nothing
+/// ([`OutputSet`]).
 pub fn write(r: &StudyReport, dir: &Path) -> Result<()> {
-    let mut json = serde_json::to_string_pretty(r).map_err(|e| SimError::Io {
-        path: "study.json".into(),
-        message: e.to_string(),
-    })?;
+    let fail = |message: String| SimError::Io {
+        path: dir.join("study.json").display().to_string(),
+        message,
+    };
+    // The check runs on a tree of the report; the file keeps the fields in struct order.
+    let value = serde_json::to_value(r).map_err(|e| fail(e.to_string()))?;
+    if let Some(at) = first_null(&value, "study") {
+        return Err(fail(format!("{at} is not a finite number")));
+    }
+    let mut json = serde_json::to_string_pretty(r).map_err(|e| fail(e.to_string()))?;
     json.push('\n');
     let md = format!(
         "# Robustness study: {}\n\nSeed {}, success = final position error < {} rad and no torque limit exceeded.\nWall time {:.1} s.\n\n{}",
@@ -372,14 +438,143 @@ pub fn write(r: &StudyReport, dir: &Path) -> Result<()> {
             values: c.cell_success.clone(),
         })
         .collect();
-    atomic::write(&dir.join("study.json"), json.as_bytes())?;
-    atomic::write(&dir.join("study.md"), md.as_bytes())?;
-    heatmap::save(
-        &dir.join("plots").join("robustness"),
-        &format!(
-            "{}: success rate (payload 0-{} kg, friction random)",
-            r.scenario, 2
-        ),
-        &panels,
-    )
+    let set = OutputSet::begin("--out", dir, &STUDY_ENTRIES)?;
+    set.build(|set| {
+        atomic::write(&set.path("study.json"), json.as_bytes())?;
+        atomic::write(&set.path("study.md"), md.as_bytes())?;
+        heatmap::save(
+            &set.path("plots").join("robustness"),
+            &format!(
+                "{}: success rate (payload 0-{} kg, friction random)",
+                r.scenario, 2
+            ),
+            &panels,
+        )
+    })?;
+    set.commit()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nominal::Nominal;
+    use crate::provider::OptimalGains;
+    use crate::robot::{Pendulums, RobotDynamics};
+
+    /// One pendulum; its plants are the control model scaled by the case's mass factor.
+    struct Pendulum;
+
+    impl RobotProvider for Pendulum {
+        fn dof(&self) -> usize {
+            1
+        }
+        fn position_limits(&self) -> Vec<(f64, f64)> {
+            vec![(-3.0, 3.0)]
+        }
+        fn torque_limits(&self) -> Vec<f64> {
+            vec![50.0]
+        }
+        fn control_model(&self) -> Result<Box<dyn RobotDynamics>> {
+            self.plant(&PlantSpec {
+                name: "control".into(),
+                friction: false,
+                mass_scale: 1.0,
+                payload_mass: 0.0,
+                payload_com: vec![0.0; 3],
+                noise_q: 0.0,
+                noise_qd: 0.0,
+                seed: 0,
+            })
+        }
+        fn plant(&self, spec: &PlantSpec) -> Result<Box<dyn RobotDynamics>> {
+            Ok(Box::new(Pendulums {
+                m: vec![spec.mass_scale],
+                b: vec![0.0],
+                k: vec![spec.mass_scale],
+                limits: self.torque_limits(),
+            }))
+        }
+        fn optimal_gains(&self, _s: &Scenario, _n: &Nominal) -> Result<OptimalGains> {
+            Err(SimError::Sweep("not used".into()))
+        }
+    }
+
+    /// A PD controller with gains far beyond the stability of RK4 at the controller period
+    /// diverges on every case; feedforward does not.
+    const SCENARIO: &str = r#"
+name = "pendulum"
+[robot]
+name = "test"
+[trajectory]
+q0 = [0.0]
+qf = [0.5]
+tf = 0.5
+[timing]
+rate_hz = 100.0
+substeps = 1
+smooth_substeps = 1
+[cost]
+q_diag = [1.0, 1.0]
+r_diag = [1.0]
+[disturbances]
+magnitudes = [0.1]
+direction = [1.0]
+[[plants]]
+name = "nominal"
+[[controllers]]
+kind = "feedforward"
+name = "ff"
+[[controllers]]
+kind = "pd"
+name = "wild"
+kp = [1e9]
+kd = [1e7]
+"#;
+
+    #[test]
+    fn diverged_cases_are_flagged_with_their_time_and_json_holds_no_null() {
+        let s = Scenario::from_toml(SCENARIO).unwrap();
+        let opts = StudyOptions {
+            samples: 2,
+            disturbance_cells: 1,
+            mass_cells: 1,
+            progress: false,
+            ..StudyOptions::default()
+        };
+        let r = run(&s, &Pendulum, &opts).unwrap();
+        let wild: Vec<&Outcome> = r
+            .outcomes
+            .iter()
+            .filter(|o| o.controller == "wild")
+            .collect();
+        assert_eq!(wild.len(), 2);
+        for o in &wild {
+            assert!(o.diverged && !o.success);
+            let t = o.diverged_at.unwrap();
+            assert!((0.0..=0.5).contains(&t), "{t}");
+            assert!(o.final_position_error.is_none());
+        }
+        let stats = |c: &str| r.stats.iter().find(|x| x.controller == c).unwrap();
+        assert_eq!(stats("wild").diverged_cases, 2);
+        assert!(stats("wild").median_final_error.is_none());
+        assert_eq!(stats("ff").diverged_cases, 0);
+        assert!(stats("ff").median_final_error.unwrap().is_finite());
+        let dir = std::env::temp_dir().join(format!("dualtrack-mc-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        write(&r, &dir).unwrap();
+        let text = std::fs::read_to_string(dir.join("study.json")).unwrap();
+        assert!(!text.contains("null"), "{text}");
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(v["stats"][1]["diverged_cases"], 2);
+        assert!(v["outcomes"][2]["diverged_at"].is_f64());
+        assert!(table(&r).contains("| wild | 0.0% | 0.0% | 0.0% | 2 | - | - |"));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_null_is_found_where_it_is() {
+        let v = serde_json::json!({"a": [1.0, {"b": null}]});
+        assert_eq!(first_null(&v, "x").as_deref(), Some("x.a[1].b"));
+        assert_eq!(first_null(&serde_json::json!([1, "s"]), "x"), None);
+    }
 }

@@ -1,14 +1,19 @@
 //! Files written by `dualtrack run`: `metrics.json`, `metrics.md`, `run_info.json`,
-//! `timeseries/*.csv` and `plots/*.{png,svg}`. Everything is computed in memory first and each
-//! file is written atomically, so a failure never leaves a half-written file.
+//! `timeseries/*.csv` and `plots/*.{png,svg}`. Everything is computed in memory first, and the
+//! set is written all or nothing ([`OutputSet`]), so a failure never leaves a half-written file
+//! nor a mix of old and new files.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::atomic;
+use std::collections::HashMap;
+
+use crate::atomic::{self, Kind, OutputSet};
 use crate::error::{Result, SimError};
+use crate::limits::Limits;
 use crate::metrics::{self, MetricsFile};
 use crate::plots::{Figure, Panel, Series};
+use crate::scenario::Scenario;
 use crate::study::{RunResult, StudyResult};
 
 /// At most this many rows per time-series CSV (every `stride`-th tick, last tick included).
@@ -35,12 +40,93 @@ fn slug(s: &str) -> String {
         .collect()
 }
 
+/// File stem of the CSV of the run of `controller` on `plant` from disturbance `d`.
+pub fn stem(plant: &str, d: f64, controller: &str) -> String {
+    slug(&format!("{plant}_d{d}_{controller}"))
+}
+
 /// File stem of one run's CSV.
 pub fn run_stem(r: &RunResult) -> String {
-    slug(&format!(
-        "{}_d{}_{}",
-        r.metrics.plant, r.metrics.disturbance, r.metrics.controller
-    ))
+    stem(
+        &r.metrics.plant,
+        r.metrics.disturbance,
+        &r.metrics.controller,
+    )
+}
+
+/// Longest CSV stem, in bytes: file names are at most 255 bytes, and the temporary sibling
+/// adds a prefix.
+pub const MAX_STEM_BYTES: usize = 200;
+
+/// The top-level entries of `run`'s output set.
+pub const RUN_ENTRIES: [(&str, Kind); 5] = [
+    ("metrics.json", Kind::File),
+    ("metrics.md", Kind::File),
+    ("run_info.json", Kind::File),
+    ("timeseries", Kind::Dir),
+    ("plots", Kind::Dir),
+];
+
+/// Checks, before anything is computed, that `run` can write every output of `s` into `dir`:
+/// the folder can take the set, the number of runs is within the [`Limits`], and every run has
+/// its own CSV name of a valid length (names that differ only in characters the file names
+/// replace by `_`, or in case, collide). Errors name the scenario key.
+pub fn check_run_outputs(s: &Scenario, dir: &Path) -> Result<()> {
+    let d = &s.disturbances;
+    let runs = s.plants.len() as f64 * d.magnitudes.len() as f64 * s.controllers.len() as f64;
+    Limits::from_env()?.check_runs("controllers", runs)?;
+    let mut seen: HashMap<String, (usize, usize, usize)> = HashMap::new();
+    seen.insert("gains_k1".into(), (usize::MAX, 0, 0));
+    for (i, p) in s.plants.iter().enumerate() {
+        for (k, &m) in d.magnitudes.iter().enumerate() {
+            for (j, c) in s.controllers.iter().enumerate() {
+                let name = stem(&p.name, m, c.name());
+                if name.len() > MAX_STEM_BYTES {
+                    let (key, what) = if c.name().len() >= p.name.len() {
+                        (format!("controllers[{j}].name"), c.name())
+                    } else {
+                        (format!("plants[{i}].name"), p.name.as_str())
+                    };
+                    return Err(SimError::invalid(
+                        key,
+                        format!(
+                            "{what:?} makes the CSV name {name:?} {} bytes long, more than {MAX_STEM_BYTES}",
+                            name.len()
+                        ),
+                    ));
+                }
+                if let Some(&(i0, k0, j0)) = seen.get(&name.to_lowercase()) {
+                    let key = if i0 == usize::MAX || j0 != j {
+                        format!("controllers[{j}].name")
+                    } else if i0 != i {
+                        format!("plants[{i}].name")
+                    } else {
+                        format!("disturbances.magnitudes[{k}]")
+                    };
+                    let other = if i0 == usize::MAX {
+                        "the gain schedule's".to_string()
+                    } else {
+                        format!(
+                            "the run of controller {:?} on plant {:?} at d = {}",
+                            s.controllers[j0].name(),
+                            s.plants[i0].name,
+                            d.magnitudes[k0]
+                        )
+                    };
+                    return Err(SimError::invalid(
+                        key,
+                        format!(
+                            "the run of controller {:?} on plant {:?} at d = {m} would write timeseries/{name}.csv, {other} file name (names differing only in case or in characters other than letters, digits, '-' and '.' collide)",
+                            c.name(),
+                            p.name
+                        ),
+                    ));
+                }
+                seen.insert(name.to_lowercase(), (i, k, j));
+            }
+        }
+    }
+    atomic::check_set_target("--out", dir, &RUN_ENTRIES)
 }
 
 fn ticks_to_write(intervals: usize) -> Vec<usize> {
@@ -311,7 +397,9 @@ pub struct RunInfo {
     pub ticks: usize,
 }
 
-/// Writes every output of a study into `dir`.
+/// Writes every output of a study into `dir`, all or nothing ([`OutputSet`]): the set is
+/// built beside `dir` and moved into place, so a failure leaves `dir`'s earlier outputs as they
+/// were. Call [`check_run_outputs`] before the study to refuse an impossible set early.
 pub fn write_all(res: &StudyResult, dir: &Path) -> Result<()> {
     let rows: Vec<_> = res.runs.iter().map(|r| r.metrics.clone()).collect();
     // Build everything that can fail before the first file is written.
@@ -343,30 +431,34 @@ pub fn write_all(res: &StudyResult, dir: &Path) -> Result<()> {
     ];
     let gfig = gains_figure(res)?;
 
-    atomic::write(&dir.join("metrics.json"), &metrics_json)?;
-    atomic::write(&dir.join("metrics.md"), md.as_bytes())?;
-    atomic::write(&dir.join("run_info.json"), &info_json)?;
-    let ts = dir.join("timeseries");
-    for r in &res.runs {
-        atomic::write(
-            &ts.join(format!("{}.csv", run_stem(r))),
-            run_csv(res, r).as_bytes(),
-        )?;
-    }
-    if let Some(g) = gains {
-        atomic::write(&ts.join("gains_K1.csv"), g.as_bytes())?;
-    }
-    let plots = dir.join("plots");
-    for (fig, name) in figs
-        .iter()
-        .zip(["position", "velocity", "torque", "error_norm"])
-    {
-        fig.save(&plots.join(name))?;
-    }
-    if let Some(g) = gfig {
-        g.save(&plots.join("gains_k1"))?;
-    }
-    Ok(())
+    let set = OutputSet::begin("--out", dir, &RUN_ENTRIES)?;
+    set.build(|set| {
+        atomic::write(&set.path("metrics.json"), &metrics_json)?;
+        atomic::write(&set.path("metrics.md"), md.as_bytes())?;
+        atomic::write(&set.path("run_info.json"), &info_json)?;
+        let ts = set.path("timeseries");
+        for r in &res.runs {
+            atomic::write(
+                &ts.join(format!("{}.csv", run_stem(r))),
+                run_csv(res, r).as_bytes(),
+            )?;
+        }
+        if let Some(g) = gains {
+            atomic::write(&ts.join("gains_K1.csv"), g.as_bytes())?;
+        }
+        let plots = set.path("plots");
+        for (fig, name) in figs
+            .iter()
+            .zip(["position", "velocity", "torque", "error_norm"])
+        {
+            fig.save(&plots.join(name))?;
+        }
+        if let Some(g) = gfig {
+            g.save(&plots.join("gains_k1"))?;
+        }
+        Ok(())
+    })?;
+    set.commit()
 }
 
 /// One-screen terminal summary.
