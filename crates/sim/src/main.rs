@@ -1,11 +1,14 @@
 //! The `dualtrack` program: `run`, `gains`, `eval`, `study`.
 
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use dualtrack_sim::error::{Result, SimError};
-use dualtrack_sim::robots::{ModelRobot, full_model};
+use dualtrack_sim::limits::Limits;
+use dualtrack_sim::provider::RobotProvider as _;
+use dualtrack_sim::robots::{ModelRobot, full_model_within};
 use dualtrack_sim::scenario::{Scenario, SweepMethod};
 use dualtrack_sim::{atomic, eval, gains, montecarlo, output, study};
 
@@ -109,11 +112,28 @@ fn load(path: &Option<PathBuf>, method: Option<Method>) -> Result<Scenario> {
     Ok(s)
 }
 
+/// Writes `text` to standard output; a closed pipe or a full disk is an error, not a panic.
+fn print_out(text: &str) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(|e| SimError::Io {
+            path: "standard output".into(),
+            message: e.to_string(),
+        })
+}
+
+/// Writes a line to standard error. A failure is ignored: there is nowhere left to report it,
+/// and the exit code still tells the outcome.
+fn print_err(line: &str) {
+    let _ = writeln!(std::io::stderr().lock(), "{line}");
+}
+
 /// Prints what the URDF loader noticed in the robot's file (links without inertial data, mimic
 /// joints) on standard error; the run goes on.
 fn warn_about(robot: &str, model: &dynamics::Model) {
     for w in model.urdf_warnings() {
-        eprintln!("dualtrack: warning: {robot}: {w}");
+        print_err(&format!("dualtrack: warning: {robot}: {w}"));
     }
 }
 
@@ -133,30 +153,34 @@ fn run(cli: Cli) -> Result<()> {
         } => {
             let s = load(&scenario, method)?;
             let robot = robot_of(&s)?;
+            s.validate(robot.dof(), &robot.position_limits())?;
+            output::check_run_outputs(&s, &out)?;
             let res = study::run_study(&s, &robot, true)?;
             output::write_all(&res, &out)?;
-            print!("{}", output::summary(&res, &out));
+            print_out(&output::summary(&res, &out))?;
         }
         Command::Gains {
             scenario,
             method,
             output,
         } => {
+            atomic::check_file_target("--output", &output)?;
             let s = load(&scenario, method)?;
             let robot = robot_of(&s)?;
             let nominal = study::prepare(&s, &robot)?;
-            let sched = gains::gain_schedule(&robot.control, &s, &nominal, s.cost.method)?;
+            let sched = gains::gain_schedule(&robot.control, &s, &nominal, s.cost.method)
+                .map_err(|e| study::in_sweep(e, s.cost.method))?;
             let json = sched
                 .to_json()
                 .map_err(|e| SimError::Sweep(e.to_string()))?;
             atomic::write(&output, json.as_bytes())?;
-            eprintln!(
+            print_err(&format!(
                 "wrote {} ({} knots, K1 {}x{})",
                 output.display(),
                 sched.len(),
                 sched.dims().0,
                 sched.dims().1
-            );
+            ));
         }
         Command::Eval {
             robot,
@@ -165,27 +189,35 @@ fn run(cli: Cli) -> Result<()> {
             input,
             output,
         } => {
-            let full = full_model(&robot).map_err(|e| match e {
+            if let Some(p) = &output {
+                atomic::check_file_target("--output", p)?;
+            }
+            let limits = Limits::from_env()?;
+            let full = full_model_within(&robot, &limits).map_err(|e| match e {
                 SimError::Invalid { message, .. } => SimError::invalid("--robot", message),
                 e => e,
             })?;
             warn_about(&robot, &full);
+            if second_order {
+                limits.check_second_order_joints("--second-order", full.dof())?;
+            }
             let m = match model {
                 ModelKind::Rigid => full.rigid(),
                 ModelKind::Full => full,
             };
-            let text = std::fs::read_to_string(&input)
-                .map_err(|e| SimError::invalid("--input", format!("{}: {e}", input.display())))?;
+            let text = limits.read_input("--input", &input)?;
             let pts = eval::parse_points(&text, m.dof())?;
             let res = eval::evaluate(&m, &pts, second_order)?;
             let mut json = serde_json::to_string(&res).map_err(|e| SimError::Io {
-                path: "output".into(),
+                path: output
+                    .as_ref()
+                    .map_or("standard output".into(), |p| p.display().to_string()),
                 message: e.to_string(),
             })?;
             json.push('\n');
             match output {
                 Some(p) => atomic::write(&p, json.as_bytes())?,
-                None => print!("{json}"),
+                None => print_out(&json)?,
             }
         }
         Command::Study {
@@ -195,6 +227,7 @@ fn run(cli: Cli) -> Result<()> {
             seed,
             tolerance,
         } => {
+            montecarlo::check_outputs(&out)?;
             let s = load(&scenario, None)?;
             let robot = robot_of(&s)?;
             let opts = montecarlo::StudyOptions {
@@ -205,7 +238,7 @@ fn run(cli: Cli) -> Result<()> {
             };
             let res = montecarlo::run(&s, &robot, &opts)?;
             montecarlo::write(&res, &out)?;
-            print!("{}", montecarlo::summary(&res));
+            print_out(&montecarlo::summary(&res))?;
         }
     }
     Ok(())
@@ -216,7 +249,14 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("dualtrack: error: {e}");
+            // One line per error: a message that carries a parser's line breaks is joined.
+            let msg = e.to_string();
+            let line: Vec<&str> = msg
+                .lines()
+                .map(str::trim)
+                .filter(|l| !l.is_empty())
+                .collect();
+            print_err(&format!("dualtrack: error: {}", line.join(" ")));
             ExitCode::from(e.exit_code() as u8)
         }
     }
