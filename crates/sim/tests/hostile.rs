@@ -429,6 +429,16 @@ fn run_outputs_are_all_or_nothing_and_never_share_a_file() {
         fails_with(&run(&p, &out), 2, needles);
         assert_eq!(snapshot(&out), before, "{tag}");
     }
+    // A run whose computation fails (a PD gain far beyond the step's stability) names the
+    // controller and leaves the earlier results as they were.
+    let wild = small_scenario().replace("kp = [100.0, 200.0", "kp = [1e12, 200.0");
+    let p = write(&dir, "wild.toml", &wild);
+    fails_with(
+        &run(&p, &out),
+        1,
+        &["diverged", "controller `pd`", "plant `nominal`"],
+    );
+    assert_eq!(snapshot(&out), before);
     // An entry of the set that exists with the wrong kind is refused, up front.
     let plots_as_file = dir.join("P");
     std::fs::create_dir_all(&plots_as_file).unwrap();
@@ -446,6 +456,13 @@ fn run_outputs_are_all_or_nothing_and_never_share_a_file() {
         .output()
         .unwrap();
     fails_with(&o, 2, &["--out", "not a directory"]);
+    std::fs::write(plots_as_file.join("plots"), "a file").unwrap();
+    let o = exe()
+        .args(["study", "--out"])
+        .arg(&plots_as_file)
+        .output()
+        .unwrap();
+    fails_with(&o, 2, &["--out", "plots", "not a directory"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -592,5 +609,40 @@ proptest! {
             }
             Err(e) => prop_assert_eq!(e.exit_code(), 2),
         }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+
+    /// The program on mutated URDF text: an evaluation, or one error line with exit code 2
+    /// (the file is input) and no output file.
+    #[test]
+    fn mutated_urdf_files_fail_cleanly(at in 0usize..4000, len in 0usize..40, with in pieces()) {
+        let dir = tmp(&format!("prop-urdf-{at}-{len}"));
+        let urdf = write(&dir, "r.urdf", &splice(&chain_urdf(3), at, len, with));
+        let points = write(&dir, "p.json", &zero_points(3));
+        let out = dir.join("out.json");
+        let o = exe()
+            .arg("eval")
+            .arg("--robot")
+            .arg(&urdf)
+            .arg("--input")
+            .arg(&points)
+            .arg("--output")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let e = stderr(&o);
+        prop_assert!(!e.contains("panicked"), "{}", e);
+        match o.status.code() {
+            Some(0) => prop_assert!(out.exists()),
+            Some(2) => {
+                prop_assert_eq!(e.lines().filter(|l| l.contains("error")).count(), 1, "{}", e);
+                prop_assert!(!out.exists());
+            }
+            c => prop_assert!(false, "exit {:?}: {}", c, e),
+        }
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
