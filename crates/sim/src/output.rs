@@ -387,7 +387,9 @@ fn gains_figure(res: &StudyResult) -> Result<Option<Figure>> {
 pub struct RunInfo {
     /// Scenario name.
     pub scenario: String,
-    /// Wall time of the gain precompute (linearization, costate, sweep), s.
+    /// Wall time of the gain precompute (linearization, costate, sweep), s; absent when no
+    /// controller needs the gains (JSON holds no null).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub precompute_wall_time: Option<f64>,
     /// Wall time of all closed-loop runs, s.
     pub simulation_wall_time: f64,

@@ -389,6 +389,9 @@ fn run_outputs_are_all_or_nothing_and_never_share_a_file() {
     assert!(o.status.success(), "{}", stderr(&o));
     let csvs = std::fs::read_dir(out.join("timeseries")).unwrap().count();
     assert_eq!(csvs, 2);
+    // Without an optimal controller there is no precompute time: the key is absent, not null.
+    let info = std::fs::read_to_string(out.join("run_info.json")).unwrap();
+    assert!(!info.contains("null"), "{info}");
     // Files of the folder outside the set survive a run; the set is replaced whole.
     std::fs::create_dir_all(out.join("study")).unwrap();
     std::fs::write(out.join("study/keep.txt"), "mine").unwrap();
