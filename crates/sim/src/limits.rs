@@ -1,5 +1,5 @@
-//! Bounds on the sizes that input drives (knots, Monte Carlo runs, joints, input file bytes,
-//! XML depth), checked before anything of that size is allocated, so that no input makes the
+//! Bounds on the sizes that input drives (knots, Monte Carlo runs, joints, eval output
+//! numbers, input file bytes, XML depth), checked before anything of that size is allocated, so that no input makes the
 //! program abort on memory, overflow a count or the stack, or run far beyond its work.
 //!
 //! Each limit has a default and an environment variable that changes it
@@ -33,6 +33,10 @@ const SECOND_ORDER_JOINTS: Spec = Spec {
     var: "DUALTRACK_MAX_SECOND_ORDER_JOINTS",
     default: 64,
 };
+const OUTPUT_VALUES: Spec = Spec {
+    var: "DUALTRACK_MAX_OUTPUT_VALUES",
+    default: 50_000_000,
+};
 const FILE_BYTES: Spec = Spec {
     var: "DUALTRACK_MAX_FILE_BYTES",
     default: 64 << 20,
@@ -57,6 +61,10 @@ pub struct Limits {
     /// Joints for `eval --second-order` (`DUALTRACK_MAX_SECOND_ORDER_JOINTS`, default 64): four
     /// n^3 tensors per point.
     pub second_order_joints: u64,
+    /// Numbers in the output of one `eval` (points times the values per point;
+    /// `DUALTRACK_MAX_OUTPUT_VALUES`, default 50 000 000): the output is built in memory, and
+    /// its JSON text takes about 20 bytes per number.
+    pub output_values: u64,
     /// Bytes of an input file: scenario, URDF, eval points (`DUALTRACK_MAX_FILE_BYTES`,
     /// default 64 MiB).
     pub file_bytes: u64,
@@ -72,6 +80,7 @@ impl Default for Limits {
             runs: RUNS.default,
             joints: JOINTS.default,
             second_order_joints: SECOND_ORDER_JOINTS.default,
+            output_values: OUTPUT_VALUES.default,
             file_bytes: FILE_BYTES.default,
             xml_depth: XML_DEPTH.default,
         }
@@ -102,6 +111,7 @@ impl Limits {
             runs: from_env_var(RUNS)?,
             joints: from_env_var(JOINTS)?,
             second_order_joints: from_env_var(SECOND_ORDER_JOINTS)?,
+            output_values: from_env_var(OUTPUT_VALUES)?,
             file_bytes: from_env_var(FILE_BYTES)?,
             xml_depth: from_env_var(XML_DEPTH)?,
         })
@@ -130,6 +140,26 @@ impl Limits {
             joints as f64,
             self.second_order_joints,
             SECOND_ORDER_JOINTS,
+        )
+    }
+
+    /// Checks the size of an `eval` output: `points` points of a robot of `joints` joints,
+    /// with the second-order tensors or without.
+    pub fn check_eval_output(
+        &self,
+        key: &str,
+        points: usize,
+        joints: usize,
+        second_order: bool,
+    ) -> Result<()> {
+        let n = joints as f64;
+        let per_point = 6.0 * n * n + 3.0 * n + if second_order { 4.0 * n * n * n } else { 0.0 };
+        over(
+            key,
+            "output numbers (points x values per point)",
+            points as f64 * per_point,
+            self.output_values,
+            OUTPUT_VALUES,
         )
     }
 
@@ -214,6 +244,13 @@ mod tests {
         assert!(l.check_joints("robot.name", 257).is_err());
         l.check_joints("robot.name", 256).unwrap();
         assert!(l.check_second_order_joints("--second-order", 65).is_err());
+        // 20 points of 6 joints with the tensors are 20 * (216 + 18 + 864) numbers.
+        l.check_eval_output("--input", 20, 6, true).unwrap();
+        let e = l
+            .check_eval_output("--input", 1_000_000, 6, true)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("DUALTRACK_MAX_OUTPUT_VALUES"), "{e}");
     }
 
     #[test]

@@ -207,6 +207,7 @@ fn run(cli: Cli) -> Result<()> {
             };
             let text = limits.read_input("--input", &input)?;
             let pts = eval::parse_points(&text, m.dof())?;
+            limits.check_eval_output("--input", pts.len(), m.dof(), second_order)?;
             let res = eval::evaluate(&m, &pts, second_order)?;
             let mut json = serde_json::to_string(&res).map_err(|e| SimError::Io {
                 path: output

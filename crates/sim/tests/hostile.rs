@@ -22,6 +22,7 @@ fn exe() -> Command {
         "DUALTRACK_MAX_RUNS",
         "DUALTRACK_MAX_JOINTS",
         "DUALTRACK_MAX_SECOND_ORDER_JOINTS",
+        "DUALTRACK_MAX_OUTPUT_VALUES",
         "DUALTRACK_MAX_FILE_BYTES",
         "DUALTRACK_MAX_XML_DEPTH",
     ] {
@@ -206,6 +207,13 @@ fn joint_counts_and_file_sizes_beyond_the_limits_are_refused() {
         .output()
         .unwrap();
     fails_with(&o, 2, &["--input", "DUALTRACK_MAX_FILE_BYTES"]);
+    // 20 points of 6 joints are 20 * (6 * 36 + 18) = 4680 numbers.
+    let o = exe()
+        .env("DUALTRACK_MAX_OUTPUT_VALUES", "4679")
+        .args(["eval", "--robot", "puma560", "--input", REF])
+        .output()
+        .unwrap();
+    fails_with(&o, 2, &["--input", "4680", "DUALTRACK_MAX_OUTPUT_VALUES"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
