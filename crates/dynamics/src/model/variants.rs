@@ -24,6 +24,54 @@ impl Model {
         m
     }
 
+    /// Armature removed, friction kept (a rigid-body model with joint friction).
+    pub fn without_armature(&self) -> Model {
+        let mut m = self.clone();
+        for b in &mut m.bodies {
+            b.actuator.armature = 0.0;
+        }
+        m
+    }
+
+    /// Joint friction set per joint (armature unchanged): the viscous coefficients `viscous[i]`
+    /// (torque per unit velocity) and symmetric Coulomb friction of magnitude `coulomb[i]` on
+    /// joint `i`, in the order of the degrees of freedom; `None` keeps the model's. Every value
+    /// must be finite and >= 0, one per joint.
+    pub fn with_joint_friction(
+        &self,
+        viscous: Option<&[f64]>,
+        coulomb: Option<&[f64]>,
+    ) -> Result<Model, ModelError> {
+        let n = self.dof();
+        for (field, v) in [("viscous", viscous), ("coulomb", coulomb)] {
+            let Some(v) = v else { continue };
+            if v.len() != n {
+                return Err(ModelError::InvalidParameter {
+                    link: "<model>".into(),
+                    field,
+                    reason: format!("expected {n} values (one per joint), got {}", v.len()),
+                });
+            }
+            if let Some(i) = v.iter().position(|x| !(x.is_finite() && *x >= 0.0)) {
+                return Err(ModelError::InvalidParameter {
+                    link: self.bodies[i].name.clone(),
+                    field,
+                    reason: format!("must be finite and >= 0, got {}", v[i]),
+                });
+            }
+        }
+        let mut m = self.clone();
+        for (i, b) in m.bodies.iter_mut().enumerate() {
+            if let Some(v) = viscous {
+                b.actuator.viscous = v[i];
+            }
+            if let Some(c) = coulomb {
+                b.actuator.coulomb = Coulomb::symmetric(c[i]);
+            }
+        }
+        Ok(m)
+    }
+
     /// Every link's mass and rotational inertia multiplied by `factor` (centres of mass kept;
     /// armature and friction unchanged). `factor` must be finite and >= 0.
     pub fn with_mass_scale(&self, factor: f64) -> Result<Model, ModelError> {
