@@ -115,7 +115,7 @@ fn short_study_converges_and_writes_every_output() {
 #[test]
 fn discrete_sweep_gains_also_meet_the_terminal_constraint() {
     let mut s = short_scenario();
-    s.cost.method = dualtrack::sim::scenario::SweepMethod::Discrete;
+    s.cost.method = dualtrack::sim::scenario::MethodChoice::Discrete;
     s.disturbances.magnitudes = vec![0.2];
     s.controllers
         .retain(|c| matches!(c, ControllerSpec::Optimal { .. }));

@@ -18,6 +18,8 @@
 //!
 //! The plant is a separate [`RobotDynamics`] object: model/plant mismatch is always explicit.
 
+use serde::{Deserialize, Serialize};
+
 use crate::controller::Controller;
 use crate::error::{Result, SimError};
 use crate::nominal::Nominal;
@@ -62,12 +64,31 @@ impl Default for LoopOptions {
     }
 }
 
-/// Sampled closed-loop history on the controller ticks `t_k = k h`, `k = 0..=N`.
+/// Where and how a closed-loop run diverged.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Divergence {
+    /// Simulation time at which the state became non-finite or huge (s).
+    pub t: f64,
+    /// The joint (1-based, as in the paper).
+    pub joint: usize,
+    /// What was wrong (huge velocity, non-finite torque, a failed dynamics evaluation).
+    pub what: String,
+}
+
+impl std::fmt::Display for Divergence {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "diverged at t = {} s, joint {}", self.t, self.joint)
+    }
+}
+
+/// Sampled closed-loop history on the controller ticks `t_k = k h`, `k = 0..=N` (up to the
+/// last tick before a divergence, [`Trace::diverged`]).
 #[derive(Debug, Clone)]
 pub struct Trace {
     /// Number of joints.
     pub n: usize,
-    /// Tick times (N + 1).
+    /// Tick times (N + 1; K + 1 when the run diverged after tick K).
     pub t: Vec<f64>,
     /// True plant state (q, qd) at the ticks, row-major (N + 1) x 2n.
     pub x: Vec<f64>,
@@ -75,9 +96,27 @@ pub struct Trace {
     pub tau: Vec<f64>,
     /// Ticks at which at least one joint was clipped.
     pub saturated_samples: usize,
+    /// Set when the run diverged: the trace then ends at the last tick before it.
+    pub diverged: Option<Divergence>,
 }
 
 impl Trace {
+    fn empty(n: usize) -> Self {
+        Trace {
+            n,
+            t: Vec::new(),
+            x: Vec::new(),
+            tau: Vec::new(),
+            saturated_samples: 0,
+            diverged: None,
+        }
+    }
+
+    /// The number of periods recorded (N, or fewer when the run diverged).
+    pub fn ticks(&self) -> usize {
+        self.t.len() - 1
+    }
+
     /// State row at tick k.
     pub fn state(&self, k: usize) -> &[f64] {
         &self.x[k * 2 * self.n..(k + 1) * 2 * self.n]
@@ -228,7 +267,8 @@ fn at_time(e: SimError, t: f64) -> SimError {
     }
 }
 
-/// Simulates from `x0` (length 2n, the true initial state) over the nominal's grid.
+/// Simulates from `x0` (length 2n, the true initial state) over the nominal's grid; a
+/// divergence is an error ([`SimError::Diverged`]).
 pub fn simulate(
     plant: &mut dyn RobotDynamics,
     controller: &mut dyn Controller,
@@ -236,6 +276,61 @@ pub fn simulate(
     x0: &[f64],
     opts: &LoopOptions,
 ) -> Result<Trace> {
+    let mut tr = Trace::empty(nominal.n);
+    run_loop(plant, controller, nominal, x0, opts, &mut tr, &mut 0)?;
+    Ok(tr)
+}
+
+/// [`simulate`], but a run that diverges after its start is a result: the trace up to the last
+/// tick before the divergence, with [`Trace::diverged`] set. A failed dynamics evaluation
+/// within the loop counts as a divergence too (an RK4 stage state can overflow between the
+/// checked step ends); it is blamed on the fastest joint at the start of the period.
+pub fn simulate_recording(
+    plant: &mut dyn RobotDynamics,
+    controller: &mut dyn Controller,
+    nominal: &Nominal,
+    x0: &[f64],
+    opts: &LoopOptions,
+) -> Result<Trace> {
+    check_state(x0, 0.0, opts)?;
+    let n = nominal.n;
+    let mut tr = Trace::empty(n);
+    let mut reached = 0;
+    let out = run_loop(plant, controller, nominal, x0, opts, &mut tr, &mut reached);
+    let what = match out {
+        Ok(()) => return Ok(tr),
+        Err(SimError::Diverged { t, joint, what }) => Divergence { t, joint, what },
+        Err(SimError::Dynamics(m)) if plant.dof() == n => {
+            let x = &tr.x[reached * 2 * n..(reached + 1) * 2 * n];
+            let joint = (0..n)
+                .max_by(|&a, &b| x[n + a].abs().total_cmp(&x[n + b].abs()))
+                .map_or(1, |j| j + 1);
+            Divergence {
+                t: reached as f64 * nominal.h,
+                joint,
+                what: format!("dynamics failed: {m}"),
+            }
+        }
+        Err(e) => return Err(e),
+    };
+    tr.t.truncate(reached + 1);
+    tr.x.truncate((reached + 1) * 2 * n);
+    tr.tau.truncate(reached * n);
+    tr.diverged = Some(what);
+    Ok(tr)
+}
+
+/// The loop of [`simulate_recording`]: fills `tr` (allocated here), `reached` the last tick
+/// whose state is recorded.
+fn run_loop(
+    plant: &mut dyn RobotDynamics,
+    controller: &mut dyn Controller,
+    nominal: &Nominal,
+    x0: &[f64],
+    opts: &LoopOptions,
+    tr: &mut Trace,
+    reached: &mut usize,
+) -> Result<()> {
     let n = nominal.n;
     if plant.dof() != n || x0.len() != 2 * n {
         return Err(SimError::Dimension {
@@ -252,13 +347,9 @@ pub fn simulate(
     let mut x_start = vec![0.0; 2 * n];
     // Whether the last period took the fine steps and a watched velocity crossed in them.
     let mut fine_crossed = false;
-    let mut tr = Trace {
-        n,
-        t: nominal.times(),
-        x: vec![0.0; (ticks + 1) * 2 * n],
-        tau: vec![0.0; ticks * n],
-        saturated_samples: 0,
-    };
+    tr.t = nominal.times();
+    tr.x = vec![0.0; (ticks + 1) * 2 * n];
+    tr.tau = vec![0.0; ticks * n];
     let mut rk = Rk4::new(n);
     let mut x = x0.to_vec();
     let mut meas = vec![0.0; 2 * n];
@@ -268,6 +359,7 @@ pub fn simulate(
     check_state(&x, 0.0, opts)?;
     tr.x[..2 * n].copy_from_slice(&x);
     for k in 0..ticks {
+        *reached = k;
         let t = k as f64 * h;
         for i in 0..2 * n {
             let s = if i < n { opts.noise_q } else { opts.noise_qd };
@@ -333,5 +425,6 @@ pub fn simulate(
         fine_crossed = steps == fine && (crossed || watch.leaves(&x));
         tr.x[(k + 1) * 2 * n..(k + 2) * 2 * n].copy_from_slice(&x);
     }
-    Ok(tr)
+    *reached = ticks;
+    Ok(())
 }

@@ -38,7 +38,8 @@ use crate::error::{Result, SimError};
 use crate::model_dynamics::dyn_err;
 use crate::nominal::Nominal;
 use crate::provider::OptimalGains;
-use crate::scenario::{Scenario, SweepMethod};
+use crate::sampled;
+use crate::scenario::{MethodChoice, Scenario, SweepMethod};
 
 mod knots;
 
@@ -489,17 +490,101 @@ fn nominal_vectors(nominal: &Nominal) -> (Vec<DVector<f64>>, Vec<DVector<f64>>) 
     (x0, tau0)
 }
 
-/// [`gain_schedule`] with the scenario's method, timed, as the optimal controller's gains.
+/// The gains of a scenario's `cost.method` ([`scenario_schedule`]).
+#[derive(Debug, Clone)]
+pub struct ChosenSchedule {
+    /// The schedule.
+    pub schedule: GainSchedule,
+    /// The sweep that made it.
+    pub method: SweepMethod,
+    /// What the user should know about the choice, one line naming `cost.method`: which sweep
+    /// `auto` took and why, or a warning that explicitly continuous gains diverge at the
+    /// controller rate.
+    pub note: Option<String>,
+}
+
+/// The worst spectral radius of the sampled loop with the schedule's K1 at the probe knots
+/// ([`crate::sampled`]), the control model as the plant.
+pub fn sampled_stability(
+    model: &Model,
+    nominal: &Nominal,
+    sched: &GainSchedule,
+) -> Result<sampled::Worst> {
+    sampled::worst_radius(model, nominal, |k, _| {
+        Ok(sched.k1[k.min(sched.k1.len() - 1)].clone())
+    })
+}
+
+/// The gain schedule of the scenario's `cost.method`: `discrete` and `continuous` as asked (a
+/// warning in [`ChosenSchedule::note`] when continuous gains diverge under the zero-order hold
+/// at the controller rate); `auto` takes the continuous sweep where its gains are stable at
+/// that rate (and the sweep succeeds), else the discrete one, and says so.
+pub fn scenario_schedule(
+    model: &Model,
+    scenario: &Scenario,
+    nominal: &Nominal,
+) -> Result<ChosenSchedule> {
+    let rate = scenario.timing.rate_hz;
+    let unstable = |w: &sampled::Worst| {
+        format!(
+            "the continuous gains diverge under the {rate} Hz zero-order hold (spectral radius \
+             {:.3} of the sampled closed loop at t = {} s)",
+            w.radius, w.t
+        )
+    };
+    let chosen = |schedule, method, note| ChosenSchedule {
+        schedule,
+        method,
+        note,
+    };
+    match scenario.cost.method {
+        MethodChoice::Discrete => {
+            let s = gain_schedule(model, scenario, nominal, SweepMethod::Discrete)?;
+            Ok(chosen(s, SweepMethod::Discrete, None))
+        }
+        MethodChoice::Continuous => {
+            let s = gain_schedule(model, scenario, nominal, SweepMethod::Continuous)?;
+            let w = sampled_stability(model, nominal, &s)?;
+            let note = w.unstable().then(|| {
+                format!(
+                    "warning: cost.method = \"continuous\": {}; the optimal controller will \
+                     diverge: use cost.method = \"discrete\" (or \"auto\")",
+                    unstable(&w)
+                )
+            });
+            Ok(chosen(s, SweepMethod::Continuous, note))
+        }
+        MethodChoice::Auto => {
+            let why = match gain_schedule(model, scenario, nominal, SweepMethod::Continuous) {
+                Ok(s) => {
+                    let w = sampled_stability(model, nominal, &s)?;
+                    if !w.unstable() {
+                        return Ok(chosen(s, SweepMethod::Continuous, None));
+                    }
+                    unstable(&w)
+                }
+                Err(e) => format!("the continuous sweep failed ({e})"),
+            };
+            let s = gain_schedule(model, scenario, nominal, SweepMethod::Discrete)?;
+            let note = format!("note: cost.method = \"auto\" took the discrete sweep: {why}");
+            Ok(chosen(s, SweepMethod::Discrete, Some(note)))
+        }
+    }
+}
+
+/// [`scenario_schedule`], timed, as the optimal controller's gains.
 pub fn optimal_gains(
     model: &Model,
     scenario: &Scenario,
     nominal: &Nominal,
 ) -> Result<OptimalGains> {
     let start = Instant::now();
-    let sched = gain_schedule(model, scenario, nominal, scenario.cost.method)?;
+    let c = scenario_schedule(model, scenario, nominal)?;
     Ok(OptimalGains {
-        gains: Arc::new(ScheduleGains::new(sched)),
+        gains: Arc::new(ScheduleGains::new(c.schedule)),
         wall_time: start.elapsed().as_secs_f64(),
+        method: Some(c.method),
+        note: c.note,
     })
 }
 

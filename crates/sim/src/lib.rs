@@ -24,6 +24,7 @@ pub mod provider;
 pub mod rng;
 pub mod robot;
 pub mod robots;
+pub mod sampled;
 pub mod scenario;
 pub mod study;
 pub mod trajectory;

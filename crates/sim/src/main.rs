@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 use dualtrack_sim::error::{Result, SimError};
 use dualtrack_sim::robots::{ModelRobot, full_model};
-use dualtrack_sim::scenario::{Scenario, SweepMethod};
+use dualtrack_sim::scenario::{MethodChoice, Scenario};
 use dualtrack_sim::{atomic, eval, gains, montecarlo, output, study};
 
 #[derive(Parser, Debug)]
@@ -22,6 +22,7 @@ struct Cli {
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 enum Method {
+    Auto,
     Continuous,
     Discrete,
 }
@@ -43,7 +44,7 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "results")]
         out: PathBuf,
-        /// Override the scenario's sweep method.
+        /// Override the scenario's sweep method (`cost.method`).
         #[arg(long, value_enum)]
         method: Option<Method>,
     },
@@ -51,7 +52,7 @@ enum Command {
     Gains {
         /// Scenario TOML file (default: built-in).
         scenario: Option<PathBuf>,
-        /// Sweep method (default: the scenario's).
+        /// Sweep method (default: the scenario's `cost.method`).
         #[arg(long, value_enum)]
         method: Option<Method>,
         /// Output JSON file.
@@ -102,8 +103,9 @@ fn load(path: &Option<PathBuf>, method: Option<Method>) -> Result<Scenario> {
     };
     if let Some(m) = method {
         s.cost.method = match m {
-            Method::Continuous => SweepMethod::Continuous,
-            Method::Discrete => SweepMethod::Discrete,
+            Method::Auto => MethodChoice::Auto,
+            Method::Continuous => MethodChoice::Continuous,
+            Method::Discrete => MethodChoice::Discrete,
         };
     }
     Ok(s)
@@ -134,6 +136,9 @@ fn run(cli: Cli) -> Result<()> {
             let s = load(&scenario, method)?;
             let robot = robot_of(&s)?;
             let res = study::run_study(&s, &robot, true)?;
+            if let Some(note) = res.gains.as_ref().and_then(|g| g.note.as_ref()) {
+                eprintln!("dualtrack: {note}");
+            }
             output::write_all(&res, &out)?;
             print!("{}", output::summary(&res, &out));
         }
@@ -145,7 +150,11 @@ fn run(cli: Cli) -> Result<()> {
             let s = load(&scenario, method)?;
             let robot = robot_of(&s)?;
             let nominal = study::prepare(&s, &robot)?;
-            let sched = gains::gain_schedule(&robot.control, &s, &nominal, s.cost.method)?;
+            let chosen = gains::scenario_schedule(&robot.control, &s, &nominal)?;
+            if let Some(note) = &chosen.note {
+                eprintln!("dualtrack: {note}");
+            }
+            let sched = chosen.schedule;
             let json = sched
                 .to_json()
                 .map_err(|e| SimError::Sweep(e.to_string()))?;

@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::closed_loop::Trace;
+use crate::closed_loop::{Divergence, Trace};
 use crate::nominal::Nominal;
 
 /// One row of `metrics.json`.
@@ -32,6 +32,10 @@ pub struct RunMetrics {
     /// Integral over [0, tf] of |tau - tau0|^2 (zero-order hold, exact for the held torque),
     /// N^2 m^2 s.
     pub effort: f64,
+    /// Present when the run diverged: where and on which joint. The numbers above then cover
+    /// the ticks before the divergence, "final" meaning the last tick reached.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub diverged: Option<Divergence>,
 }
 
 /// `metrics.json`: `{"runs": [...]}`.
@@ -52,7 +56,7 @@ pub fn compute(
     torque_limits: &[f64],
 ) -> RunMetrics {
     let n = nominal.n;
-    let ticks = nominal.intervals;
+    let ticks = trace.ticks();
     let (mut sum2, mut max_e) = (0.0f64, 0.0f64);
     for k in 0..=ticks {
         let x = trace.state(k);
@@ -96,12 +100,13 @@ pub fn compute(
         peak_torque_ratio: peak,
         saturated_samples: trace.saturated_samples,
         effort,
+        diverged: trace.diverged.clone(),
     }
 }
 
 /// Error norm |q - q0| (Euclidean over joints) at every tick, for the error plot.
 pub fn error_norm(trace: &Trace, nominal: &Nominal) -> Vec<f64> {
-    (0..=nominal.intervals)
+    (0..=trace.ticks())
         .map(|k| {
             let x = trace.state(k);
             let q0 = nominal.row(&nominal.q, k);
@@ -120,6 +125,13 @@ pub fn markdown(runs: &[RunMetrics]) -> String {
          | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n",
     );
     for r in runs {
+        if let Some(d) = &r.diverged {
+            s.push_str(&format!(
+                "| {} | {} | {} | {d} ({}) | | | | | | |\n",
+                r.controller, r.plant, r.disturbance, d.what
+            ));
+            continue;
+        }
         let peak = r.peak_torque_ratio.iter().cloned().fold(0.0, f64::max);
         s.push_str(&format!(
             "| {} | {} | {} | {:.3e} | {:.3e} | {:.3e} | {:.3e} | {:.3} | {} | {:.3e} |\n",

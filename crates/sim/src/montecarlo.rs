@@ -4,9 +4,11 @@
 //! (1 +- `max_mass_error`). In every cell `samples` cases are drawn with a seeded generator:
 //! the magnitude and mass factor uniform in the cell, a random sign per joint for the
 //! disturbance direction, a payload uniform in [0, `max_payload`] kg at the tool, and friction on
-//! with probability 1/2. Every controller of the scenario runs every case (in parallel with
+//! with probability 1/2 (the friction of the scenario's first plant with friction, else the
+//! robot's own). Every controller of the scenario runs every case (in parallel with
 //! rayon). Success: final position error below `tolerance`, no torque limit exceeded
-//! (peak |tau| / limit <= 1) and no divergence.
+//! (peak |tau| / limit <= 1) and no divergence. A diverged case is recorded as such (time and
+//! joint); the statistics count them and take the error percentiles over the others.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -15,7 +17,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::atomic;
-use crate::closed_loop::{LoopOptions, simulate};
+use crate::closed_loop::{Divergence, LoopOptions, simulate_recording};
 use crate::error::{Result, SimError};
 use crate::heatmap::{self, HeatPanel};
 use crate::metrics;
@@ -87,12 +89,14 @@ pub struct Outcome {
     pub controller: String,
     /// Case index.
     pub case: usize,
-    /// Final position error (rad); infinite when diverged.
-    pub final_position_error: f64,
-    /// Max peak torque ratio over joints.
+    /// Final position error (rad); absent when the run diverged.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub final_position_error: Option<f64>,
+    /// Max peak torque ratio over joints (up to the divergence, if any).
     pub peak_torque_ratio: f64,
-    /// Diverged.
-    pub diverged: bool,
+    /// Present when the run diverged: where, and on which joint.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub diverged: Option<Divergence>,
     /// Success by the study's criterion.
     pub success: bool,
 }
@@ -108,10 +112,15 @@ pub struct ControllerStats {
     pub converged_rate: f64,
     /// Fraction of cases that stayed within the torque limits (error ignored).
     pub within_limits_rate: f64,
-    /// Median final position error (rad).
-    pub median_final_error: f64,
-    /// 95th percentile of the final position error (rad).
-    pub p95_final_error: f64,
+    /// How many cases diverged.
+    pub diverged: usize,
+    /// Median final position error of the cases that did not diverge (rad); absent when all
+    /// diverged.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub median_final_error: Option<f64>,
+    /// 95th percentile of the final position error of the cases that did not diverge (rad).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub p95_final_error: Option<f64>,
     /// Success rate per cell, `[disturbance][mass]`.
     pub cell_success: Vec<Vec<f64>>,
 }
@@ -177,12 +186,9 @@ pub fn draw_cases(n: usize, opts: &StudyOptions) -> Vec<Case> {
     cases
 }
 
-fn percentile(sorted: &[f64], p: f64) -> f64 {
-    if sorted.is_empty() {
-        return f64::NAN;
-    }
-    let i = ((sorted.len() - 1) as f64 * p).round() as usize;
-    sorted[i]
+fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
+    let i = (sorted.len().checked_sub(1)? as f64 * p).round() as usize;
+    sorted.get(i).copied()
 }
 
 /// Runs the study.
@@ -199,6 +205,18 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
     let n = robot.dof();
     let limits = robot.torque_limits();
     let cases = draw_cases(n, opts);
+    // The friction of a case with friction on: that of the scenario's first plant with
+    // friction (its coefficients, for a robot without friction data of its own), else the
+    // robot's.
+    let friction = s
+        .plants
+        .iter()
+        .find(|p| p.friction || p.viscous.is_some() || p.coulomb.is_some())
+        .cloned()
+        .unwrap_or_else(|| PlantSpec {
+            friction: true,
+            ..s.plants[0].clone()
+        });
     let jobs: Vec<(usize, usize)> = (0..s.controllers.len())
         .flat_map(|c| (0..cases.len()).map(move |k| (c, k)))
         .collect();
@@ -209,7 +227,9 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
             let case = &cases[k];
             let spec = PlantSpec {
                 name: format!("case{k}"),
-                friction: case.friction,
+                friction: case.friction && friction.friction,
+                viscous: friction.viscous.clone().filter(|_| case.friction),
+                coulomb: friction.coulomb.clone().filter(|_| case.friction),
                 mass_scale: case.mass_scale,
                 payload_mass: case.payload,
                 payload_com: vec![0.0; 3],
@@ -230,35 +250,17 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
                 ..LoopOptions::default()
             };
             let name = s.controllers[ci].name().to_string();
-            let out = match simulate(plant.as_mut(), ctrl.as_mut(), &nominal, &x0, &lo) {
-                Ok(tr) => {
-                    let m = metrics::compute(
-                        &name,
-                        &spec.name,
-                        case.disturbance,
-                        &tr,
-                        &nominal,
-                        &limits,
-                    );
-                    let peak = m.peak_torque_ratio.iter().cloned().fold(0.0, f64::max);
-                    Outcome {
-                        controller: name,
-                        case: k,
-                        final_position_error: m.final_position_error,
-                        peak_torque_ratio: peak,
-                        diverged: false,
-                        success: m.final_position_error < opts.tolerance && peak <= 1.0,
-                    }
-                }
-                Err(SimError::Diverged { .. }) | Err(SimError::Dynamics(_)) => Outcome {
-                    controller: name,
-                    case: k,
-                    final_position_error: f64::INFINITY,
-                    peak_torque_ratio: f64::INFINITY,
-                    diverged: true,
-                    success: false,
-                },
-                Err(e) => return Err(e),
+            let tr = simulate_recording(plant.as_mut(), ctrl.as_mut(), &nominal, &x0, &lo)?;
+            let m = metrics::compute(&name, &spec.name, case.disturbance, &tr, &nominal, &limits);
+            let peak = m.peak_torque_ratio.iter().cloned().fold(0.0, f64::max);
+            let final_error = m.diverged.is_none().then_some(m.final_position_error);
+            let out = Outcome {
+                controller: name,
+                case: k,
+                final_position_error: final_error,
+                peak_torque_ratio: peak,
+                success: final_error.is_some_and(|e| e < opts.tolerance) && peak <= 1.0,
+                diverged: m.diverged,
             };
             bar.inc(1);
             Ok(out)
@@ -275,7 +277,7 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
         let rate = |f: &dyn Fn(&Outcome) -> bool| {
             mine.iter().filter(|o| f(o)).count() as f64 / mine.len().max(1) as f64
         };
-        let mut errs: Vec<f64> = mine.iter().map(|o| o.final_position_error).collect();
+        let mut errs: Vec<f64> = mine.iter().filter_map(|o| o.final_position_error).collect();
         errs.sort_by(f64::total_cmp);
         let mut cell = vec![vec![0.0; opts.mass_cells]; opts.disturbance_cells];
         for o in &mine {
@@ -287,8 +289,11 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
         stats.push(ControllerStats {
             controller: c.name().to_string(),
             success_rate: rate(&|o: &Outcome| o.success),
-            converged_rate: rate(&|o: &Outcome| o.final_position_error < opts.tolerance),
+            converged_rate: rate(&|o: &Outcome| {
+                o.final_position_error.is_some_and(|e| e < opts.tolerance)
+            }),
             within_limits_rate: rate(&|o: &Outcome| o.peak_torque_ratio <= 1.0),
+            diverged: mine.iter().filter(|o| o.diverged.is_some()).count(),
             median_final_error: percentile(&errs, 0.5),
             p95_final_error: percentile(&errs, 0.95),
             cell_success: cell,
@@ -314,18 +319,20 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
 /// Markdown table of the per-controller statistics.
 pub fn table(r: &StudyReport) -> String {
     let mut s = String::from(
-        "| controller | success rate | final error < tol | within torque limits | median final error (rad) | 95th pct final error (rad) |\n| --- | ---: | ---: | ---: | ---: | ---: |\n",
+        "| controller | success rate | final error < tol | within torque limits | diverged | median final error (rad) | 95th pct final error (rad) |\n| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n",
     );
+    let e = |v: Option<f64>| v.map_or_else(|| "-".to_string(), |v| format!("{v:.3e}"));
     for c in &r.stats {
         let _ = writeln!(
             s,
-            "| {} | {:.1}% | {:.1}% | {:.1}% | {:.3e} | {:.3e} |",
+            "| {} | {:.1}% | {:.1}% | {:.1}% | {} | {} | {} |",
             c.controller,
             100.0 * c.success_rate,
             100.0 * c.converged_rate,
             100.0 * c.within_limits_rate,
-            c.median_final_error,
-            c.p95_final_error
+            c.diverged,
+            e(c.median_final_error),
+            e(c.p95_final_error)
         );
     }
     s

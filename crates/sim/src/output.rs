@@ -9,6 +9,7 @@ use crate::atomic;
 use crate::error::{Result, SimError};
 use crate::metrics::{self, MetricsFile};
 use crate::plots::{Figure, Panel, Series};
+use crate::scenario::SweepMethod;
 use crate::study::{RunResult, StudyResult};
 
 /// At most this many rows per time-series CSV (every `stride`-th tick, last tick included).
@@ -66,7 +67,11 @@ pub fn run_csv(res: &StudyResult, r: &RunResult) -> String {
         }
     }
     s.push('\n');
-    for k in ticks_to_write(nom.intervals) {
+    // A diverged run's trace ends at the last tick before the divergence; the period it
+    // diverged in has no recorded torque when it is the first (empty fields).
+    let ticks = r.trace.ticks();
+    let torques = r.trace.tau.len() / n.max(1);
+    for k in ticks_to_write(ticks) {
         let x = r.trace.state(k);
         let kt = k.min(nom.intervals - 1);
         let _ = write!(s, "{}", r.trace.t[k]);
@@ -74,14 +79,31 @@ pub fn run_csv(res: &StudyResult, r: &RunResult) -> String {
             .iter()
             .chain(nom.row(&nom.q, k))
             .chain(nom.row(&nom.qd, k))
-            .chain(r.trace.torque(kt))
-            .chain(nom.row(&nom.tau0, kt))
         {
+            let _ = write!(s, ",{v:.9e}");
+        }
+        match torques {
+            0 => s.push_str(&",".repeat(n)),
+            _ => {
+                for v in r.trace.torque(k.min(torques - 1)) {
+                    let _ = write!(s, ",{v:.9e}");
+                }
+            }
+        }
+        for v in nom.row(&nom.tau0, kt) {
             let _ = write!(s, ",{v:.9e}");
         }
         s.push('\n');
     }
     s
+}
+
+/// A run's legend label: the controller, and where it diverged if it did.
+fn label(r: &RunResult) -> String {
+    match &r.metrics.diverged {
+        Some(d) => format!("{} ({d})", r.metrics.controller),
+        None => r.metrics.controller.clone(),
+    }
 }
 
 /// K1(t) at the ticks, one column per entry `K1_i_j` (1-based).
@@ -136,7 +158,7 @@ fn joint_figure(res: &StudyResult, quantity: usize) -> Figure {
         1 => ("velocity", "qd (rad/s)", "desired qd0"),
         _ => ("torque", "tau (N m)", "nominal tau0"),
     };
-    let t = &runs.first().map(|r| r.trace.t.clone()).unwrap_or_default();
+    let t = &nom.times();
     let panels = (0..n)
         .map(|i| {
             let desired: Vec<(f64, f64)> = match quantity {
@@ -152,7 +174,10 @@ fn joint_figure(res: &StudyResult, quantity: usize) -> Figure {
             };
             let mut series = Vec::with_capacity(runs.len() + 1);
             for (c, r) in runs.iter().enumerate() {
+                // A diverged run is named in the legend with no curve: its last values would
+                // set the axes.
                 let pts = match quantity {
+                    _ if r.trace.diverged.is_some() => Vec::new(),
                     0 | 1 => (0..=nom.intervals)
                         .map(|k| (t[k], r.trace.state(k)[quantity * n + i]))
                         .collect(),
@@ -161,7 +186,7 @@ fn joint_figure(res: &StudyResult, quantity: usize) -> Figure {
                         .collect(),
                 };
                 series.push(Series {
-                    label: r.metrics.controller.clone(),
+                    label: label(r),
                     points: pts,
                     color: c + 1,
                     dashed: false,
@@ -206,7 +231,7 @@ fn error_figure(res: &StudyResult) -> Figure {
                 .filter(|r| r.metrics.plant == p.name && r.metrics.disturbance == d)
                 .enumerate()
                 .map(|(c, r)| Series {
-                    label: r.metrics.controller.clone(),
+                    label: label(r),
                     points: metrics::error_norm(&r.trace, nom)
                         .iter()
                         .enumerate()
@@ -309,6 +334,14 @@ pub struct RunInfo {
     pub runs: usize,
     /// Controller ticks per run.
     pub ticks: usize,
+    /// How many runs diverged (each marked `diverged` in `metrics.json`).
+    pub diverged_runs: usize,
+    /// The sweep of the optimal gains (`continuous` or `discrete`), when they were computed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sweep_method: Option<SweepMethod>,
+    /// What the user should know about that choice (`cost.method`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sweep_note: Option<String>,
 }
 
 /// Writes every output of a study into `dir`.
@@ -322,6 +355,9 @@ pub fn write_all(res: &StudyResult, dir: &Path) -> Result<()> {
         simulation_wall_time: res.sim_wall_time,
         runs: res.runs.len(),
         ticks: res.nominal.intervals,
+        diverged_runs: rows.iter().filter(|r| r.diverged.is_some()).count(),
+        sweep_method: res.gains.as_ref().and_then(|g| g.method),
+        sweep_note: res.gains.as_ref().and_then(|g| g.note.clone()),
     };
     let info_json = json(&info)?;
     let mut md = format!(
@@ -333,6 +369,20 @@ pub fn write_all(res: &StudyResult, dir: &Path) -> Result<()> {
             .unwrap_or_else(|| "none".into()),
         res.sim_wall_time
     );
+    if let Some(m) = info.sweep_method {
+        let m = format!("{m:?}").to_lowercase();
+        let _ = writeln!(md, "Optimal gains: the {m} sweep.\n");
+    }
+    if let Some(note) = &info.sweep_note {
+        let _ = writeln!(md, "{note}\n");
+    }
+    if info.diverged_runs > 0 {
+        let _ = writeln!(
+            md,
+            "{} of {} runs diverged.\n",
+            info.diverged_runs, info.runs
+        );
+    }
     md.push_str(&metrics::markdown(&rows));
     let gains = gains_csv(res)?;
     let figs = [
@@ -388,6 +438,14 @@ pub fn summary(res: &StudyResult, dir: &Path) -> String {
     );
     for r in &res.runs {
         let m = &r.metrics;
+        if let Some(d) = &m.diverged {
+            let _ = writeln!(
+                s,
+                "{:<16} {:<10} {:>6} {d} ({})",
+                m.controller, m.plant, m.disturbance, d.what
+            );
+            continue;
+        }
         let peak = m.peak_torque_ratio.iter().cloned().fold(0.0, f64::max);
         let _ = writeln!(
             s,

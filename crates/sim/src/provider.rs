@@ -8,7 +8,7 @@ use crate::controller::FeedbackGains;
 use crate::error::Result;
 use crate::nominal::Nominal;
 use crate::robot::RobotDynamics;
-use crate::scenario::{PlantSpec, Scenario};
+use crate::scenario::{PlantSpec, Scenario, SweepMethod};
 
 /// Gains plus what the outputs need to show them.
 #[derive(Clone)]
@@ -17,12 +17,18 @@ pub struct OptimalGains {
     pub gains: Arc<dyn FeedbackGains>,
     /// Wall time of the precompute (linearization + costate + sweep), s.
     pub wall_time: f64,
+    /// The sweep that made the schedule (`None` for gains from elsewhere, e.g. tests).
+    pub method: Option<SweepMethod>,
+    /// A line for the user about the sweep chosen (`crate::gains::ChosenSchedule::note`).
+    pub note: Option<String>,
 }
 
 impl std::fmt::Debug for OptimalGains {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("OptimalGains")
             .field("wall_time", &self.wall_time)
+            .field("method", &self.method)
+            .field("note", &self.note)
             .finish_non_exhaustive()
     }
 }

@@ -47,14 +47,17 @@ impl ModelRobot {
             (true, true) => full.clone(),
             (true, false) => full.without_friction(),
             (false, false) => full.rigid(),
-            (false, true) => {
-                return Err(SimError::invalid(
-                    "robot.friction",
-                    "a control model with friction but without armature is not supported",
-                ));
-            }
+            (false, true) => full.without_armature(),
         };
         Ok(Self { full, control })
+    }
+
+    /// Whether the full model has friction on any joint.
+    pub fn has_friction(&self) -> bool {
+        self.full.bodies().iter().any(|b| {
+            let a = &b.actuator;
+            a.viscous != 0.0 || a.coulomb.positive != 0.0 || a.coulomb.negative != 0.0
+        })
     }
 
     /// The plant model of `spec` (see the module docs).
@@ -65,17 +68,33 @@ impl ModelRobot {
         };
         // Start from the control model's armature choice; friction as the plant asks.
         let has_armature = self.control.armature().any(|a| a != 0.0);
-        let mut m = match (has_armature, spec.friction) {
-            (true, true) => self.full.clone(),
-            (true, false) => self.full.without_friction(),
-            (false, false) => self.full.rigid(),
-            (false, true) => {
+        let with_armature = if has_armature {
+            self.full.clone()
+        } else {
+            self.full.without_armature()
+        };
+        let mut m = if spec.friction {
+            if !self.has_friction() && spec.viscous.is_none() && spec.coulomb.is_none() {
                 return Err(SimError::invalid(
                     key("friction"),
-                    "friction on a rigid (armature-free) control model is not supported",
+                    "the robot model has no friction (no <dynamics damping friction> in the \
+                     URDF): give the coefficients per joint in viscous and coulomb",
                 ));
             }
+            with_armature
+        } else {
+            with_armature.without_friction()
         };
+        if spec.viscous.is_some() || spec.coulomb.is_some() {
+            let field = if spec.viscous.is_some() {
+                "viscous"
+            } else {
+                "coulomb"
+            };
+            m = m
+                .with_joint_friction(spec.viscous.as_deref(), spec.coulomb.as_deref())
+                .map_err(|e| model_err(&key(field), e))?;
+        }
         if spec.mass_scale != 1.0 {
             m = m
                 .with_mass_scale(spec.mass_scale)
@@ -161,6 +180,91 @@ mod tests {
         spec.payload_mass = -1.0;
         match robot.plant_model(&spec, Some(0)).unwrap_err() {
             SimError::Invalid { key, .. } => assert_eq!(key, "plants[0].payload_mass"),
+            e => panic!("{e}"),
+        }
+    }
+
+    /// Issue 24: friction plants on any control model, with the robot's coefficients or the
+    /// plant's own per joint.
+    #[test]
+    fn friction_plants_with_or_without_armature() {
+        let mut s = Scenario::builtin().unwrap();
+        s.robot.armature = false;
+        let rigid = ModelRobot::from_spec(&s.robot).unwrap();
+        let nominal = tau(&plant(&s, |_| {}), 0.3);
+        assert_eq!(nominal, tau(&rigid.control, 0.3));
+        // The robot's friction on a rigid control model: the full model less its armature.
+        let fr = tau(&plant(&s, |p| p.friction = true), 0.3);
+        assert_eq!(fr, tau(&puma560::model().without_armature(), 0.3));
+        assert!(fr.iter().zip(&nominal).any(|(a, b)| (a - b).abs() > 1e-3));
+        // Coefficients per joint replace the robot's: tau gains viscous qd + Coulomb sign(qd).
+        let (v, c) = (
+            [0.5, 1.0, 1.5, 0.1, 0.2, 0.3],
+            [2.0, 0.0, 1.0, 0.5, 0.0, 0.25],
+        );
+        for qd in [0.3, -0.3] {
+            let own = tau(
+                &plant(&s, |p| {
+                    p.viscous = Some(v.to_vec());
+                    p.coulomb = Some(c.to_vec());
+                }),
+                qd,
+            );
+            let base = tau(&plant(&s, |_| {}), qd);
+            for i in 0..6 {
+                let want = v[i] * qd + c[i] * qd.signum();
+                assert!(
+                    (own[i] - base[i] - want).abs() < 1e-12,
+                    "joint {i}, qd {qd}"
+                );
+            }
+        }
+        // With armature the plant keeps it, and the robot's Coulomb friction where only the
+        // viscous coefficients are given.
+        let s_arm = Scenario::builtin().unwrap();
+        let own = tau(
+            &plant(&s_arm, |p| {
+                p.friction = true;
+                p.viscous = Some(vec![0.0; 6]);
+            }),
+            0.3,
+        );
+        let coulomb_only = puma560::model()
+            .with_joint_friction(Some(&[0.0; 6]), None)
+            .unwrap();
+        assert_eq!(own, tau(&coulomb_only, 0.3));
+    }
+
+    /// A robot without friction data (a URDF without `<dynamics>`) and `friction = true` is an
+    /// error naming the key; wrong lengths name theirs.
+    #[test]
+    fn friction_without_data_or_with_bad_coefficients_is_named() {
+        let s = Scenario::builtin().unwrap();
+        let plain = puma560::model().rigid();
+        let robot = ModelRobot {
+            full: plain.clone(),
+            control: plain,
+        };
+        let mut spec = s.plants[1].clone();
+        assert!(spec.friction);
+        match robot.plant_model(&spec, Some(1)).unwrap_err() {
+            SimError::Invalid { key, message } => {
+                assert_eq!(key, "plants[1].friction");
+                assert!(message.contains("viscous"), "{message}");
+            }
+            e => panic!("{e}"),
+        }
+        spec.coulomb = Some(vec![1.0; 6]);
+        assert!(robot.plant_model(&spec, Some(1)).is_ok());
+        let mut bad = s.clone();
+        bad.plants[1].viscous = Some(vec![1.0; 5]);
+        match bad.validate(6, &[(-4.0, 4.0); 6]).unwrap_err() {
+            SimError::Invalid { key, .. } => assert_eq!(key, "plants[1].viscous"),
+            e => panic!("{e}"),
+        }
+        bad.plants[1].viscous = Some(vec![1.0, 1.0, -1.0, 1.0, 1.0, 1.0]);
+        match bad.validate(6, &[(-4.0, 4.0); 6]).unwrap_err() {
+            SimError::Invalid { key, .. } => assert_eq!(key, "plants[1].viscous[2]"),
             e => panic!("{e}"),
         }
     }

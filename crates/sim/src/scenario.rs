@@ -133,6 +133,42 @@ pub enum SweepMethod {
     Discrete,
 }
 
+/// The sweep a scenario asks for (`cost.method`).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum MethodChoice {
+    /// The continuous sweep where its gains are stable under the controller's zero-order hold
+    /// at `timing.rate_hz` (checked on the linearized sampled loop, `crate::sampled`), else the
+    /// discrete sweep. Rigid arms with light wrists take the discrete one: their continuous
+    /// optimal loop has poles far above a 1 kHz rate.
+    #[default]
+    Auto,
+    /// Always the continuous sweep (a warning when its gains diverge at the controller rate).
+    Continuous,
+    /// Always the discrete sweep.
+    Discrete,
+}
+
+impl From<SweepMethod> for MethodChoice {
+    fn from(m: SweepMethod) -> Self {
+        match m {
+            SweepMethod::Continuous => MethodChoice::Continuous,
+            SweepMethod::Discrete => MethodChoice::Discrete,
+        }
+    }
+}
+
+impl MethodChoice {
+    /// The name used in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            MethodChoice::Auto => "auto",
+            MethodChoice::Continuous => "continuous",
+            MethodChoice::Discrete => "discrete",
+        }
+    }
+}
+
 /// Performance index: `L = 1/2 dx^T Q dx + 1/2 dtau^T R dtau`, `phi = 1/2 dx^T H dx`, and the
 /// optional terminal constraint `psi = x(tf) - xf = 0` on the full state (eq. 42-44).
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -156,9 +192,9 @@ pub struct CostSpec {
     /// Full-state terminal constraint psi = x(tf) - xf.
     #[serde(default = "yes")]
     pub terminal_constraint: bool,
-    /// Sweep method (`continuous` or `discrete`).
+    /// Sweep method: `auto` (the default), `continuous` or `discrete`.
     #[serde(default)]
-    pub method: SweepMethod,
+    pub method: MethodChoice,
 }
 
 /// Initial disturbances: `dq0 = d * direction` for each `d` in `magnitudes`.
@@ -183,9 +219,20 @@ pub struct DisturbanceSpec {
 pub struct PlantSpec {
     /// Name used in outputs.
     pub name: String,
-    /// Joint friction (viscous + Coulomb, exact sign) on in the plant.
+    /// Joint friction (viscous + Coulomb, exact sign) on in the plant: the robot's own (the
+    /// PUMA-560's motor friction, a URDF's `<dynamics damping friction>`), with or without
+    /// armature (as the control model). A robot without friction data needs `viscous` or
+    /// `coulomb`.
     #[serde(default)]
     pub friction: bool,
+    /// Viscous friction per joint (N m s / rad, N s / m), in the plant whatever `friction`
+    /// says: replaces the robot's viscous coefficients.
+    #[serde(default)]
+    pub viscous: Option<Vec<f64>>,
+    /// Coulomb friction per joint (N m, N; symmetric), in the plant whatever `friction` says:
+    /// replaces the robot's Coulomb friction.
+    #[serde(default)]
+    pub coulomb: Option<Vec<f64>>,
     /// Factor on every link mass (and inertia).
     #[serde(default = "one")]
     pub mass_scale: f64,
@@ -372,6 +419,11 @@ impl Scenario {
                 ));
             }
             check_len(&format!("{key}.payload_com"), &p.payload_com, 3)?;
+            for (f, v) in [("viscous", &p.viscous), ("coulomb", &p.coulomb)] {
+                if let Some(v) = v {
+                    check_nonneg(&format!("{key}.{f}"), v, n)?;
+                }
+            }
             for (f, v) in [("noise_q", p.noise_q), ("noise_qd", p.noise_qd)] {
                 if !(v.is_finite() && v >= 0.0) {
                     return Err(SimError::invalid(format!("{key}.{f}"), "must be >= 0"));

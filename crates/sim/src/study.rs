@@ -7,7 +7,7 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
-use crate::closed_loop::{LoopOptions, Trace, simulate};
+use crate::closed_loop::{LoopOptions, Trace, simulate_recording};
 use crate::controller::{ComputedTorque, Controller, Feedforward, Optimal, Pd};
 use crate::error::{Result, SimError};
 use crate::metrics::{self, RunMetrics};
@@ -171,16 +171,9 @@ pub fn run_study(s: &Scenario, robot: &dyn RobotProvider, progress: bool) -> Res
                 seed: p.seed,
                 ..LoopOptions::default()
             };
-            let trace = simulate(plant.as_mut(), ctrl.as_mut(), &nominal, &x0, &opts).map_err(
-                |e| match e {
-                    SimError::Diverged { t, joint, what } => SimError::Diverged {
-                        t,
-                        joint,
-                        what: format!("{what}; controller {}, plant {}, d = {d}", c.name(), p.name),
-                    },
-                    e => e,
-                },
-            )?;
+            // A diverging controller is a result of the study (recorded in the metrics and
+            // the legends), not a reason to lose the other runs.
+            let trace = simulate_recording(plant.as_mut(), ctrl.as_mut(), &nominal, &x0, &opts)?;
             let m = metrics::compute(c.name(), &p.name, *d, &trace, &nominal, &limits);
             bar.inc(1);
             Ok(RunResult { metrics: m, trace })
@@ -239,6 +232,8 @@ mod tests {
             Ok(OptimalGains {
                 gains: Arc::new(ConstantGains { k, m: 2 }),
                 wall_time: 0.0,
+                method: None,
+                note: None,
             })
         }
     }

@@ -6,10 +6,12 @@
 
 use std::sync::Arc;
 
-use dualtrack_sim::gains::{gain_schedule, gain_schedule_with, sweep_options};
+use dualtrack_sim::gains::{
+    gain_schedule, gain_schedule_with, sampled_stability, scenario_schedule, sweep_options,
+};
 use dualtrack_sim::nominal::Nominal;
 use dualtrack_sim::robots::ModelRobot;
-use dualtrack_sim::scenario::{ControllerSpec, Scenario, SweepMethod};
+use dualtrack_sim::scenario::{ControllerSpec, MethodChoice, Scenario, SweepMethod};
 use dualtrack_sim::study::{prepare, run_study};
 use dynamics::spatial::Transform;
 use dynamics::{BodySpec, JointKind, Model, ModelBuilder};
@@ -22,7 +24,7 @@ fn optimal_only(mut s: Scenario, method: SweepMethod) -> Scenario {
     s.plants.retain(|p| p.name == "nominal");
     s.controllers
         .retain(|c| matches!(c, ControllerSpec::Optimal { .. }));
-    s.cost.method = method;
+    s.cost.method = method.into();
     s
 }
 
@@ -52,7 +54,8 @@ fn k1_difference(a: &GainSchedule, b: &GainSchedule, t_max: f64) -> f64 {
 
 /// The reproduction (`armature = false` on the built-in scenario): both sweeps give
 /// finite gains at every knot, the continuous ones converged in the stiffness bound; the
-/// sampled (discrete) gains bring the 1 kHz closed loop on the nominal plant to the final state.
+/// sampled (discrete) gains, which the default `auto` method takes, bring the 1 kHz closed loop
+/// on the nominal plant to the final state.
 #[test]
 fn rigid_puma_gains_succeed_and_the_sampled_loop_reaches_the_final_state() {
     let (s, robot, nominal) = rigid_puma();
@@ -69,9 +72,22 @@ fn rigid_puma_gains_succeed_and_the_sampled_loop_reaches_the_final_state() {
         d < 1e-7,
         "continuous K1 changed by {d:e} with half the stiff step"
     );
+    // Right for a continuous loop, they diverge under the 1 kHz zero-order hold (the wrist's
+    // optimal poles near 4e4 /s): the sampled closed loop's spectral radius is about 42.
+    let w = sampled_stability(&robot.control, &nominal, &cont).unwrap();
+    assert!(w.unstable() && w.radius > 10.0, "{w:?}");
     let disc = gain_schedule(&robot.control, &s, &nominal, SweepMethod::Discrete).unwrap();
     assert!(all_finite(&disc));
-    let res = run_study(&optimal_only(s, SweepMethod::Discrete), &robot, false).unwrap();
+    let w = sampled_stability(&robot.control, &nominal, &disc).unwrap();
+    assert!(!w.unstable(), "{w:?}");
+    // The default method, auto, takes the discrete sweep and says so, naming the key.
+    let mut auto = optimal_only(s, SweepMethod::Discrete);
+    auto.cost.method = MethodChoice::Auto;
+    let res = run_study(&auto, &robot, false).unwrap();
+    let g = res.gains.as_ref().unwrap();
+    assert_eq!(g.method, Some(SweepMethod::Discrete));
+    let note = g.note.as_deref().unwrap_or_default();
+    assert!(note.contains("cost.method = \"auto\""), "{note}");
     assert_eq!(res.runs.len(), 4);
     for r in &res.runs {
         let m = &r.metrics;
@@ -82,6 +98,27 @@ fn rigid_puma_gains_succeed_and_the_sampled_loop_reaches_the_final_state() {
             m.final_position_error
         );
     }
+}
+
+/// An explicitly continuous method on the rigid PUMA-560 is a warning naming `cost.method`; on
+/// the PUMA-560 with armature, auto keeps the paper's continuous sweep, without a note.
+#[test]
+fn the_method_choice_names_cost_method() {
+    let (mut s, robot, nominal) = rigid_puma();
+    s.cost.method = MethodChoice::Continuous;
+    let c = scenario_schedule(&robot.control, &s, &nominal).unwrap();
+    assert_eq!(c.method, SweepMethod::Continuous);
+    let note = c.note.unwrap_or_default();
+    assert!(
+        note.starts_with("warning: cost.method = \"continuous\"") && note.contains("1000 Hz"),
+        "{note}"
+    );
+    let s = Scenario::builtin().unwrap();
+    assert_eq!(s.cost.method, MethodChoice::Auto);
+    let robot = ModelRobot::from_spec(&s.robot).unwrap();
+    let nominal = prepare(&s, &robot).unwrap();
+    let c = scenario_schedule(&robot.control, &s, &nominal).unwrap();
+    assert_eq!((c.method, c.note), (SweepMethod::Continuous, None));
 }
 
 /// A random fixed-base arm of 3 revolute joints: a heavy first link, a light last one, inertias
