@@ -14,6 +14,7 @@ pub mod error;
 pub mod eval;
 pub mod gains;
 pub mod heatmap;
+pub mod init;
 pub mod metrics;
 pub mod model_dynamics;
 pub mod montecarlo;

@@ -1,4 +1,4 @@
-//! The `dualtrack` program: `run`, `gains`, `eval`, `study`.
+//! The `dualtrack` program: `run`, `gains`, `eval`, `init`, `study`.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -7,7 +7,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use dualtrack_sim::error::{Result, SimError};
 use dualtrack_sim::robots::{ModelRobot, full_model};
 use dualtrack_sim::scenario::{MethodChoice, Scenario};
-use dualtrack_sim::{atomic, eval, gains, montecarlo, output, study};
+use dualtrack_sim::{atomic, eval, gains, init, montecarlo, output, study};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -76,6 +76,21 @@ enum Command {
         /// Output JSON (default: standard output).
         #[arg(long)]
         output: Option<PathBuf>,
+    },
+    /// Write a ready, commented scenario for a URDF arm (q0, qf, Q, R, baseline gains).
+    Init {
+        /// The arm's URDF file.
+        #[arg(long)]
+        robot: PathBuf,
+        /// Scenario TOML to write (default: standard output).
+        #[arg(long)]
+        output: Option<PathBuf>,
+        /// Duration of the motion (s).
+        #[arg(long, default_value_t = 2.0)]
+        tf: f64,
+        /// Controller rate (Hz).
+        #[arg(long, default_value_t = 1000.0)]
+        rate: f64,
     },
     /// Monte Carlo robustness map (seeded, parallel).
     Study {
@@ -195,6 +210,32 @@ fn run(cli: Cli) -> Result<()> {
             match output {
                 Some(p) => atomic::write(&p, json.as_bytes())?,
                 None => print!("{json}"),
+            }
+        }
+        Command::Init {
+            robot,
+            output,
+            tf,
+            rate,
+        } => {
+            let opts = init::InitOptions { tf, rate_hz: rate };
+            // The scenario names the URDF relative to its own folder (how `run` reads it).
+            let name = match &output {
+                Some(p) => {
+                    atomic::ensure_parent(p)?;
+                    let folder = p.parent().filter(|f| !f.as_os_str().is_empty());
+                    init::relative_to(&robot, folder.unwrap_or(std::path::Path::new(".")))
+                }
+                None => std::fs::canonicalize(&robot).unwrap_or_else(|_| robot.clone()),
+            };
+            let name = name.display().to_string();
+            let text = init::scenario_text(&robot, &name, &opts)?;
+            match output {
+                Some(p) => {
+                    atomic::write(&p, text.as_bytes())?;
+                    eprintln!("wrote {}", p.display());
+                }
+                None => print!("{text}"),
             }
         }
         Command::Study {
