@@ -273,3 +273,105 @@ fn scenario_paths_are_relative_to_the_scenario_file() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Issue 24: the three commands for a user's own arm (README): `init` writes a scenario that
+/// names the URDF relative to itself, `run` runs it from another working directory (exit 0,
+/// the optimal controller at the final state), and `gains` writes its schedule.
+#[test]
+fn init_then_run_a_urdf_arm_from_any_directory() {
+    let dir = tmp("init");
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/ur5.urdf");
+    std::fs::create_dir_all(dir.join("robots")).unwrap();
+    std::fs::copy(urdf, dir.join("robots/ur5.urdf")).unwrap();
+    let scenario = dir.join("studies/ur5.toml");
+    let o = exe()
+        .current_dir(&dir)
+        .args(["init", "--robot", "robots/ur5.urdf"])
+        .args(["--output", "studies/ur5.toml", "--tf", "1"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&scenario).unwrap();
+    assert!(
+        text.contains("name = \"../robots/ur5.urdf\""),
+        "a relative robot path: {text}"
+    );
+    let elsewhere = dir.join("elsewhere");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    let out = dir.join("results");
+    let o = exe()
+        .current_dir(&elsewhere)
+        .arg("run")
+        .arg(&scenario)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    let runs = m["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 16);
+    for r in runs {
+        if r["controller"] == "optimal" && r["plant"] == "nominal" {
+            let e = r["final_position_error"].as_f64().unwrap();
+            assert!(e < 1e-6, "{r}");
+        }
+    }
+    let gains = dir.join("gains.json");
+    let o = exe()
+        .current_dir(&elsewhere)
+        .arg("gains")
+        .arg(&scenario)
+        .arg("--output")
+        .arg(&gains)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(gains.exists());
+    // A file that is not a URDF is an input error naming --robot.
+    let o = exe()
+        .args(["init", "--robot"])
+        .arg(&scenario)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--robot"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Issue 24: the issue's reproduction, the built-in scenario with `armature = false`: `run`
+/// exits 0, the default method says it took the discrete sweep, the paper's PD gains diverge
+/// on the light wrist and are recorded as such, the optimal controller reaches the final state.
+#[test]
+fn the_rigid_puma_study_survives_its_diverging_pd() {
+    let dir = tmp("rigid");
+    let text = dualtrack_sim::scenario::BUILTIN_PAPER
+        .replace("armature = true", "armature = false")
+        .replace("magnitudes = [0.05, 0.1, 0.2, 0.4]", "magnitudes = [0.4]");
+    std::fs::write(dir.join("rigid.toml"), text).unwrap();
+    let out = dir.join("results");
+    let o = exe()
+        .arg("run")
+        .arg(dir.join("rigid.toml"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    assert!(stderr.contains("cost.method = \"auto\""), "{stderr}");
+    let json = std::fs::read_to_string(out.join("metrics.json")).unwrap();
+    assert!(!json.contains("null"));
+    let m: Value = serde_json::from_str(&json).unwrap();
+    let runs = m["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 8);
+    for r in runs {
+        let diverged = r.get("diverged").is_some();
+        assert_eq!(diverged, r["controller"] == "pd", "{r}");
+        if r["controller"] == "optimal" && r["plant"] == "nominal" {
+            assert!(r["final_position_error"].as_f64().unwrap() < 1e-6, "{r}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
