@@ -125,7 +125,8 @@ pub struct Worst {
 impl Worst {
     /// Whether the feedback diverges at this rate ([`UNSTABLE_RADIUS`]).
     pub fn unstable(&self) -> bool {
-        !(self.radius <= UNSTABLE_RADIUS)
+        // A NaN radius (a non-finite loop) is unstable too.
+        self.radius.is_nan() || self.radius > UNSTABLE_RADIUS
     }
 }
 
@@ -144,7 +145,7 @@ pub fn worst_radius(
     for k in probe_knots(nominal.intervals) {
         let lin = knot_linear(model, nominal, &mut ws, k)?;
         let r = radius(&lin, &gain(k, &lin)?);
-        if !(r <= worst.radius) {
+        if r.is_nan() || r > worst.radius {
             worst = Worst {
                 radius: r,
                 t: lin.t,
