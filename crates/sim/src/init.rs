@@ -349,6 +349,13 @@ pub fn scenario_text(
     if !(opts.rate_hz.is_finite() && opts.rate_hz > 0.0) {
         return Err(SimError::invalid("--rate", "must be finite and > 0"));
     }
+    // A scenario's robot.name is a URDF by its extension.
+    if !robot_name.ends_with(".urdf") {
+        return Err(SimError::invalid(
+            "--robot",
+            format!("{}: the file name must end in .urdf", urdf.display()),
+        ));
+    }
     let full = dynamics::from_urdf_file(urdf)
         .map_err(|e| SimError::invalid("--robot", format!("{}: {e}", urdf.display())))?;
     if full.dof() == 0 {

@@ -329,14 +329,14 @@ fn init_then_run_a_urdf_arm_from_any_directory() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(gains.exists());
-    // A file that is not a URDF is an input error naming --robot.
-    let o = exe()
-        .args(["init", "--robot"])
-        .arg(&scenario)
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("--robot"));
+    // A file that is not a URDF, by name or by content, is an input error naming --robot.
+    std::fs::write(dir.join("bad.urdf"), "<robot name=\"x\"><link></robot>").unwrap();
+    for bad in [scenario.clone(), dir.join("bad.urdf")] {
+        let o = exe().args(["init", "--robot"]).arg(&bad).output().unwrap();
+        assert_eq!(o.status.code(), Some(2), "{}", bad.display());
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(stderr.contains("--robot"), "{stderr}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
