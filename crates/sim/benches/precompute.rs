@@ -131,6 +131,15 @@ fn benches(c: &mut Criterion) {
             })
         });
     }
+    // The scenario's own method (`auto`: the continuous sweep and its check on the sampled
+    // loop, `sim::sampled`), what `dualtrack run` computes.
+    g.bench_function("scenario_method", |b| {
+        b.iter(|| {
+            let c = sim::gains::scenario_schedule(model, black_box(&s.scenario), nominal)
+                .expect("gains");
+            black_box(c);
+        })
+    });
     for &(name, method) in &methods {
         g.bench_function(format!("{name}_1thread"), |b| {
             b.iter(|| {
