@@ -1,4 +1,4 @@
-//! The `dualtrack` program: `run`, `gains`, `eval`, `study`.
+//! The `dualtrack` program: `run`, `gains`, `eval`, `init`, `study`.
 
 use std::io::Write as _;
 use std::path::PathBuf;
@@ -9,8 +9,8 @@ use dualtrack_sim::error::{Result, SimError};
 use dualtrack_sim::limits::Limits;
 use dualtrack_sim::provider::RobotProvider as _;
 use dualtrack_sim::robots::{ModelRobot, full_model_within};
-use dualtrack_sim::scenario::{Scenario, SweepMethod};
-use dualtrack_sim::{atomic, eval, gains, montecarlo, output, study};
+use dualtrack_sim::scenario::{MethodChoice, Scenario};
+use dualtrack_sim::{atomic, eval, gains, init, montecarlo, output, study};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -25,6 +25,7 @@ struct Cli {
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 enum Method {
+    Auto,
     Continuous,
     Discrete,
 }
@@ -46,7 +47,7 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "results")]
         out: PathBuf,
-        /// Override the scenario's sweep method.
+        /// Override the scenario's sweep method (`cost.method`).
         #[arg(long, value_enum)]
         method: Option<Method>,
     },
@@ -54,7 +55,7 @@ enum Command {
     Gains {
         /// Scenario TOML file (default: built-in).
         scenario: Option<PathBuf>,
-        /// Sweep method (default: the scenario's).
+        /// Sweep method (default: the scenario's `cost.method`).
         #[arg(long, value_enum)]
         method: Option<Method>,
         /// Output JSON file.
@@ -78,6 +79,21 @@ enum Command {
         /// Output JSON (default: standard output).
         #[arg(long)]
         output: Option<PathBuf>,
+    },
+    /// Write a ready, commented scenario for a URDF arm (q0, qf, Q, R, baseline gains).
+    Init {
+        /// The arm's URDF file.
+        #[arg(long)]
+        robot: PathBuf,
+        /// Scenario TOML to write (default: standard output).
+        #[arg(long)]
+        output: Option<PathBuf>,
+        /// Duration of the motion (s).
+        #[arg(long, default_value_t = 2.0)]
+        tf: f64,
+        /// Controller rate (Hz).
+        #[arg(long, default_value_t = 1000.0)]
+        rate: f64,
     },
     /// Monte Carlo robustness map (seeded, parallel).
     Study {
@@ -105,8 +121,9 @@ fn load(path: &Option<PathBuf>, method: Option<Method>) -> Result<Scenario> {
     };
     if let Some(m) = method {
         s.cost.method = match m {
-            Method::Continuous => SweepMethod::Continuous,
-            Method::Discrete => SweepMethod::Discrete,
+            Method::Auto => MethodChoice::Auto,
+            Method::Continuous => MethodChoice::Continuous,
+            Method::Discrete => MethodChoice::Discrete,
         };
     }
     Ok(s)
@@ -156,6 +173,9 @@ fn run(cli: Cli) -> Result<()> {
             s.validate(robot.dof(), &robot.position_limits())?;
             output::check_run_outputs(&s, &out)?;
             let res = study::run_study(&s, &robot, true)?;
+            if let Some(note) = res.gains.as_ref().and_then(|g| g.note.as_ref()) {
+                eprintln!("dualtrack: {note}");
+            }
             output::write_all(&res, &out)?;
             print_out(&output::summary(&res, &out))?;
         }
@@ -168,8 +188,12 @@ fn run(cli: Cli) -> Result<()> {
             let s = load(&scenario, method)?;
             let robot = robot_of(&s)?;
             let nominal = study::prepare(&s, &robot)?;
-            let sched = gains::gain_schedule(&robot.control, &s, &nominal, s.cost.method)
+            let chosen = gains::scenario_schedule(&robot.control, &s, &nominal)
                 .map_err(|e| study::in_sweep(e, s.cost.method))?;
+            if let Some(note) = &chosen.note {
+                eprintln!("dualtrack: {note}");
+            }
+            let sched = chosen.schedule;
             let json = sched
                 .to_json()
                 .map_err(|e| SimError::Sweep(e.to_string()))?;
@@ -219,6 +243,32 @@ fn run(cli: Cli) -> Result<()> {
             match output {
                 Some(p) => atomic::write(&p, json.as_bytes())?,
                 None => print_out(&json)?,
+            }
+        }
+        Command::Init {
+            robot,
+            output,
+            tf,
+            rate,
+        } => {
+            let opts = init::InitOptions { tf, rate_hz: rate };
+            // The scenario names the URDF relative to its own folder (how `run` reads it).
+            let name = match &output {
+                Some(p) => {
+                    atomic::ensure_parent(p)?;
+                    let folder = p.parent().filter(|f| !f.as_os_str().is_empty());
+                    init::relative_to(&robot, folder.unwrap_or(std::path::Path::new(".")))
+                }
+                None => std::fs::canonicalize(&robot).unwrap_or_else(|_| robot.clone()),
+            };
+            let name = name.display().to_string();
+            let text = init::scenario_text(&robot, &name, &opts)?;
+            match output {
+                Some(p) => {
+                    atomic::write(&p, text.as_bytes())?;
+                    eprintln!("wrote {}", p.display());
+                }
+                None => print!("{text}"),
             }
         }
         Command::Study {

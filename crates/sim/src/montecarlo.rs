@@ -4,9 +4,11 @@
 //! (1 +- `max_mass_error`). In every cell `samples` cases are drawn with a seeded generator:
 //! the magnitude and mass factor uniform in the cell, a random sign per joint for the
 //! disturbance direction, a payload uniform in [0, `max_payload`] kg at the tool, and friction on
-//! with probability 1/2. Every controller of the scenario runs every case (in parallel with
+//! with probability 1/2 (the friction of the scenario's first plant with friction, else the
+//! robot's own). Every controller of the scenario runs every case (in parallel with
 //! rayon). Success: final position error below `tolerance`, no torque limit exceeded
-//! (peak |tau| / limit <= 1) and no divergence.
+//! (peak |tau| / limit <= 1) and no divergence. A diverged case is recorded as such (time and
+//! joint); the statistics count them and take the error percentiles over the others.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -15,7 +17,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::atomic::{self, Kind, OutputSet};
-use crate::closed_loop::{LoopOptions, simulate};
+use crate::closed_loop::{Divergence, LoopOptions, simulate_recording};
 use crate::error::{Result, SimError};
 use crate::heatmap::{self, HeatPanel};
 use crate::limits::Limits;
@@ -88,17 +90,14 @@ pub struct Outcome {
     pub controller: String,
     /// Case index.
     pub case: usize,
-    /// Final position error (rad); absent when the run diverged (JSON holds no null).
+    /// Final position error (rad); absent when the run diverged.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub final_position_error: Option<f64>,
-    /// Max peak torque ratio over joints; absent when the run diverged.
+    /// Max peak torque ratio over joints (up to the divergence, if any).
+    pub peak_torque_ratio: f64,
+    /// Present when the run diverged: where, and on which joint.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub peak_torque_ratio: Option<f64>,
-    /// The run diverged (its state became huge or non-finite, or the dynamics failed).
-    pub diverged: bool,
-    /// When it diverged (s); absent otherwise.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub diverged_at: Option<f64>,
+    pub diverged: Option<Divergence>,
     /// Success by the study's criterion.
     pub success: bool,
 }
@@ -114,13 +113,13 @@ pub struct ControllerStats {
     pub converged_rate: f64,
     /// Fraction of cases that stayed within the torque limits (error ignored).
     pub within_limits_rate: f64,
-    /// Cases whose run diverged (they count as failures in the rates).
-    pub diverged_cases: usize,
-    /// Median final position error (rad) of the cases that did not diverge; absent if all did.
+    /// How many cases diverged.
+    pub diverged: usize,
+    /// Median final position error of the cases that did not diverge (rad); absent when all
+    /// diverged.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub median_final_error: Option<f64>,
-    /// 95th percentile of the final position error (rad) of the cases that did not diverge;
-    /// absent if all did.
+    /// 95th percentile of the final position error of the cases that did not diverge (rad).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub p95_final_error: Option<f64>,
     /// Success rate per cell, `[disturbance][mass]`.
@@ -222,6 +221,18 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
     let n = robot.dof();
     let limits = robot.torque_limits();
     let cases = draw_cases(n, opts);
+    // The friction of a case with friction on: that of the scenario's first plant with
+    // friction (its coefficients, for a robot without friction data of its own), else the
+    // robot's.
+    let friction = s
+        .plants
+        .iter()
+        .find(|p| p.friction || p.viscous.is_some() || p.coulomb.is_some())
+        .cloned()
+        .unwrap_or_else(|| PlantSpec {
+            friction: true,
+            ..s.plants[0].clone()
+        });
     let jobs: Vec<(usize, usize)> = (0..s.controllers.len())
         .flat_map(|c| (0..cases.len()).map(move |k| (c, k)))
         .collect();
@@ -232,7 +243,9 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
             let case = &cases[k];
             let spec = PlantSpec {
                 name: format!("case{k}"),
-                friction: case.friction,
+                friction: case.friction && friction.friction,
+                viscous: friction.viscous.clone().filter(|_| case.friction),
+                coulomb: friction.coulomb.clone().filter(|_| case.friction),
                 mass_scale: case.mass_scale,
                 payload_mass: case.payload,
                 payload_com: vec![0.0; 3],
@@ -253,39 +266,18 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
                 ..LoopOptions::default()
             };
             let name = s.controllers[ci].name().to_string();
-            let out = match simulate(plant.as_mut(), ctrl.as_mut(), &nominal, &x0, &lo) {
-                Ok(tr) => {
-                    let m = metrics::compute(
-                        &name,
-                        &spec.name,
-                        case.disturbance,
-                        &tr,
-                        &nominal,
-                        &limits,
-                    );
-                    let peak = m.peak_torque_ratio.iter().cloned().fold(0.0, f64::max);
-                    Outcome {
-                        controller: name,
-                        case: k,
-                        final_position_error: Some(m.final_position_error),
-                        peak_torque_ratio: Some(peak),
-                        diverged: false,
-                        diverged_at: None,
-                        success: m.final_position_error < opts.tolerance && peak <= 1.0,
-                    }
-                }
-                Err(SimError::Diverged { t, .. }) | Err(SimError::StepFailed { t, .. }) => {
-                    Outcome {
-                        controller: name,
-                        case: k,
-                        final_position_error: None,
-                        peak_torque_ratio: None,
-                        diverged: true,
-                        diverged_at: Some(t),
-                        success: false,
-                    }
-                }
-                Err(e) => return Err(in_run(e, &name, &spec.name, case.disturbance)),
+            let tr = simulate_recording(plant.as_mut(), ctrl.as_mut(), &nominal, &x0, &lo)
+                .map_err(|e| in_run(e, &name, &spec.name, case.disturbance))?;
+            let m = metrics::compute(&name, &spec.name, case.disturbance, &tr, &nominal, &limits);
+            let peak = m.peak_torque_ratio.iter().cloned().fold(0.0, f64::max);
+            let final_error = m.diverged.is_none().then_some(m.final_position_error);
+            let out = Outcome {
+                controller: name,
+                case: k,
+                final_position_error: final_error,
+                peak_torque_ratio: peak,
+                success: final_error.is_some_and(|e| e < opts.tolerance) && peak <= 1.0,
+                diverged: m.diverged,
             };
             bar.inc(1);
             Ok(out)
@@ -317,8 +309,8 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
             converged_rate: rate(&|o: &Outcome| {
                 o.final_position_error.is_some_and(|e| e < opts.tolerance)
             }),
-            within_limits_rate: rate(&|o: &Outcome| o.peak_torque_ratio.is_some_and(|p| p <= 1.0)),
-            diverged_cases: mine.iter().filter(|o| o.diverged).count(),
+            within_limits_rate: rate(&|o: &Outcome| o.peak_torque_ratio <= 1.0),
+            diverged: mine.iter().filter(|o| o.diverged.is_some()).count(),
             median_final_error: percentile(&errs, 0.5),
             p95_final_error: percentile(&errs, 0.95),
             cell_success: cell,
@@ -355,7 +347,7 @@ pub fn table(r: &StudyReport) -> String {
             100.0 * c.success_rate,
             100.0 * c.converged_rate,
             100.0 * c.within_limits_rate,
-            c.diverged_cases,
+            c.diverged,
             e(c.median_final_error),
             e(c.p95_final_error)
         );
@@ -484,6 +476,8 @@ mod tests {
                 noise_q: 0.0,
                 noise_qd: 0.0,
                 seed: 0,
+                viscous: None,
+                coulomb: None,
             })
         }
         fn plant(&self, spec: &PlantSpec) -> Result<Box<dyn RobotDynamics>> {
@@ -549,15 +543,15 @@ kd = [1e7]
             .collect();
         assert_eq!(wild.len(), 2);
         for o in &wild {
-            assert!(o.diverged && !o.success);
-            let t = o.diverged_at.unwrap();
+            assert!(o.diverged.is_some() && !o.success);
+            let t = o.diverged.as_ref().unwrap().t;
             assert!((0.0..=0.5).contains(&t), "{t}");
             assert!(o.final_position_error.is_none());
         }
         let stats = |c: &str| r.stats.iter().find(|x| x.controller == c).unwrap();
-        assert_eq!(stats("wild").diverged_cases, 2);
+        assert_eq!(stats("wild").diverged, 2);
         assert!(stats("wild").median_final_error.is_none());
-        assert_eq!(stats("ff").diverged_cases, 0);
+        assert_eq!(stats("ff").diverged, 0);
         assert!(stats("ff").median_final_error.unwrap().is_finite());
         let dir = std::env::temp_dir().join(format!("dualtrack-mc-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
@@ -565,9 +559,13 @@ kd = [1e7]
         let text = std::fs::read_to_string(dir.join("study.json")).unwrap();
         assert!(!text.contains("null"), "{text}");
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-        assert_eq!(v["stats"][1]["diverged_cases"], 2);
-        assert!(v["outcomes"][2]["diverged_at"].is_f64());
-        assert!(table(&r).contains("| wild | 0.0% | 0.0% | 0.0% | 2 | - | - |"));
+        assert_eq!(v["stats"][1]["diverged"], 2);
+        assert!(v["outcomes"][2]["diverged"]["t"].is_f64());
+        let row = table(&r);
+        assert!(
+            row.contains("| wild | 0.0% | 0.0% |") && row.contains("| 2 | - | - |"),
+            "{row}"
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 

@@ -7,7 +7,7 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
-use crate::closed_loop::{LoopOptions, Trace, simulate};
+use crate::closed_loop::{LoopOptions, Trace, simulate_recording};
 use crate::controller::{ComputedTorque, Controller, Feedforward, Optimal, Pd};
 use crate::error::{Result, SimError};
 use crate::metrics::{self, RunMetrics};
@@ -90,7 +90,7 @@ pub(crate) fn gains_if_needed(
 }
 
 /// A failure of the optimal-gain computation, naming the scenario keys it comes from.
-pub fn in_sweep(e: SimError, method: crate::scenario::SweepMethod) -> SimError {
+pub fn in_sweep(e: SimError, method: impl std::fmt::Debug) -> SimError {
     let method = format!("{method:?}").to_lowercase();
     let at = format!("optimal gains (cost.method = {method}, from the cost and trajectory keys)");
     match e {
@@ -205,7 +205,9 @@ pub fn run_study(s: &Scenario, robot: &dyn RobotProvider, progress: bool) -> Res
                 seed: p.seed,
                 ..LoopOptions::default()
             };
-            let trace = simulate(plant.as_mut(), ctrl.as_mut(), &nominal, &x0, &opts)
+            // A diverging controller is a result of the study (recorded in the metrics and
+            // the legends), not a reason to lose the other runs.
+            let trace = simulate_recording(plant.as_mut(), ctrl.as_mut(), &nominal, &x0, &opts)
                 .map_err(|e| in_run(e, c.name(), &p.name, *d))?;
             let m = metrics::compute(c.name(), &p.name, *d, &trace, &nominal, &limits);
             bar.inc(1);
@@ -265,6 +267,8 @@ mod tests {
             Ok(OptimalGains {
                 gains: Arc::new(ConstantGains { k, m: 2 }),
                 wall_time: 0.0,
+                method: None,
+                note: None,
             })
         }
     }

@@ -440,14 +440,17 @@ fn run_outputs_are_all_or_nothing_and_never_share_a_file() {
         fails_with(&run(&p, &out), 2, needles);
         assert_eq!(snapshot(&out), before, "{tag}");
     }
-    // A run whose computation fails (a PD gain far beyond the step's stability) names the
-    // controller and leaves the earlier results as they were.
-    let wild = small_scenario().replace("kp = [100.0, 200.0", "kp = [1e12, 200.0");
+    // A run whose computation fails (an initial state beyond the loop's bounds: no run can
+    // start, unlike a controller that diverges on the way, which is recorded as a result)
+    // names the controller and leaves the earlier results as they were.
+    let wild = small_scenario()
+        .replace("magnitudes = [0.1]", "magnitudes = [1e9]")
+        .replace("plot_magnitude = 0.1", "plot_magnitude = 1e9");
     let p = write(&dir, "wild.toml", &wild);
     fails_with(
         &run(&p, &out),
         1,
-        &["diverged", "controller `pd`", "plant `nominal`"],
+        &["diverged", "controller `", "plant `nominal`"],
     );
     assert_eq!(snapshot(&out), before);
     // An entry of the set that exists with the wrong kind is refused, up front.
