@@ -1,4 +1,4 @@
-//! Bounds on the sizes that input drives (knots, Monte Carlo runs, joints, eval output
+//! Bounds on the sizes that input drives (knots, Monte Carlo runs, the traces of a run, joints, eval output
 //! numbers, input file bytes, XML depth), checked before anything of that size is allocated, so that no input makes the
 //! program abort on memory, overflow a count or the stack, or run far beyond its work.
 //!
@@ -37,6 +37,10 @@ const OUTPUT_VALUES: Spec = Spec {
     var: "DUALTRACK_MAX_OUTPUT_VALUES",
     default: 50_000_000,
 };
+const TRACE_VALUES: Spec = Spec {
+    var: "DUALTRACK_MAX_TRACE_VALUES",
+    default: 250_000_000,
+};
 const FILE_BYTES: Spec = Spec {
     var: "DUALTRACK_MAX_FILE_BYTES",
     default: 64 << 20,
@@ -65,6 +69,10 @@ pub struct Limits {
     /// `DUALTRACK_MAX_OUTPUT_VALUES`, default 50 000 000): the output is built in memory, and
     /// its JSON text takes about 20 bytes per number.
     pub output_values: u64,
+    /// Numbers the traces of one `run` hold together (runs times ticks times `3 n + 1`: state,
+    /// torque and time; `DUALTRACK_MAX_TRACE_VALUES`, default 250 000 000, 2 GB): every run's
+    /// trace is kept for its CSV and the plots.
+    pub trace_values: u64,
     /// Bytes of an input file: scenario, URDF, eval points (`DUALTRACK_MAX_FILE_BYTES`,
     /// default 64 MiB).
     pub file_bytes: u64,
@@ -81,6 +89,7 @@ impl Default for Limits {
             joints: JOINTS.default,
             second_order_joints: SECOND_ORDER_JOINTS.default,
             output_values: OUTPUT_VALUES.default,
+            trace_values: TRACE_VALUES.default,
             file_bytes: FILE_BYTES.default,
             xml_depth: XML_DEPTH.default,
         }
@@ -112,6 +121,7 @@ impl Limits {
             joints: from_env_var(JOINTS)?,
             second_order_joints: from_env_var(SECOND_ORDER_JOINTS)?,
             output_values: from_env_var(OUTPUT_VALUES)?,
+            trace_values: from_env_var(TRACE_VALUES)?,
             file_bytes: from_env_var(FILE_BYTES)?,
             xml_depth: from_env_var(XML_DEPTH)?,
         })
@@ -160,6 +170,19 @@ impl Limits {
             points as f64 * per_point,
             self.output_values,
             OUTPUT_VALUES,
+        )
+    }
+
+    /// Checks the numbers that the traces of `runs` runs of `ticks` ticks on `joints` joints
+    /// hold together.
+    pub fn check_traces(&self, key: &str, runs: usize, ticks: f64, joints: usize) -> Result<()> {
+        let numbers = runs as f64 * (ticks + 1.0) * (3.0 * joints as f64 + 1.0);
+        over(
+            key,
+            "trace numbers (runs x ticks x (3 joints + 1))",
+            numbers,
+            self.trace_values,
+            TRACE_VALUES,
         )
     }
 
@@ -251,6 +274,16 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("DUALTRACK_MAX_OUTPUT_VALUES"), "{e}");
+        // The built-in study: 32 runs of 2000 ticks on 6 joints; 1e5 runs of 1e6 ticks are not.
+        l.check_traces("controllers", 32, 2000.0, 6).unwrap();
+        let e = l
+            .check_traces("controllers", 100_000, 1e6, 6)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("DUALTRACK_MAX_TRACE_VALUES") && e.contains("controllers"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -168,6 +168,10 @@ pub(crate) fn make_controller(
 
 /// Runs the whole study (in parallel; a progress bar on stderr when `progress`).
 pub fn run_study(s: &Scenario, robot: &dyn RobotProvider, progress: bool) -> Result<StudyResult> {
+    // Every run's trace is kept until the outputs are written: bound their sum first.
+    let runs = s.plants.len() * s.disturbances.magnitudes.len() * s.controllers.len();
+    let ticks = s.trajectory.tf * s.timing.rate_hz;
+    crate::limits::Limits::from_env()?.check_traces("controllers", runs, ticks, robot.dof())?;
     let nominal = prepare(s, robot)?;
     let gains = gains_if_needed(s, robot, &nominal)?;
     let n = robot.dof();

@@ -111,6 +111,35 @@ fn zero_points(n: usize) -> String {
     format!(r#"{{"points": [{{"q": [{z}], "qd": [{z}], "qdd": [{z}]}}]}}"#)
 }
 
+/// The traces a `run` keeps for its outputs are bounded before any run starts: the built-in
+/// study's 32 runs of 2001 ticks on 6 joints (1.2 million numbers) fail under a limit of one
+/// million, named by key and variable, and nothing is written.
+#[test]
+fn run_traces_beyond_the_limit_are_refused_before_any_run() {
+    let dir = tmp("traces");
+    let p = write(&dir, "s.toml", BUILTIN_PAPER);
+    let out = dir.join("R");
+    let o = exe()
+        .env("DUALTRACK_MAX_TRACE_VALUES", "1000000")
+        .arg("run")
+        .arg(&p)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    fails_with(
+        &o,
+        2,
+        &[
+            "controllers",
+            "DUALTRACK_MAX_TRACE_VALUES",
+            "limit of 1000000",
+        ],
+    );
+    assert!(!out.join("metrics.json").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn knot_counts_beyond_the_limit_are_refused_before_allocation() {
     let dir = tmp("knots");
