@@ -158,32 +158,6 @@ proptest! {
     }
 }
 
-/// `B`, `C` and `tau` by the generic RNEA on one wide dual `Dual<f64, 24>` (`n <= 12`), the
-/// reference for the specialised chain pass of `Workspace::linearize`.
-fn generic_dual_bc(
-    m: &dynamics::Model,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    type D = dual::Dual<f64, 24>;
-    let n = m.dof();
-    let dq: Vec<D> = (0..n).map(|i| D::variable(q[i], i)).collect();
-    let dqd: Vec<D> = (0..n).map(|i| D::variable(qd[i], n + i)).collect();
-    let dqdd: Vec<D> = qdd.iter().map(|&x| D::constant(x)).collect();
-    let mut data = dynamics::Data::<D>::new(m);
-    let tau = dynamics::algorithm::rnea(m, &mut data, &dq, &dqd, &dqdd).unwrap();
-    let mut b = vec![0.0; n * n];
-    let mut c = vec![0.0; n * n];
-    for i in 0..n {
-        for j in 0..n {
-            c[j * n + i] = tau[i].eps[j];
-            b[j * n + i] = tau[i].eps[n + j];
-        }
-    }
-    (tau.iter().map(|t| t.re).collect(), b, c)
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(24))]
 
@@ -204,7 +178,7 @@ proptest! {
         let qdd: Vec<f64> = (0..n).map(|i| seed[2] + 0.13 * i as f64).collect();
         let mut ws = Workspace::new(&m);
         let lin = ws.linearize(&m, &q, &qd, &qdd).unwrap().clone();
-        let (tau, b, c) = generic_dual_bc(&m, &q, &qd, &qdd);
+        let (tau, b, c) = generic_dual_bc::<24>(&m, &q, &qd, &qdd);
         prop_assert!(rel(&lin.tau, &tau) < 1e-13);
         // Norm-wise: two exact AD passes that sum in different orders over up to 11 bodies.
         prop_assert!(rel_normwise(lin.b.as_slice(), &b) < 1e-13, "B {:?} vs {:?}", lin.b.as_slice(), b);

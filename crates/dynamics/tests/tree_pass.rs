@@ -7,8 +7,8 @@
 //! which kernel each kind of model gets.
 
 mod common;
-use common::tensors_rel;
 use common::trees::{Gen, as_chain, body_gen, model};
+use common::{generic_dual_bc, rel_normwise, tensors_rel};
 use dynamics::{Kernel, Workspace};
 use proptest::prelude::*;
 
@@ -54,38 +54,6 @@ proptest! {
     }
 }
 
-/// `tau`, `B` and `C` (column-major) by the generic RNEA on one dual over all of `(q, qd)`.
-fn generic_linearization(
-    m: &dynamics::Model,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    type D = dual::Dual<f64, 28>;
-    let n = m.dof();
-    let dq: Vec<D> = (0..n).map(|i| D::variable(q[i], i)).collect();
-    let dqd: Vec<D> = (0..n).map(|i| D::variable(qd[i], n + i)).collect();
-    let dqdd: Vec<D> = qdd.iter().map(|&x| D::constant(x)).collect();
-    let mut data = dynamics::Data::<D>::new(m);
-    let tau = dynamics::algorithm::rnea(m, &mut data, &dq, &dqd, &dqdd).unwrap();
-    let (mut b, mut c) = (vec![0.0; n * n], vec![0.0; n * n]);
-    for i in 0..n {
-        for j in 0..n {
-            c[j * n + i] = tau[i].eps[j];
-            b[j * n + i] = tau[i].eps[n + j];
-        }
-    }
-    (tau.iter().map(|t| t.re).collect(), b, c)
-}
-
-fn rel(a: &[f64], b: &[f64]) -> f64 {
-    let scale = b.iter().fold(1.0f64, |s, x| s.max(x.abs()));
-    a.iter()
-        .zip(b)
-        .fold(0.0f64, |e, (x, y)| e.max((x - y).abs()))
-        / scale
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(40))]
 
@@ -100,10 +68,10 @@ proptest! {
         let mut ws = Workspace::new(&m);
         for [q, qd, qdd] in &states {
             let lin = ws.linearize(&m, q, qd, qdd).unwrap();
-            let (tau, b, c) = generic_linearization(&m, q, qd, qdd);
-            prop_assert!(rel(&lin.tau, &tau) < 1e-13);
-            prop_assert!(rel(lin.b.as_slice(), &b) < 1e-13, "B {:?} vs {:?}", lin.b.as_slice(), b);
-            prop_assert!(rel(lin.c.as_slice(), &c) < 1e-13, "C {:?} vs {:?}", lin.c.as_slice(), c);
+            let (tau, b, c) = generic_dual_bc::<28>(&m, q, qd, qdd);
+            prop_assert!(rel_normwise(&lin.tau, &tau) < 1e-13);
+            prop_assert!(rel_normwise(lin.b.as_slice(), &b) < 1e-13, "B {:?} vs {:?}", lin.b.as_slice(), b);
+            prop_assert!(rel_normwise(lin.c.as_slice(), &c) < 1e-13, "C {:?} vs {:?}", lin.c.as_slice(), c);
         }
     }
 }

@@ -81,9 +81,7 @@ impl ChainBuffers {
             tau: vec![Tangent::constant(0.0); n],
         }
     }
-}
 
-impl ChainBuffers {
     /// The joint angles' sines and cosines for [`chain_rnea`] at `q`.
     pub(crate) fn set_angles(&mut self, q: &[f64]) {
         for (sc, &x) in self.sin_cos.iter_mut().zip(q) {
@@ -107,8 +105,8 @@ simd::dispatched! {
     /// `tau(q, qd, qdd)` on `Dual<f64, 12>` with the derivatives along the joints `j0 .. j0 + 6`
     /// (interleaved, see the module doc) into `buf.tau`. `motor` adds armature and friction.
     /// Requires [`applies`], and `buf.set_angles(q)` first; a call with `j0 > 0` reuses the
-    /// plain values of the last call with `j0 = 0`, which must have had the same state. Built for each instruction set, run in the CPU's best ([`simd`]),
-    /// bit for bit the baseline's.
+    /// plain values of the last call with `j0 = 0`, which must have had the same state. Built
+    /// for each instruction set, run in the CPU's best ([`simd`]), bit for bit the baseline's.
     pub(crate) fn chain_rnea['a][](
         model: &'a Model,
         buf: &'a mut ChainBuffers,
@@ -164,12 +162,7 @@ simd::dispatched! {
                     zero_eps(&mut out.a.angular, &mut out.a.linear);
                 }
                 let own = &buf.own_f[i];
-                for (o, x) in out.f.angular.0.iter_mut().zip(&own.angular.0) {
-                    *o = Tangent::constant(*x);
-                }
-                for (o, x) in out.f.linear.0.iter_mut().zip(&own.linear.0) {
-                    *o = Tangent::constant(*x);
-                }
+                *out.f = Force::new(constant3(&own.angular), constant3(&own.linear));
                 continue;
             }
             let args = (y, xf, joint, vp, ap, qdi, qdd[i], out);
@@ -187,8 +180,7 @@ simd::dispatched! {
                 (_, true) => forward_body::<FIRST_WIDTH, true>(args),
             }
             if j0 == 0 {
-                let f = &buf.f[i];
-                buf.own_f[i] = Force::new(Vec3(f.angular.0.map(|x| x.re)), Vec3(f.linear.0.map(|x| x.re)));
+                buf.own_f[i] = plain(&buf.f[i]);
             }
         }
         for i in (0..model.bodies.len()).rev() {
@@ -203,10 +195,8 @@ simd::dispatched! {
                 buf.tau[i].eps = [0.0; FIRST_WIDTH];
                 if let Some(p) = model.bodies[i].parent {
                     let (t, fp) = (&buf.trans_f[i], &mut buf.f[p]);
-                    for (o, x) in fp.angular.0.iter_mut().zip(&t.angular.0) {
-                        o.re += x;
-                    }
-                    for (o, x) in fp.linear.0.iter_mut().zip(&t.linear.0) {
+                    let parts = fp.angular.0.iter_mut().chain(&mut fp.linear.0);
+                    for (o, x) in parts.zip(t.angular.0.iter().chain(&t.linear.0)) {
                         o.re += x;
                     }
                 }
@@ -266,10 +256,7 @@ fn backward_body<const W: usize, const PRISMATIC: bool>(
         }
     };
     let t = model.xf[i].act_force(&transmitted);
-    buf.trans_f[i] = Force::new(
-        Vec3(t.angular.0.map(|x| x.re)),
-        Vec3(t.linear.0.map(|x| x.re)),
-    );
+    buf.trans_f[i] = plain(&t);
     let fp = &mut f_done[p];
     add_prefix6(&t.angular, &t.linear, &mut fp.angular, &mut fp.linear);
 }
@@ -401,23 +388,33 @@ fn narrow<const W: usize>(x: &Tangent) -> D<W> {
 }
 
 #[inline(always)]
+fn narrow3<const W: usize>(v: &Vec3<Tangent>) -> Vec3<D<W>> {
+    Vec3(v.0.each_ref().map(narrow))
+}
+
+#[inline(always)]
 fn narrow_motion<const W: usize>(m: &Motion<Tangent>) -> Motion<D<W>> {
-    let [a0, a1, a2] = &m.angular.0;
-    let [l0, l1, l2] = &m.linear.0;
-    Motion::new(
-        Vec3([narrow(a0), narrow(a1), narrow(a2)]),
-        Vec3([narrow(l0), narrow(l1), narrow(l2)]),
-    )
+    Motion::new(narrow3(&m.angular), narrow3(&m.linear))
 }
 
 #[inline(always)]
 fn narrow_force<const W: usize>(f: &Force<Tangent>) -> Force<D<W>> {
-    let [a0, a1, a2] = &f.angular.0;
-    let [l0, l1, l2] = &f.linear.0;
+    Force::new(narrow3(&f.angular), narrow3(&f.linear))
+}
+
+/// The plain values of a dual force.
+#[inline(always)]
+fn plain<const W: usize>(f: &Force<D<W>>) -> Force<f64> {
     Force::new(
-        Vec3([narrow(a0), narrow(a1), narrow(a2)]),
-        Vec3([narrow(l0), narrow(l1), narrow(l2)]),
+        Vec3(f.angular.0.map(|x| x.re)),
+        Vec3(f.linear.0.map(|x| x.re)),
     )
+}
+
+/// Plain values as duals with zero derivatives.
+#[inline(always)]
+fn constant3(v: &Vec3<f64>) -> Vec3<Tangent> {
+    Vec3(v.0.map(Tangent::constant))
 }
 
 /// `out += x` on the prefix `W` (the parts beyond are zero in `x`).

@@ -142,6 +142,32 @@ pub fn rel(a: &[f64], b: &[f64]) -> f64 {
     worst
 }
 
+/// `tau`, `B` and `C` (column-major) by the generic RNEA on one dual `Dual<f64, W>` over all of
+/// `(q, qd)` (`2 n <= W`): the reference for the specialised passes of `Workspace::linearize`.
+pub fn generic_dual_bc<const W: usize>(
+    m: &Model,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let n = m.dof();
+    let dq: Vec<_> = (0..n)
+        .map(|i| dual::Dual::<f64, W>::variable(q[i], i))
+        .collect();
+    let dqd: Vec<_> = (0..n).map(|i| dual::Dual::variable(qd[i], n + i)).collect();
+    let dqdd: Vec<_> = qdd.iter().map(|&x| dual::Dual::constant(x)).collect();
+    let mut data = dynamics::Data::<dual::Dual<f64, W>>::new(m);
+    let tau = dynamics::algorithm::rnea(m, &mut data, &dq, &dqd, &dqdd).unwrap();
+    let (mut b, mut c) = (vec![0.0; n * n], vec![0.0; n * n]);
+    for i in 0..n {
+        for j in 0..n {
+            c[j * n + i] = tau[i].eps[j];
+            b[j * n + i] = tau[i].eps[n + j];
+        }
+    }
+    (tau.iter().map(|t| t.re).collect(), b, c)
+}
+
 /// Largest `|a - b|` over `max(1, max |b|)`: the norm-wise error, for matrices whose entries are
 /// sums with cancellation (a small entry of a large matrix carries the round-off of its terms).
 pub fn rel_normwise(a: &[f64], b: &[f64]) -> f64 {
