@@ -358,12 +358,7 @@ pub fn scenario_text(
     }
     // The same limits as every other URDF input (file size, XML depth, joints).
     let limits = crate::limits::Limits::from_env()?;
-    let urdf_text = limits.read_input("--robot", urdf)?;
-    let full = dynamics::from_urdf_str_with(&urdf_text, &limits.urdf()).map_err(|e| {
-        let hint = crate::limits::Limits::hint(&e);
-        SimError::invalid("--robot", format!("{}: {e}{hint}", urdf.display()))
-    })?;
-    limits.check_joints("--robot", full.dof())?;
+    let full = crate::robots::urdf_model_within("--robot", urdf, &limits)?;
     if full.dof() == 0 {
         return Err(SimError::invalid("--robot", "the URDF has no moving joint"));
     }

@@ -32,18 +32,24 @@ pub fn full_model(name: &str) -> Result<Model> {
     full_model_within(name, &Limits::from_env()?)
 }
 
+/// The model of the URDF file `path` within the [`Limits`] (file size, XML depth, joints);
+/// errors name `key` and the path.
+pub fn urdf_model_within(key: &str, path: &std::path::Path, limits: &Limits) -> Result<Model> {
+    let text = limits.read_input(key, path)?;
+    let model = dynamics::from_urdf_str_with(&text, &limits.urdf()).map_err(|e| {
+        SimError::invalid(key, format!("{}: {e}{}", path.display(), Limits::hint(&e)))
+    })?;
+    limits.check_joints(key, model.dof())?;
+    Ok(model)
+}
+
 /// [`full_model`] within explicit limits; errors name the key `robot.name`.
 pub fn full_model_within(name: &str, limits: &Limits) -> Result<Model> {
     if name == "puma560" {
         return Ok(puma560::model());
     }
     if name.ends_with(".urdf") {
-        let text = limits.read_input("robot.name", std::path::Path::new(name))?;
-        let model = dynamics::from_urdf_str_with(&text, &limits.urdf()).map_err(|e| {
-            SimError::invalid("robot.name", format!("{name}: {e}{}", Limits::hint(&e)))
-        })?;
-        limits.check_joints("robot.name", model.dof())?;
-        return Ok(model);
+        return urdf_model_within("robot.name", std::path::Path::new(name), limits);
     }
     Err(SimError::invalid(
         "robot.name",

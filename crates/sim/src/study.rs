@@ -168,14 +168,6 @@ pub(crate) fn make_controller(
 
 /// Runs the whole study (in parallel; a progress bar on stderr when `progress`).
 pub fn run_study(s: &Scenario, robot: &dyn RobotProvider, progress: bool) -> Result<StudyResult> {
-    // Every run's trace is kept until the outputs are written: bound their sum first.
-    let runs = s.plants.len() * s.disturbances.magnitudes.len() * s.controllers.len();
-    let ticks = s.trajectory.tf * s.timing.rate_hz;
-    crate::limits::Limits::from_env()?.check_traces("controllers", runs, ticks, robot.dof())?;
-    let nominal = prepare(s, robot)?;
-    let gains = gains_if_needed(s, robot, &nominal)?;
-    let n = robot.dof();
-    let limits = robot.torque_limits();
     let mut cases = Vec::new();
     for p in &s.plants {
         for &d in &s.disturbances.magnitudes {
@@ -184,6 +176,18 @@ pub fn run_study(s: &Scenario, robot: &dyn RobotProvider, progress: bool) -> Res
             }
         }
     }
+    // Every run's trace is kept until the outputs are written: bound their sum first.
+    let ticks = s.trajectory.tf * s.timing.rate_hz;
+    crate::limits::Limits::from_env()?.check_traces(
+        "controllers",
+        cases.len(),
+        ticks,
+        robot.dof(),
+    )?;
+    let nominal = prepare(s, robot)?;
+    let gains = gains_if_needed(s, robot, &nominal)?;
+    let n = robot.dof();
+    let limits = robot.torque_limits();
     let bar = progress_bar(
         progress && cases.len() > 1,
         cases.len(),
