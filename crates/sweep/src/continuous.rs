@@ -136,8 +136,12 @@ struct RhsWork<B: LinAlg> {
     f: B::Mat,
     /// n×n scratch.
     f2: B::Mat,
-    /// n×n scratch of the stiffness bound.
+    /// n×n scratch of the stiffness bound: `J`...
     bal: B::Mat,
+    /// ... and `DE`.
+    de: B::Mat,
+    /// The bound's scalings, carried from step to step.
+    balancing: Balancing,
 }
 
 /// The most RK4 steps one knot interval may take before the sweep gives up with
@@ -149,32 +153,76 @@ const MAX_STIFF_STEPS: f64 = 1e6;
 /// perturbation obeys `δẊ = J δX + δX Jᵀ` (`J = M + PE` for `P`; for `S` the same with
 /// `J = SD - Mᵀ`, whose eigenvalues are minus those of `M - DS`; `R`, `W` and the quadrature
 /// `Q` follow `J` too), whose eigenvalues are `λᵢ(J) + λⱼ(J)`, so `ρ ≤ 2 ‖T J T⁻¹‖₁` for any
-/// diagonal `T`: here the balancing one, so that the bound does not grow when a state is
-/// measured in other units; and, ahead of the state, by the quasi-steady `2 (‖M‖ + sqrt(ρ(DE)))`. Near the quasi-steady value `‖PE‖ ~ sqrt(‖D‖‖E‖)`, the optimal
-/// closed loop's fastest pole: for a light distal body `D = G H_ττ⁻¹ Gᵀ ~ A⁻² / r` is large
-/// (the rigid PUMA-560's wrist: `ρ ≈ 1e5 /s`), and classical RK4 is stable only for
-/// `h ρ < 2.78`.
-fn stiffness<B: LinAlg>(c: &Coeffs<B>, w: &mut RhsWork<B>, inverse: bool) -> f64 {
+/// diagonal `T`; and, ahead of the state, by the quasi-steady `2 (‖M‖ + sqrt(ρ(DE)))`. Near the
+/// quasi-steady value `‖PE‖ ~ sqrt(‖D‖‖E‖)`, the optimal closed loop's fastest pole: for a
+/// light distal body `D = G H_ττ⁻¹ Gᵀ ~ A⁻² / r` is large (the rigid PUMA-560's wrist:
+/// `ρ ≈ 1e5 /s`), and classical RK4 is stable only for `h ρ < 2.78`.
+///
+/// Returns the largest step `≤ h` within `stiff_step / ρ`. Any `T` gives a bound, so the
+/// three norms are taken with the scalings of the last balancing ([`Balancing`]): the units of
+/// the states do not change along the sweep. Only where that bound would shorten the step is
+/// `T` balanced anew (from where it was, so that a step limit never comes from a poor `T`);
+/// where the grid is far finer than the bound (the PUMA-560 with armature) no step balances.
+fn stiff_step_limit<B: LinAlg>(
+    c: &Coeffs<B>,
+    w: &mut RhsWork<B>,
+    inverse: bool,
+    h: f64,
+    stiff_step: f64,
+) -> f64 {
     if inverse {
         la::add_scaled::<B>(&mut w.bal, &c.mm, 1.0, &w.sd);
     } else {
         la::transpose_into::<B>(&mut w.f, &c.mm);
         la::add_scaled::<B>(&mut w.bal, &w.sd, -1.0, &w.f);
     }
-    let now = la::balanced_norm1::<B>(&mut w.bal, BALANCING_SWEEPS);
     // From `P = 0` at `t_f` the fast modes of `P` settle within one step of a coarse grid, so
     // the state at a step's start does not see the stiffness the step runs into. `P` grows
     // toward the quasi-steady value where `P E P ≈ D`, `ρ(PE) ≈ sqrt(ρ(DE))` (in the scalar case
     // exactly), so that value bounds the rate ahead.
-    la::copy::<B>(&mut w.bal, &c.mm);
-    let m = la::balanced_norm1::<B>(&mut w.bal, BALANCING_SWEEPS);
-    B::mul(&mut w.bal, false, 1.0, &c.d, false, &c.e);
-    let de = la::balanced_norm1::<B>(&mut w.bal, BALANCING_SWEEPS);
-    2.0 * now.max(m + de.sqrt())
+    if c.e_diag {
+        la::mul_diag_right::<B>(&mut w.de, &c.d, &c.e);
+    } else {
+        B::mul(&mut w.de, false, 1.0, &c.d, false, &c.e);
+    }
+    let t = &mut w.balancing;
+    let rho = |t: &Balancing| {
+        let now = la::scaled_norm1::<B>(&w.bal, &t.j);
+        let ahead = la::scaled_norm1::<B>(&c.mm, &t.m) + la::scaled_norm1::<B>(&w.de, &t.de).sqrt();
+        2.0 * now.max(ahead)
+    };
+    let carried = rho(t);
+    if h * carried <= stiff_step {
+        return h;
+    }
+    la::balance::<B>(&w.bal, &mut t.j, BALANCING_SWEEPS);
+    la::balance::<B>(&c.mm, &mut t.m, BALANCING_SWEEPS);
+    la::balance::<B>(&w.de, &mut t.de, BALANCING_SWEEPS);
+    h.min(stiff_step / rho(t))
 }
 
-/// Passes of Osborne's balancing in [`stiffness`].
+/// Passes of Osborne's balancing in [`stiff_step_limit`] where the carried scaling would cut a
+/// step.
 const BALANCING_SWEEPS: usize = 4;
+
+/// The diagonal scalings `T` of the three matrices of [`stiff_step_limit`]'s bound, each
+/// `[d, 1 / d]` (`2 n`), from the identity at `t_f`.
+#[derive(Debug, Clone)]
+struct Balancing {
+    j: Vec<f64>,
+    m: Vec<f64>,
+    de: Vec<f64>,
+}
+
+impl Balancing {
+    fn identity(n: usize) -> Self {
+        Balancing {
+            j: vec![1.0; 2 * n],
+            m: vec![1.0; 2 * n],
+            de: vec![1.0; 2 * n],
+        }
+    }
+}
 
 /// Eq. (34)-(36): `Ṡ = -MᵀS - SM + SDS - E`, `Ṙ = (SD - Mᵀ)R`, `Q̇ = RᵀDR`.
 fn rhs<B: LinAlg>(c: &Coeffs<B>, y: &Srq<B>, w: &mut RhsWork<B>, dy: &mut Srq<B>) {
@@ -359,6 +407,8 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
         f: B::zeros(n, n),
         f2: B::zeros(n, n),
         bal: B::zeros(n, n),
+        de: B::zeros(n, n),
+        balancing: Balancing::identity(n),
     };
     let mut gw = GainWork::<B>::new(n, m, p);
     let inverse = match opts.formulation {
@@ -415,7 +465,7 @@ pub(crate) fn run<B: LinAlg, Mdl: StageModel + ?Sized>(
             let t_hi = base - s as f64 * h;
             // k₁ first: its scratch holds `SD` (or `PE`), from which the stiffness is bounded.
             rhs_fn(&cs[i_start], &y, &mut rw, &mut k[0]);
-            let h_stiff = opts.stiff_step / stiffness(&cs[i_start], &mut rw, inverse);
+            let h_stiff = stiff_step_limit(&cs[i_start], &mut rw, inverse, h, opts.stiff_step);
             if h > h_stiff {
                 let left = ((t_hi - tb) / h_stiff).ceil();
                 if left.is_nan() || left > MAX_STIFF_STEPS {

@@ -167,39 +167,48 @@ pub(crate) fn max_abs<B: LinAlg>(a: &B::Mat) -> f64 {
     }
 }
 
-/// The 1-norm `max_j Σ_i |a_ij|` (an induced norm: it bounds the spectral radius).
-pub(crate) fn norm1<B: LinAlg>(a: &B::Mat) -> f64 {
-    let (_, c) = B::shape(a);
-    (0..c)
-        .map(|j| B::col(a, j).iter().map(|v| v.abs()).sum::<f64>())
+/// `‖T a T⁻¹‖₁` for the diagonal `T = diag(d)` of `scale = [d, 1 / d]` (`2 n` numbers): a bound
+/// on the spectral radius of the square `a` for any such `T`, tightest where `T` balances `a`
+/// ([`balance`]).
+pub(crate) fn scaled_norm1<B: LinAlg>(a: &B::Mat, scale: &[f64]) -> f64 {
+    let (n, _) = B::shape(a);
+    let (d, e) = scale[..2 * n].split_at(n);
+    (0..n)
+        .map(|j| {
+            e[j] * B::col(a, j)
+                .iter()
+                .zip(d)
+                .map(|(v, di)| v.abs() * di)
+                .sum::<f64>()
+        })
         .fold(0.0, f64::max)
 }
 
-/// A bound on the spectral radius of the square `a` that does not depend on the units of the
-/// states: `‖T a T⁻¹‖₁` for the diagonal `T` of `sweeps` passes of Osborne's balancing (each
-/// index in turn gets equal off-diagonal row and column sums). `a` is overwritten by `T a T⁻¹`,
-/// which has `a`'s eigenvalues; a diagonal rescaling of the states before balancing changes
-/// the result only by what the few passes leave unbalanced.
-pub(crate) fn balanced_norm1<B: LinAlg>(a: &mut B::Mat, sweeps: usize) -> f64 {
+/// `sweeps` passes of Osborne's balancing of the square `a` on the scale vector
+/// `scale = [d, 1 / d]` of [`scaled_norm1`], from the `T` it holds: each index in turn gets equal
+/// off-diagonal row and column sums of `|T a T⁻¹|`. Done on `T` (a pass costs `2 n²`
+/// multiply-adds and `n` square roots) rather than on the entries; the balanced bound does not
+/// grow when a state is measured in other units.
+pub(crate) fn balance<B: LinAlg>(a: &B::Mat, scale: &mut [f64], sweeps: usize) {
     let (n, _) = B::shape(a);
+    let (d, e) = scale[..2 * n].split_at_mut(n);
     for _ in 0..sweeps {
         for i in 0..n {
+            let col = B::col(a, i);
             let (mut c, mut r) = (0.0, 0.0);
             for j in (0..n).filter(|&j| j != i) {
-                c += get::<B>(a, j, i).abs();
-                r += get::<B>(a, i, j).abs();
+                c += col[j].abs() * d[j];
+                r += B::col(a, j)[i].abs() * e[j];
             }
+            let (c, r) = (c * e[i], r * d[i]);
             if !(c > 0.0 && r > 0.0 && c.is_finite() && r.is_finite()) {
                 continue;
             }
-            let f = (r / c).sqrt();
-            for j in 0..n {
-                set::<B>(a, j, i, get::<B>(a, j, i) * f);
-                set::<B>(a, i, j, get::<B>(a, i, j) / f);
-            }
+            // Column `i` times `f`, row `i` over `f`.
+            e[i] *= (r / c).sqrt();
+            d[i] = 1.0 / e[i];
         }
     }
-    norm1::<B>(a)
 }
 
 /// `dst = src` from an nalgebra matrix of the same shape.
