@@ -1,0 +1,204 @@
+//! The tracking cost: `J = Σ_k dt [½ (x_k - x̄_k)ᵀ Q (x_k - x̄_k) + ½ (u_k - ū_k)ᵀ R (u_k - ū_k)]
+//! + ½ (x_N - x̄_N)ᵀ Q_f (x_N - x̄_N)`, the sampled form of the paper's eq. 42
+//! (`dt` the period, so `Q`, `R` are the continuous-time weights), with the reference
+//! `(x̄, ū)` given per knot (e.g. the nominal trajectory and its feedforward torque).
+
+use crate::error::{OcpError, check_vec};
+use nalgebra::DMatrix;
+
+/// Quadratic tracking cost with a per-knot reference.
+#[derive(Debug, Clone)]
+pub struct TrackingCost {
+    nx: usize,
+    nu: usize,
+    n: usize,
+    /// `dt Q`.
+    pub(crate) wq: DMatrix<f64>,
+    /// `dt R`.
+    pub(crate) wr: DMatrix<f64>,
+    /// `Q_f`.
+    pub(crate) wf: DMatrix<f64>,
+    x_ref: Vec<f64>,
+    u_ref: Vec<f64>,
+}
+
+/// Checks that `m` is `dim x dim`, symmetric, finite, with a Cholesky factor of `m + shift I`
+/// (shift 0: definite; a tiny shift: semidefinite).
+fn check_weight(
+    what: &'static str,
+    m: &DMatrix<f64>,
+    dim: usize,
+    definite: bool,
+) -> Result<(), OcpError> {
+    if m.nrows() != dim || m.ncols() != dim {
+        return Err(OcpError::Dimension {
+            what,
+            expected: dim,
+            found: if m.nrows() != dim {
+                m.nrows()
+            } else {
+                m.ncols()
+            },
+        });
+    }
+    if let Some(index) = m.iter().position(|v| !v.is_finite()) {
+        return Err(OcpError::NonFinite { what, index });
+    }
+    let kind = if definite { "definite" } else { "semidefinite" };
+    let scale = m.amax().max(1e-300);
+    if (m - m.transpose()).amax() > 1e-12 * scale {
+        return Err(OcpError::NotDefinite { what, kind });
+    }
+    let shift = if definite { 0.0 } else { 1e-12 * scale };
+    let shifted = m + DMatrix::identity(dim, dim) * shift;
+    if shifted.cholesky().is_none() {
+        return Err(OcpError::NotDefinite { what, kind });
+    }
+    Ok(())
+}
+
+impl TrackingCost {
+    /// `n` periods, period `dt`, weights `Q` (`nx x nx`, semidefinite), `R` (`nu x nu`,
+    /// definite), `Q_f` (semidefinite); the reference starts at zero ([`set_reference`]).
+    ///
+    /// [`set_reference`]: Self::set_reference
+    pub fn new(
+        n: usize,
+        dt: f64,
+        q: &DMatrix<f64>,
+        r: &DMatrix<f64>,
+        qf: &DMatrix<f64>,
+    ) -> Result<Self, OcpError> {
+        if n == 0 {
+            return Err(OcpError::EmptyHorizon(n));
+        }
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(OcpError::BadOption {
+                name: "dt",
+                value: dt,
+                range: "(0, inf)",
+            });
+        }
+        let (nx, nu) = (q.nrows(), r.nrows());
+        check_weight("Q", q, nx, false)?;
+        check_weight("R", r, nu, true)?;
+        check_weight("Q_f", qf, nx, false)?;
+        Ok(Self {
+            nx,
+            nu,
+            n,
+            wq: q * dt,
+            wr: r * dt,
+            wf: qf.clone(),
+            x_ref: vec![0.0; (n + 1) * nx],
+            u_ref: vec![0.0; n * nu],
+        })
+    }
+
+    /// Diagonal weights (the paper's form).
+    pub fn diagonal(n: usize, dt: f64, q: &[f64], r: &[f64], qf: &[f64]) -> Result<Self, OcpError> {
+        check_vec("Q diagonal", q, q.len())?;
+        check_vec("R diagonal", r, r.len())?;
+        check_vec("Q_f diagonal", qf, q.len())?;
+        Self::new(
+            n,
+            dt,
+            &DMatrix::from_diagonal(&q.to_vec().into()),
+            &DMatrix::from_diagonal(&r.to_vec().into()),
+            &DMatrix::from_diagonal(&qf.to_vec().into()),
+        )
+    }
+
+    /// State dimension.
+    pub fn nx(&self) -> usize {
+        self.nx
+    }
+    /// Control dimension.
+    pub fn nu(&self) -> usize {
+        self.nu
+    }
+    /// Number of periods.
+    pub fn horizon(&self) -> usize {
+        self.n
+    }
+
+    /// Sets the reference: `x_ref` holds `n + 1` states, `u_ref` `n` controls, knot after knot.
+    pub fn set_reference(&mut self, x_ref: &[f64], u_ref: &[f64]) -> Result<(), OcpError> {
+        check_vec("x_ref", x_ref, (self.n + 1) * self.nx)?;
+        check_vec("u_ref", u_ref, self.n * self.nu)?;
+        self.x_ref.copy_from_slice(x_ref);
+        self.u_ref.copy_from_slice(u_ref);
+        Ok(())
+    }
+
+    /// Mutable access to the reference, for a receding horizon that rewrites it in place
+    /// (`(x_ref, u_ref)`, the layout of [`set_reference`](Self::set_reference)).
+    pub fn reference_mut(&mut self) -> (&mut [f64], &mut [f64]) {
+        (&mut self.x_ref, &mut self.u_ref)
+    }
+
+    /// The reference state at knot `k` (`0..=n`).
+    pub fn x_ref(&self, k: usize) -> &[f64] {
+        &self.x_ref[k * self.nx..(k + 1) * self.nx]
+    }
+
+    /// The reference control at knot `k` (`0..n`).
+    pub fn u_ref(&self, k: usize) -> &[f64] {
+        &self.u_ref[k * self.nu..(k + 1) * self.nu]
+    }
+
+    /// Stage cost at knot `k`.
+    pub fn stage(&self, k: usize, x: &[f64], u: &[f64]) -> f64 {
+        0.5 * (quad(&self.wq, x, self.x_ref(k)) + quad(&self.wr, u, self.u_ref(k)))
+    }
+
+    /// Gradients of the stage cost: `l_x = dt Q (x - x̄)`, `l_u = dt R (u - ū)` (the Hessians
+    /// are the constant `dt Q`, `dt R`).
+    pub fn stage_gradient(&self, k: usize, x: &[f64], u: &[f64], lx: &mut [f64], lu: &mut [f64]) {
+        mul_diff(&self.wq, x, self.x_ref(k), lx);
+        mul_diff(&self.wr, u, self.u_ref(k), lu);
+    }
+
+    /// Terminal tracking cost `½ (x - x̄_N)ᵀ Q_f (x - x̄_N)`.
+    pub fn terminal(&self, x: &[f64]) -> f64 {
+        0.5 * quad(&self.wf, x, self.x_ref(self.n))
+    }
+
+    /// Its gradient `Q_f (x - x̄_N)`.
+    pub fn terminal_gradient(&self, x: &[f64], out: &mut [f64]) {
+        mul_diff(&self.wf, x, self.x_ref(self.n), out);
+    }
+}
+
+/// `(a - b)ᵀ W (a - b)`.
+fn quad(w: &DMatrix<f64>, a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len();
+    let mut s = 0.0;
+    for j in 0..n {
+        let dj = a[j] - b[j];
+        if dj == 0.0 {
+            continue;
+        }
+        let mut wd = 0.0;
+        for i in 0..n {
+            wd += w[(i, j)] * (a[i] - b[i]);
+        }
+        s += dj * wd;
+    }
+    s
+}
+
+/// `out = W (a - b)`.
+fn mul_diff(w: &DMatrix<f64>, a: &[f64], b: &[f64], out: &mut [f64]) {
+    let n = a.len();
+    out.iter_mut().for_each(|o| *o = 0.0);
+    for j in 0..n {
+        let dj = a[j] - b[j];
+        if dj == 0.0 {
+            continue;
+        }
+        for i in 0..n {
+            out[i] += w[(i, j)] * dj;
+        }
+    }
+}

@@ -1,0 +1,3 @@
+//! Shared test and bench fixtures.
+
+pub mod puma;
