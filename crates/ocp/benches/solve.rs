@@ -2,6 +2,7 @@
 //! - `cold_2000`: one cold solve of 2000 knots of 1 ms from the start disturbed by 0.4 rad
 //!   (terminal penalty `Q_f = 1e4 I`, the problem of the Crocoddyl comparison in
 //!   `tools/crocoddyl/`), initial guess the reference torques;
+//! - `cold_2000_reference_guess`: the same from the reference states (`BoxDdp::set_guess`);
 //! - `warm_resolve_50x10ms`: one warm re-solve of the MPC's receding horizon (50 knots of
 //!   10 ms, 2 iterations), shifted by one knot after a solve, from a state 1 mrad off the plan.
 //!
@@ -28,6 +29,15 @@ fn cold(c: &mut Criterion) {
     g.bench_function("cold_2000", |b| {
         b.iter(|| {
             ddp.set_controls(&ur).unwrap();
+            black_box(ddp.solve(&mut arm, &cost, &bounds, &x0).unwrap())
+        })
+    });
+    // The same solve started from the reference states (`set_guess`): the first step is the
+    // reference's LQR feedback from x0, as Crocoddyl's FDDP starts from its infeasible guess.
+    let xr: Vec<f64> = (0..=n).flat_map(|k| cost.x_ref(k).to_vec()).collect();
+    g.bench_function("cold_2000_reference_guess", |b| {
+        b.iter(|| {
+            ddp.set_guess(&xr, &ur).unwrap();
             black_box(ddp.solve(&mut arm, &cost, &bounds, &x0).unwrap())
         })
     });

@@ -20,6 +20,8 @@ pub struct TrackingCost {
     pub(crate) wf: DMatrix<f64>,
     x_ref: Vec<f64>,
     u_ref: Vec<f64>,
+    /// Per-knot multiplier `w_k` of the state weight (`w_k dt Q` at knot `k < n`, `w_n Q_f`).
+    w_knot: Vec<f64>,
 }
 
 /// Checks that `m` is `dim x dim`, symmetric, finite, with a Cholesky factor of `m + shift I`
@@ -92,6 +94,7 @@ impl TrackingCost {
             wf: qf.clone(),
             x_ref: vec![0.0; (n + 1) * nx],
             u_ref: vec![0.0; n * nu],
+            w_knot: vec![1.0; n + 1],
         })
     }
 
@@ -137,6 +140,32 @@ impl TrackingCost {
         (&mut self.x_ref, &mut self.u_ref)
     }
 
+    /// Sets the multiplier `w_k >= 0` of the state weight at knot `k` (`0..=n`; 1 by default),
+    /// e.g. a heavy weight on the knots at and after a receding horizon's final time.
+    pub fn set_knot_weight(&mut self, k: usize, w: f64) -> Result<(), OcpError> {
+        if k > self.n {
+            return Err(OcpError::Dimension {
+                what: "knot index",
+                expected: self.n,
+                found: k,
+            });
+        }
+        if !(w.is_finite() && w >= 0.0) {
+            return Err(OcpError::BadOption {
+                name: "knot weight",
+                value: w,
+                range: "[0, inf)",
+            });
+        }
+        self.w_knot[k] = w;
+        Ok(())
+    }
+
+    /// The multiplier of the state weight at knot `k`.
+    pub fn knot_weight(&self, k: usize) -> f64 {
+        self.w_knot[k]
+    }
+
     /// The reference state at knot `k` (`0..=n`).
     pub fn x_ref(&self, k: usize) -> &[f64] {
         &self.x_ref[k * self.nx..(k + 1) * self.nx]
@@ -149,24 +178,26 @@ impl TrackingCost {
 
     /// Stage cost at knot `k`.
     pub fn stage(&self, k: usize, x: &[f64], u: &[f64]) -> f64 {
-        0.5 * (quad(&self.wq, x, self.x_ref(k)) + quad(&self.wr, u, self.u_ref(k)))
+        0.5 * (self.w_knot[k] * quad(&self.wq, x, self.x_ref(k)) + quad(&self.wr, u, self.u_ref(k)))
     }
 
-    /// Gradients of the stage cost: `l_x = dt Q (x - x̄)`, `l_u = dt R (u - ū)` (the Hessians
-    /// are the constant `dt Q`, `dt R`).
+    /// Gradients of the stage cost: `l_x = w_k dt Q (x - x̄)`, `l_u = dt R (u - ū)` (the
+    /// Hessians are `w_k dt Q` and `dt R`).
     pub fn stage_gradient(&self, k: usize, x: &[f64], u: &[f64], lx: &mut [f64], lu: &mut [f64]) {
         mul_diff(&self.wq, x, self.x_ref(k), lx);
+        lx.iter_mut().for_each(|v| *v *= self.w_knot[k]);
         mul_diff(&self.wr, u, self.u_ref(k), lu);
     }
 
     /// Terminal tracking cost `½ (x - x̄_N)ᵀ Q_f (x - x̄_N)`.
     pub fn terminal(&self, x: &[f64]) -> f64 {
-        0.5 * quad(&self.wf, x, self.x_ref(self.n))
+        0.5 * self.w_knot[self.n] * quad(&self.wf, x, self.x_ref(self.n))
     }
 
     /// Its gradient `Q_f (x - x̄_N)`.
     pub fn terminal_gradient(&self, x: &[f64], out: &mut [f64]) {
         mul_diff(&self.wf, x, self.x_ref(self.n), out);
+        out.iter_mut().for_each(|v| *v *= self.w_knot[self.n]);
     }
 }
 

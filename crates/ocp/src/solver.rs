@@ -86,6 +86,9 @@ pub struct BoxDdp {
     rho: f64,
     cval: Vec<f64>,
     objective: f64,
+    /// The next solve starts from a state guess (not a rollout): its first step is taken in
+    /// full, whatever its cost, as multiple-shooting solvers (Crocoddyl's FDDP) take theirs.
+    guessed: bool,
 }
 
 impl BoxDdp {
@@ -139,6 +142,7 @@ impl BoxDdp {
             rho,
             cval: vec![0.0; nx],
             objective: 0.0,
+            guessed: false,
         })
     }
 
@@ -196,12 +200,27 @@ impl BoxDdp {
         check_vec("initial controls", us, self.n * self.nu)?;
         self.us.copy_from_slice(us);
         self.kff.iter_mut().for_each(|k| *k = 0.0);
+        self.guessed = false;
+        Ok(())
+    }
+
+    /// Sets the initial guess of the controls and of the states (`(n + 1) * nx` values, e.g. the
+    /// reference, which need not be a rollout of the controls). The next solve linearizes
+    /// about this guess and takes its first step, `u = ū + k + K (x - x̄)` from the true `x0`,
+    /// in full: the feedback of the first backward pass pulls the rollout to the guess.
+    pub fn set_guess(&mut self, xs: &[f64], us: &[f64]) -> Result<(), OcpError> {
+        check_vec("state guess", xs, (self.n + 1) * self.nx)?;
+        self.set_controls(us)?;
+        self.xs.copy_from_slice(xs);
+        self.guessed = true;
         Ok(())
     }
 
     /// Receding-horizon warm start: moves the states, controls and gains `by` knots earlier,
     /// the last knot's control and gain repeated into the freed tail (feedforward steps
-    /// there zero). A shift by the whole horizon or more keeps everything as it is.
+    /// there zero), and makes the shifted plan the guess of the next solve (as
+    /// [`set_guess`](Self::set_guess)): its first step is the plan's feedback from the
+    /// measured state. A shift by the whole horizon or more keeps everything as it is.
     pub fn shift(&mut self, by: usize) {
         let (n, nu, nx) = (self.n, self.nu, self.nx);
         if by == 0 || by >= n {
@@ -220,6 +239,7 @@ impl BoxDdp {
         for k in n - by + 1..=n {
             self.xs.copy_within((k - 1) * nx..k * nx, k * nx);
         }
+        self.guessed = true;
     }
 
     fn check(
@@ -265,13 +285,19 @@ impl BoxDdp {
             let i = k % nu;
             *u = u.clamp(bounds.lower[i], bounds.upper[i]);
         }
-        self.xs[..self.nx].copy_from_slice(x0);
-        self.rollout_nominal(dynamics)?;
-        self.objective = self.objective_of(cost, false);
+        if self.guessed {
+            // The first forward pass starts from x0; the guess's own start is the
+            // linearization point of knot 0.
+            self.objective = f64::INFINITY;
+        } else {
+            self.xs[..self.nx].copy_from_slice(x0);
+            self.rollout_nominal(dynamics)?;
+            self.objective = self.objective_of(cost, false);
+        }
         self.reg = self.opts.reg_init;
         let mut iterations = 0;
         let (status, outer) = match self.opts.terminal {
-            TerminalMode::Penalty => (self.inner(dynamics, cost, bounds, &mut iterations)?, 0),
+            TerminalMode::Penalty => (self.inner(dynamics, cost, bounds, x0, &mut iterations)?, 0),
             TerminalMode::Constraint {
                 tol,
                 penalty_growth,
@@ -283,7 +309,7 @@ impl BoxDdp {
                 let mut outer = 0;
                 let mut status = Status::MaxIterations;
                 loop {
-                    let inner = self.inner(dynamics, cost, bounds, &mut iterations)?;
+                    let inner = self.inner(dynamics, cost, bounds, x0, &mut iterations)?;
                     let violation = self.constraint(cost);
                     if violation <= tol && inner != Status::MaxIterations {
                         status = inner;
@@ -322,10 +348,12 @@ impl BoxDdp {
         dynamics: &mut dyn Dynamics,
         cost: &TrackingCost,
         bounds: &Bounds,
+        x0: &[f64],
         iterations: &mut usize,
     ) -> Result<Status, OcpError> {
         let o = self.opts;
         for _ in 0..o.max_iter {
+            let guessed = std::mem::take(&mut self.guessed);
             self.linearize_all(dynamics)?;
             loop {
                 match self.backward(cost, bounds) {
@@ -339,6 +367,19 @@ impl BoxDdp {
                 }
             }
             *iterations += 1;
+            if guessed {
+                if let Some(trial) = self.rollout_trial(dynamics, cost, bounds, 1.0, x0) {
+                    std::mem::swap(&mut self.xs, &mut self.xs_try);
+                    std::mem::swap(&mut self.us, &mut self.us_try);
+                    self.objective = trial;
+                    continue;
+                }
+                // The guess's feedback did not give a finite rollout: start from the controls.
+                self.xs[..self.nx].copy_from_slice(x0);
+                self.rollout_nominal(dynamics)?;
+                self.objective = self.objective_of(cost, false);
+                continue;
+            }
             let predicted = -(self.dv1 + self.dv2);
             if predicted <= o.tol * self.objective.abs().max(1.0) {
                 return Ok(Status::Converged);
@@ -346,7 +387,7 @@ impl BoxDdp {
             let mut alpha = 1.0;
             let mut accepted = false;
             while alpha >= o.alpha_min {
-                if let Some(trial) = self.rollout_trial(dynamics, cost, bounds, alpha) {
+                if let Some(trial) = self.rollout_trial(dynamics, cost, bounds, alpha, x0) {
                     let actual = self.objective - trial;
                     let expected = -(alpha * self.dv1 + alpha * alpha * self.dv2);
                     if actual > 0.0 && actual >= o.armijo * expected {
@@ -405,9 +446,10 @@ impl BoxDdp {
         cost: &TrackingCost,
         bounds: &Bounds,
         alpha: f64,
+        x0: &[f64],
     ) -> Option<f64> {
         let (nx, nu) = (self.nx, self.nu);
-        self.xs_try[..nx].copy_from_slice(&self.xs[..nx]);
+        self.xs_try[..nx].copy_from_slice(x0);
         for k in 0..self.n {
             let (done, rest) = self.xs_try.split_at_mut((k + 1) * nx);
             let x = &done[k * nx..];
@@ -519,6 +561,7 @@ impl BoxDdp {
         let xn = &self.xs[n * nx..];
         cost.terminal_gradient(xn, self.vx.as_mut_slice());
         self.vxx.copy_from(&cost.wf);
+        self.vxx *= cost.knot_weight(n);
         if let TerminalMode::Constraint { .. } = self.opts.terminal {
             let xr = cost.x_ref(n);
             for i in 0..nx {
@@ -550,7 +593,7 @@ impl BoxDdp {
             self.vfx.gemm(1.0, &self.vxx, fx, 0.0);
             self.vfu.gemm(1.0, &self.vxx, fu, 0.0);
             self.qxx.copy_from(&cost.wq);
-            self.qxx.gemm_tr(1.0, fx, &self.vfx, 1.0);
+            self.qxx.gemm_tr(1.0, fx, &self.vfx, cost.knot_weight(k));
             self.quu.copy_from(&cost.wr);
             self.quu.gemm_tr(1.0, fu, &self.vfu, 1.0);
             self.qux.gemm_tr(1.0, fu, &self.vfx, 0.0);

@@ -247,3 +247,30 @@ proptest! {
         prop_assert!(k.min_multiplier >= -1e-6 * k.gradient_scale.max(1e-3), "{:?}", k);
     }
 }
+
+#[test]
+fn a_state_guess_reaches_the_same_optimum() {
+    // Started from the reference (not a rollout), the first step is taken in full and the
+    // solve ends at the batch optimum all the same.
+    let mut c = case(5, 3, 30);
+    let (h, b, _, _) = normal_equations(&c);
+    let u_star = h.cholesky().unwrap().solve(&b);
+    let opts = Options {
+        tol: 1e-14,
+        ..Options::default()
+    };
+    let mut ddp = BoxDdp::new(6, 3, c.n, opts).unwrap();
+    ddp.set_guess(&c.xr, &c.ur).unwrap();
+    let rep = ddp.solve(&mut c.sys, &c.cost, &wide(3), &c.x0).unwrap();
+    assert_eq!(rep.status, Status::Converged);
+    assert_eq!(ddp.state(0), c.x0.as_slice());
+    let e = max_rel(ddp.controls(), u_star.as_slice());
+    assert!(e < 1e-9, "relative control error {e:e}");
+    // A shifted plan is feasible from its new start: re-solved from the plan's own state at
+    // knot 1 (the horizon's reference unchanged), it stays a KKT point of that problem.
+    let x1 = ddp.state(1).to_vec();
+    ddp.shift(1);
+    ddp.solve(&mut c.sys, &c.cost, &wide(3), &x1).unwrap();
+    let k = ddp.kkt(&mut c.sys, &c.cost, &wide(3)).unwrap();
+    assert!(k.stationarity < 1e-9 * k.gradient_scale.max(1.0), "{k:?}");
+}
