@@ -47,4 +47,9 @@ pub trait RobotProvider: Sync {
     fn plant(&self, spec: &PlantSpec) -> Result<Box<dyn RobotDynamics>>;
     /// The optimal gain schedule along `nominal` for the scenario's cost and sweep method.
     fn optimal_gains(&self, scenario: &Scenario, nominal: &Nominal) -> Result<OptimalGains>;
+    /// The control model as a `dynamics::Model`, for the controllers that plan on it (MPC);
+    /// `None` where the robot is not one.
+    fn planning_model(&self) -> Option<dynamics::Model> {
+        None
+    }
 }

@@ -155,6 +155,9 @@ impl RobotProvider for ModelRobot {
     fn optimal_gains(&self, scenario: &Scenario, nominal: &Nominal) -> Result<OptimalGains> {
         crate::gains::optimal_gains(&self.control, scenario, nominal)
     }
+    fn planning_model(&self) -> Option<Model> {
+        Some(self.control.clone())
+    }
 }
 
 #[cfg(test)]

@@ -293,6 +293,50 @@ pub enum ControllerSpec {
         /// Name used in outputs.
         name: String,
     },
+    /// Receding-horizon box-DDP within the torque limits, with a disturbance estimate
+    /// (`crates/sim/src/controller/mpc.rs`; issue 26).
+    Mpc {
+        /// Name used in outputs.
+        name: String,
+        /// Knots of the receding horizon.
+        #[serde(default = "mpc_horizon")]
+        horizon: usize,
+        /// Period of the plan's knots and of the re-solves, s.
+        #[serde(default = "mpc_knot_dt")]
+        knot_dt: f64,
+        /// DDP iterations per warm re-solve.
+        #[serde(default = "mpc_max_iter")]
+        max_iter: usize,
+        /// Time constant of the disturbance estimate, s (0: none).
+        #[serde(default = "mpc_observer_tc")]
+        observer_tc: f64,
+        /// Terminal weight of the horizon, a multiple of Q.
+        #[serde(default = "one")]
+        terminal_scale: f64,
+        /// Multiplier of Q on the knots at and after tf.
+        #[serde(default = "mpc_final_weight")]
+        final_weight: f64,
+        /// State weights (2n).
+        q_diag: Vec<f64>,
+        /// Torque weights (n).
+        r_diag: Vec<f64>,
+    },
+}
+
+fn mpc_horizon() -> usize {
+    50
+}
+fn mpc_knot_dt() -> f64 {
+    0.01
+}
+fn mpc_max_iter() -> usize {
+    2
+}
+fn mpc_observer_tc() -> f64 {
+    0.02
+}
+fn mpc_final_weight() -> f64 {
+    1e4
 }
 
 impl ControllerSpec {
@@ -302,7 +346,8 @@ impl ControllerSpec {
             ControllerSpec::Feedforward { name }
             | ControllerSpec::Pd { name, .. }
             | ControllerSpec::ComputedTorque { name, .. }
-            | ControllerSpec::Optimal { name } => name,
+            | ControllerSpec::Optimal { name }
+            | ControllerSpec::Mpc { name, .. } => name,
         }
     }
 }
@@ -445,6 +490,28 @@ impl Scenario {
                 ControllerSpec::ComputedTorque { omega, zeta, .. } => {
                     check_nonneg(&format!("{key}.omega"), omega, n)?;
                     check_nonneg(&format!("{key}.zeta"), zeta, n)?;
+                }
+                ControllerSpec::Mpc {
+                    q_diag,
+                    r_diag,
+                    knot_dt,
+                    horizon,
+                    ..
+                } => {
+                    check_nonneg(&format!("{key}.q_diag"), q_diag, 2 * n)?;
+                    check_nonneg(&format!("{key}.r_diag"), r_diag, n)?;
+                    if !(knot_dt.is_finite() && *knot_dt > 0.0) {
+                        return Err(SimError::invalid(
+                            format!("{key}.knot_dt"),
+                            format!("must be finite and > 0, got {knot_dt}"),
+                        ));
+                    }
+                    if *horizon == 0 || *horizon > 100_000 {
+                        return Err(SimError::invalid(
+                            format!("{key}.horizon"),
+                            format!("must be in 1..=100000, got {horizon}"),
+                        ));
+                    }
                 }
                 ControllerSpec::Feedforward { .. } | ControllerSpec::Optimal { .. } => {}
             }

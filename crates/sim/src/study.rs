@@ -8,7 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::closed_loop::{LoopOptions, Trace, simulate_recording};
-use crate::controller::{ComputedTorque, Controller, Feedforward, Optimal, Pd};
+use crate::controller::{ComputedTorque, Controller, Feedforward, Mpc, MpcSettings, Optimal, Pd};
 use crate::error::{Result, SimError};
 use crate::metrics::{self, RunMetrics};
 use crate::nominal::Nominal;
@@ -162,6 +162,32 @@ pub(crate) fn make_controller(
             let g =
                 gains.ok_or_else(|| SimError::Sweep("optimal gains were not computed".into()))?;
             Box::new(Optimal::new(name, nominal.clone(), g.gains.clone())?)
+        }
+        ControllerSpec::Mpc {
+            name,
+            horizon,
+            knot_dt,
+            max_iter,
+            observer_tc,
+            terminal_scale,
+            final_weight,
+            q_diag,
+            r_diag,
+        } => {
+            let model = robot.planning_model().ok_or_else(|| {
+                SimError::invalid("controllers", "an mpc controller needs a model-based robot")
+            })?;
+            let settings = MpcSettings {
+                horizon: *horizon,
+                knot_dt: *knot_dt,
+                max_iter: *max_iter,
+                observer_tc: *observer_tc,
+                terminal_scale: *terminal_scale,
+                final_weight: *final_weight,
+                q_diag: q_diag.clone(),
+                r_diag: r_diag.clone(),
+            };
+            Box::new(Mpc::new(name, nominal.clone(), model, settings)?)
         }
     })
 }

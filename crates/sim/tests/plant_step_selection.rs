@@ -121,6 +121,9 @@ fn runs(ticks: usize, magnitudes: &[f64], opts: &LoopOptions) -> (Vec<Run>, Vec<
                     ControllerSpec::Optimal { name } => {
                         Box::new(Optimal::new(name, nominal.clone(), gains.clone()).unwrap())
                     }
+                    // The plant's step selection does not depend on the controller; the
+                    // scenarios this test reads have no MPC entry.
+                    ControllerSpec::Mpc { .. } => continue,
                 };
                 let before = plant.calls;
                 let tr = simulate(&mut plant, ctrl.as_mut(), &short, &x0, &opts).unwrap();

@@ -1,13 +1,16 @@
 //! Controllers behind one trait: feedforward only, PD plus feedforward, computed torque, and the
-//! perturbational optimal controller of the paper (eq. 38, 41).
+//! perturbational optimal controller of the paper (eq. 38, 41), and the receding-horizon
+//! box-DDP controller within the torque limits (issue 26).
 
 mod computed_torque;
 mod feedforward;
+mod mpc;
 mod optimal;
 mod pd;
 
 pub use computed_torque::ComputedTorque;
 pub use feedforward::Feedforward;
+pub use mpc::{Mpc, MpcSettings};
 pub use optimal::{ConstantGains, FeedbackGains, Optimal};
 pub use pd::Pd;
 
