@@ -9,10 +9,14 @@ use dualtrack_sim::study::run_study;
 
 #[test]
 fn mpc_within_limits_reaches_the_target_under_model_error() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/puma560_limits.toml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/puma560_limits.toml"
+    );
     let mut s = Scenario::from_file(std::path::Path::new(path)).unwrap();
     s.plants.retain(|p| p.name == "all_errors");
     s.disturbances.magnitudes = vec![1.0];
+    s.disturbances.plot_magnitude = Some(1.0);
     s.controllers.retain(|c| c.name() == "mpc");
     assert_eq!((s.plants.len(), s.controllers.len()), (1, 1));
     let robot = ModelRobot::from_spec(&s.robot).unwrap();
