@@ -263,6 +263,10 @@ fn check_state(x: &[f64], t: f64, opts: &LoopOptions) -> Result<()> {
 fn at_time(e: SimError, t: f64) -> SimError {
     match e {
         SimError::Dynamics(message) => SimError::StepFailed { t, message },
+        SimError::DynamicsError(e) => SimError::StepFailed {
+            t,
+            message: e.to_string(),
+        },
         e => e,
     }
 }

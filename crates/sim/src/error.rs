@@ -38,12 +38,23 @@ pub enum SimError {
         /// The dynamics error.
         message: String,
     },
-    /// The dynamics library reported an error.
+    /// A dynamics failure with the context it happened in (the time, the knot, the study case
+    /// it belongs to), one line.
     #[error("dynamics: {0}")]
     Dynamics(String),
-    /// The sweep (gain computation) reported an error.
+    /// A failure of the gain computation with its context, one line.
     #[error("sweep: {0}")]
     Sweep(String),
+    /// The dynamics library's error as it reported it (callers match on its variants; the
+    /// program adds context by turning it into [`SimError::Dynamics`]).
+    #[error("dynamics: {0}")]
+    DynamicsError(#[from] dynamics::DynamicsError),
+    /// The sweep library's error as it reported it.
+    #[error("sweep: {0}")]
+    SweepError(#[from] sweep::SweepError),
+    /// A robot model that cannot be built (an invalid parameter, a URDF that cannot be read).
+    #[error("{0}")]
+    Model(#[from] dynamics::ModelError),
     /// A dimension mismatch between buffers.
     #[error("dimension mismatch for {what}: expected {expected}, got {got}")]
     Dimension {
@@ -86,7 +97,10 @@ impl SimError {
     /// the outputs.
     pub fn exit_code(&self) -> i32 {
         match self {
-            SimError::Invalid { .. } | SimError::Parse(_) | SimError::Trajectory(_) => 2,
+            SimError::Invalid { .. }
+            | SimError::Parse(_)
+            | SimError::Trajectory(_)
+            | SimError::Model(_) => 2,
             _ => 1,
         }
     }

@@ -23,25 +23,26 @@
 //! Terminal data (eq. 34-35): `S_f = phi_xx = H` (phi's weight; `(psi_x^T nu)_x = 0` for the
 //! linear constraint psi = x(tf) - xf), `psi_x = I` with the constraint, none without.
 
-use std::sync::Arc;
-use std::time::Instant;
-
 use dynamics::{Model, Workspace};
 use nalgebra::{DMatrix, DVector};
-use sweep::{
-    ConstantBlocks, FnModel, GainSchedule, Interpolation, Stage, SweepOptions, Tabulated, Terminal,
-};
+use sweep::{ConstantBlocks, FnModel, GainSchedule, Interpolation, Stage, SweepOptions, Tabulated};
 
 use crate::controller::FeedbackGains;
 use crate::costate::costate_backward;
 use crate::error::{Result, SimError};
 use crate::model_dynamics::dyn_err;
 use crate::nominal::Nominal;
-use crate::provider::OptimalGains;
 use crate::sampled;
-use crate::scenario::{MethodChoice, Scenario, SweepMethod};
 
+mod from_scenario;
 mod knots;
+mod problem;
+
+pub use from_scenario::{
+    ChosenSchedule, gain_schedule, gain_schedule_from, gain_schedule_threads, gain_schedule_with,
+    optimal_gains, scenario_schedule,
+};
+pub use problem::{GainOptions, GainProblem, SweepMethod, TerminalCost, TrackingCost};
 
 /// A sweep [`GainSchedule`] as the optimal controller's [`FeedbackGains`]: zero-order-hold
 /// lookup, `K1[k]` applies on `[t_k, t_k+1)` (the schedule's convention for a sampled
@@ -94,10 +95,6 @@ impl FeedbackGains for ScheduleGains {
         let k = self.schedule.index_at(t);
         &self.k1_rows[k * len..(k + 1) * len]
     }
-}
-
-fn to_dmatrix(a: &[Vec<f64>]) -> DMatrix<f64> {
-    DMatrix::from_fn(a.len(), a.len(), |i, j| a[i][j])
 }
 
 /// Evaluates the stage matrices of the control model along the nominal.
@@ -223,57 +220,6 @@ pub fn sweep_options(method: SweepMethod) -> SweepOptions {
     }
 }
 
-/// The gain schedule of the scenario along `nominal` with the control model `model`, with
-/// [`sweep_options`] and [`StageSource::CubicKnots`].
-pub fn gain_schedule(
-    model: &Model,
-    scenario: &Scenario,
-    nominal: &Nominal,
-    method: SweepMethod,
-) -> Result<GainSchedule> {
-    gain_schedule_with(model, scenario, nominal, method, &sweep_options(method))
-}
-
-/// [`gain_schedule`] with explicit sweep options (integration substeps, backend, formulation),
-/// e.g. to check the integration accuracy by halving the step.
-pub fn gain_schedule_with(
-    model: &Model,
-    scenario: &Scenario,
-    nominal: &Nominal,
-    method: SweepMethod,
-    opts: &SweepOptions,
-) -> Result<GainSchedule> {
-    gain_schedule_from(
-        model,
-        scenario,
-        nominal,
-        method,
-        opts,
-        StageSource::CubicKnots,
-    )
-}
-
-/// [`gain_schedule_with`] with an explicit [`StageSource`], the knot linearizations on
-/// [`DEFAULT_LINEARIZATION_THREADS`] threads.
-pub fn gain_schedule_from(
-    model: &Model,
-    scenario: &Scenario,
-    nominal: &Nominal,
-    method: SweepMethod,
-    opts: &SweepOptions,
-    source: StageSource,
-) -> Result<GainSchedule> {
-    gain_schedule_threads(
-        model,
-        scenario,
-        nominal,
-        method,
-        opts,
-        source,
-        DEFAULT_LINEARIZATION_THREADS,
-    )
-}
-
 /// `F`, `G` at every knot of `nominal` (the other stage blocks zero), the knots split over
 /// `threads` threads, all before any sweep: what [`gain_schedule`] does where the costate is
 /// not zero (its equation needs F at every knot first); for a tracking cost it hands the knots
@@ -290,47 +236,25 @@ pub fn knot_linearizations(model: &Model, nominal: &Nominal, threads: usize) -> 
 /// nothing is lost but the helper's start.
 pub const DEFAULT_LINEARIZATION_THREADS: usize = 2;
 
-/// [`gain_schedule_from`] on `threads` threads (at least one; `std::thread::scope`, one
-/// dynamics workspace per thread). For a tracking cost (zero costate, constant `H` blocks) the
-/// sweep starts at once and reads the knots from tf down as they are computed: `threads - 1`
-/// helpers work ahead of it in that order (continuous: linearizing knots; discrete:
-/// discretizing periods, [`sweep::sweep_discrete_with_helpers`], each helper with its own reader
-/// of the knots), and the sweep's thread computes any knot or period no helper has claimed yet
-/// (while it waits, knots from the bottom). Otherwise every knot is linearized first (the
-/// costate equation needs them all), split over the threads. The schedule is the same for every
-/// thread count, bit for bit.
-pub fn gain_schedule_threads(
-    model: &Model,
-    scenario: &Scenario,
-    nominal: &Nominal,
-    method: SweepMethod,
-    opts: &SweepOptions,
-    source: StageSource,
-    threads: usize,
-) -> Result<GainSchedule> {
-    schedule(
-        model, scenario, nominal, method, opts, source, threads, true,
-    )
-}
-
-/// [`gain_schedule_threads`]; `stream_knots`: hand the knots to the sweep as it reads them
+/// [`GainProblem::solve`]; `stream_knots`: hand the knots to the sweep as it reads them
 /// (where the costate is zero), else compute them all first (same gains, bit for bit).
-#[allow(clippy::too_many_arguments)]
-fn schedule(
-    model: &Model,
-    scenario: &Scenario,
-    nominal: &Nominal,
-    method: SweepMethod,
-    opts: &SweepOptions,
-    source: StageSource,
-    threads: usize,
-    stream_knots: bool,
-) -> Result<GainSchedule> {
+///
+/// On `p.options.threads` threads (at least one; `std::thread::scope`, one dynamics workspace
+/// per thread). For a tracking cost (zero costate, constant `H` blocks) the sweep starts at
+/// once and reads the knots from tf down as they are computed: `threads - 1` helpers work ahead
+/// of it in that order (continuous: linearizing knots; discrete: discretizing periods,
+/// [`sweep::sweep_discrete_with_helpers`], each helper with its own reader of the knots), and
+/// the sweep's thread computes any knot or period no helper has claimed yet (while it waits,
+/// knots from the bottom). Otherwise every knot is linearized first (the costate equation
+/// needs them all), split over the threads. The schedule is the same for every thread count,
+/// bit for bit.
+fn schedule(p: &GainProblem<'_>, stream_knots: bool) -> Result<GainSchedule> {
+    let (model, nominal, method) = (p.model, p.nominal, p.method);
+    let (opts, source, threads) = (&p.options.sweep, p.options.source, p.options.threads);
     let n = nominal.n;
     let nx = 2 * n;
-    let q_w = to_dmatrix(&scenario.cost_q(n)?);
-    let r_w = to_dmatrix(&scenario.cost_r(n)?);
-    let phi = to_dmatrix(&scenario.phi(n)?);
+    let q_w = p.cost.q.clone();
+    let r_w = p.cost.r.clone();
     let grid = nominal.times();
     // Eq. (19): L_x = Q (x0 - x_d) = 0 at every knot (the desired trajectory is the nominal),
     // lambda(tf) = phi_x + psi_x^T nu = H (x0(tf) - xf) + nu = 0 with nu = 0 on the nominal.
@@ -340,11 +264,7 @@ fn schedule(
     // the Hamiltonian blocks are the constant weights, H_xx = Q, H_xtau = 0, H_tautau = R.
     let costate_zero = lambda_f.iter().all(|v| *v == 0.0);
 
-    let terminal = if scenario.cost.terminal_constraint {
-        Terminal::full_state(phi)
-    } else {
-        Terminal::free(phi)
-    };
+    let terminal = p.terminal.to_sweep();
     let sweep_on = |sm: &mut dyn sweep::StageModel| match method {
         SweepMethod::Continuous => sweep::sweep_continuous(sm, &terminal, &grid, opts),
         SweepMethod::Discrete => sweep::sweep_discrete(sm, &terminal, &grid, opts),
@@ -385,7 +305,7 @@ fn schedule(
                     Interpolation::Cubic,
                     constant.clone(),
                 )
-                .map_err(|e| SimError::Sweep(e.to_string()))
+                .map_err(SimError::from)
             };
             let result = table(queue.reader()).and_then(|mut tab| {
                 let mut helpers = (0..period_helpers)
@@ -407,7 +327,7 @@ fn schedule(
                         .chain(&helpers)
                         .find_map(|t| t.source().failed_knot())
                         .and_then(|k| queue.error(k))
-                        .unwrap_or_else(|| SimError::Sweep(e.to_string()))
+                        .unwrap_or_else(|| SimError::from(e))
                 })
             });
             queue.finish();
@@ -454,17 +374,15 @@ fn schedule(
                 }
                 let mut tab =
                     Tabulated::with_interpolation(grid.clone(), knots, Interpolation::Cubic)
-                        .map_err(|e| SimError::Sweep(e.to_string()))?;
+                        .map_err(SimError::from)?;
                 sweep_on(&mut tab)
             }
         }
-        .map_err(|e| SimError::Sweep(e.to_string()))
+        .map_err(SimError::from)
         .map(|sched| (sched, nominal_vectors(nominal)))
     }?;
     let (mut sched, (x0, tau0)) = swept;
-    sched
-        .set_nominal(x0, tau0)
-        .map_err(|e| SimError::Sweep(e.to_string()))?;
+    sched.set_nominal(x0, tau0).map_err(SimError::from)?;
     Ok(sched)
 }
 
@@ -490,19 +408,6 @@ fn nominal_vectors(nominal: &Nominal) -> (Vec<DVector<f64>>, Vec<DVector<f64>>) 
     (x0, tau0)
 }
 
-/// The gains of a scenario's `cost.method` ([`scenario_schedule`]).
-#[derive(Debug, Clone)]
-pub struct ChosenSchedule {
-    /// The schedule.
-    pub schedule: GainSchedule,
-    /// The sweep that made it.
-    pub method: SweepMethod,
-    /// What the user should know about the choice, one line naming `cost.method`: which sweep
-    /// `auto` took and why, or a warning that explicitly continuous gains diverge at the
-    /// controller rate.
-    pub note: Option<String>,
-}
-
 /// The worst spectral radius of the sampled loop with the schedule's K1 at the probe knots
 /// ([`crate::sampled`]), the control model as the plant.
 pub fn sampled_stability(
@@ -515,83 +420,13 @@ pub fn sampled_stability(
     })
 }
 
-/// The gain schedule of the scenario's `cost.method`: `discrete` and `continuous` as asked (a
-/// warning in [`ChosenSchedule::note`] when continuous gains diverge under the zero-order hold
-/// at the controller rate); `auto` takes the continuous sweep where its gains are stable at
-/// that rate (and the sweep succeeds), else the discrete one, and says so.
-pub fn scenario_schedule(
-    model: &Model,
-    scenario: &Scenario,
-    nominal: &Nominal,
-) -> Result<ChosenSchedule> {
-    let rate = scenario.timing.rate_hz;
-    let unstable = |w: &sampled::Worst| {
-        format!(
-            "the continuous gains diverge under the {rate} Hz zero-order hold (spectral radius \
-             {:.3} of the sampled closed loop at t = {} s)",
-            w.radius, w.t
-        )
-    };
-    let chosen = |schedule, method, note| ChosenSchedule {
-        schedule,
-        method,
-        note,
-    };
-    match scenario.cost.method {
-        MethodChoice::Discrete => {
-            let s = gain_schedule(model, scenario, nominal, SweepMethod::Discrete)?;
-            Ok(chosen(s, SweepMethod::Discrete, None))
-        }
-        MethodChoice::Continuous => {
-            let s = gain_schedule(model, scenario, nominal, SweepMethod::Continuous)?;
-            let w = sampled_stability(model, nominal, &s)?;
-            let note = w.unstable().then(|| {
-                format!(
-                    "warning: cost.method = \"continuous\": {}; the optimal controller will \
-                     diverge: use cost.method = \"discrete\" (or \"auto\")",
-                    unstable(&w)
-                )
-            });
-            Ok(chosen(s, SweepMethod::Continuous, note))
-        }
-        MethodChoice::Auto => {
-            let why = match gain_schedule(model, scenario, nominal, SweepMethod::Continuous) {
-                Ok(s) => {
-                    let w = sampled_stability(model, nominal, &s)?;
-                    if !w.unstable() {
-                        return Ok(chosen(s, SweepMethod::Continuous, None));
-                    }
-                    unstable(&w)
-                }
-                Err(e) => format!("the continuous sweep failed ({e})"),
-            };
-            let s = gain_schedule(model, scenario, nominal, SweepMethod::Discrete)?;
-            let note = format!("note: cost.method = \"auto\" took the discrete sweep: {why}");
-            Ok(chosen(s, SweepMethod::Discrete, Some(note)))
-        }
-    }
-}
-
-/// [`scenario_schedule`], timed, as the optimal controller's gains.
-pub fn optimal_gains(
-    model: &Model,
-    scenario: &Scenario,
-    nominal: &Nominal,
-) -> Result<OptimalGains> {
-    let start = Instant::now();
-    let c = scenario_schedule(model, scenario, nominal)?;
-    Ok(OptimalGains {
-        gains: Arc::new(ScheduleGains::new(c.schedule)),
-        wall_time: start.elapsed().as_secs_f64(),
-        method: Some(c.method),
-        note: c.note,
-    })
-}
-
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use std::sync::Arc;
+
     use crate::robots::ModelRobot;
+    use crate::scenario::Scenario;
     use crate::study::prepare;
 
     /// The built-in scenario with a 100 Hz controller (201 knots, quick in a debug build), its
@@ -613,17 +448,13 @@ pub(crate) mod tests {
         for method in [SweepMethod::Continuous, SweepMethod::Discrete] {
             let opts = sweep_options(method);
             let run = |threads, stream| {
-                schedule(
-                    &robot.control,
-                    &s,
-                    &nominal,
-                    method,
-                    &opts,
-                    StageSource::CubicKnots,
+                let mut p = s.gain_problem(&robot.control, &nominal, method).unwrap();
+                p.options = GainOptions {
+                    sweep: opts.clone(),
+                    source: StageSource::CubicKnots,
                     threads,
-                    stream,
-                )
-                .unwrap()
+                };
+                schedule(&p, stream).unwrap()
             };
             let batch = run(1, false);
             // The kernels built for the CPU's best instruction set (`simd`: AVX2 where present)
@@ -654,17 +485,11 @@ pub(crate) mod tests {
         // Knot 150 (t = 1.5 s) gets a non-finite acceleration.
         nominal.qdd[150 * nominal.n + 2] = f64::NAN;
         for (threads, stream) in [(1, false), (2, false), (1, true), (2, true), (3, true)] {
-            let err = schedule(
-                &robot.control,
-                &s,
-                &nominal,
-                SweepMethod::Continuous,
-                &sweep_options(SweepMethod::Continuous),
-                StageSource::CubicKnots,
-                threads,
-                stream,
-            )
-            .unwrap_err();
+            let mut p = s
+                .gain_problem(&robot.control, &nominal, SweepMethod::Continuous)
+                .unwrap();
+            p.options.threads = threads;
+            let err = schedule(&p, stream).unwrap_err();
             match err {
                 SimError::Dynamics(msg) => {
                     assert!(

@@ -5,6 +5,11 @@
 //! inverse dynamics ([`nominal`], eq. 2); [`controller`]s compute the torque at the controller
 //! ticks; the [`closed_loop`] integrates a separate plant model with RK4 under zero-order hold;
 //! [`metrics`] summarise each run.
+//!
+//! Library and program: the modules above take plain values (the gains: one
+//! [`gains::GainProblem`] and [`gains::GainProblem::solve`]); [`scenario`] files, [`study`],
+//! [`output`], [`plots`] and the CLI are the program on top of them, which builds its gain
+//! problem from a scenario ([`scenario::Scenario::gain_problem`]).
 
 pub mod atomic;
 pub mod closed_loop;

@@ -194,9 +194,7 @@ fn run(cli: Cli) -> Result<()> {
                 eprintln!("dualtrack: {note}");
             }
             let sched = chosen.schedule;
-            let json = sched
-                .to_json()
-                .map_err(|e| SimError::Sweep(e.to_string()))?;
+            let json = sched.to_json().map_err(SimError::from)?;
             atomic::write(&output, json.as_bytes())?;
             print_err(&format!(
                 "wrote {} ({} knots, K1 {}x{})",

@@ -29,9 +29,9 @@ impl ModelDynamics {
 /// rigid-body terms at the plant's step sizes.
 pub const SMOOTH_COULOMB_BAND_EPS: f64 = 5.0;
 
-/// Converts a dynamics error.
+/// Converts a dynamics error (typed: [`SimError::DynamicsError`]).
 pub fn dyn_err(e: DynamicsError) -> SimError {
-    SimError::Dynamics(e.to_string())
+    SimError::from(e)
 }
 
 /// A dynamics error's message with the joint it concerns named as in the model (the error

@@ -4,10 +4,14 @@
 //!
 //! The built-in scenario [`BUILTIN_PAPER`] is `scenarios/puma560_paper.toml`, compiled in.
 
+use dynamics::Model;
+use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, SimError};
+use crate::gains::{GainProblem, TerminalCost, TrackingCost};
 use crate::limits::Limits;
+use crate::nominal::Nominal;
 
 /// The paper's PUMA-560 study (`scenarios/puma560_paper.toml`), compiled into the program.
 pub const BUILTIN_PAPER: &str = include_str!("../../../scenarios/puma560_paper.toml");
@@ -123,16 +127,9 @@ fn two() -> usize {
     2
 }
 
-/// Sweep method for the optimal gains.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum SweepMethod {
-    /// Continuous-time sweep (eq. 34-36) sampled at the controller ticks.
-    #[default]
-    Continuous,
-    /// Discrete sweep of the zero-order-hold discretized system at the controller period.
-    Discrete,
-}
+/// The sweep method is the library's ([`crate::gains::SweepMethod`]); scenario files name it
+/// in `cost.method`.
+pub use crate::gains::SweepMethod;
 
 /// The sweep a scenario asks for (`cost.method`).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
@@ -486,6 +483,31 @@ impl Scenario {
             return Err(SimError::invalid(key, "R is not positive definite"));
         }
         Ok(r)
+    }
+
+    /// The library's gain problem of this scenario's cost along `nominal` with the control
+    /// model `model` and the program's default options ([`crate::gains::GainOptions::for_method`]).
+    pub fn gain_problem<'a>(
+        &self,
+        model: &'a Model,
+        nominal: &'a Nominal,
+        method: SweepMethod,
+    ) -> Result<GainProblem<'a>> {
+        let n = nominal.n;
+        let dense = |a: Vec<Vec<f64>>| DMatrix::from_fn(a.len(), a.len(), |i, j| a[i][j]);
+        GainProblem::new(
+            model,
+            nominal,
+            TrackingCost {
+                q: dense(self.cost_q(n)?),
+                r: dense(self.cost_r(n)?),
+            },
+            TerminalCost {
+                h: dense(self.phi(n)?),
+                constraint: self.cost.terminal_constraint,
+            },
+            method,
+        )
     }
 
     /// Terminal weight H of phi (2n x 2n), zero if not given.

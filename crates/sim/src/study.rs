@@ -96,6 +96,8 @@ pub fn in_sweep(e: SimError, method: impl std::fmt::Debug) -> SimError {
     match e {
         SimError::Sweep(m) => SimError::Sweep(format!("{at}: {m}")),
         SimError::Dynamics(m) => SimError::Dynamics(format!("{at}: {m}")),
+        SimError::SweepError(e) => SimError::Sweep(format!("{at}: {e}")),
+        SimError::DynamicsError(e) => SimError::Dynamics(format!("{at}: {e}")),
         e => e,
     }
 }
@@ -115,6 +117,8 @@ pub(crate) fn in_run(e: SimError, controller: &str, plant: &str, d: f64) -> SimE
         },
         SimError::Dynamics(m) => SimError::Dynamics(format!("{m}; {at}")),
         SimError::Sweep(m) => SimError::Sweep(format!("{m}; {at}")),
+        SimError::DynamicsError(e) => SimError::Dynamics(format!("{e}; {at}")),
+        SimError::SweepError(e) => SimError::Sweep(format!("{e}; {at}")),
         e => e,
     }
 }

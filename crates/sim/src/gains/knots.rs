@@ -226,6 +226,7 @@ impl<'a> KnotQueue<'a> {
         };
         let _ = self.slots[k].set(r.map_err(|e| match e {
             SimError::Dynamics(msg) => msg,
+            SimError::DynamicsError(e) => e.to_string(),
             other => other.to_string(),
         }));
     }
