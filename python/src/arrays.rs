@@ -39,7 +39,13 @@ pub fn rows(name: &str, a: &ArrayIn<'_>, n: usize) -> PyResult<(usize, Vec<f64>)
             "`{name}` must have shape (N, {n}), got {shape:?}"
         )));
     }
-    Ok((shape[0], a.as_array().iter().copied().collect()))
+    // One memcpy when contiguous; an element-wise walk over a dynamic-dimension view costs
+    // several nanoseconds per number, a noticeable share of a batch of cheap calls.
+    let data = match a.as_slice() {
+        Ok(s) => s.to_vec(),
+        Err(_) => a.as_array().iter().copied().collect(),
+    };
+    Ok((shape[0], data))
 }
 
 /// [`rows`] for several arguments that must have the same row count.

@@ -10,15 +10,22 @@ use rayon::prelude::*;
 
 use crate::arrays::{ArrayIn, array2, array3, same_rows, write_block, write_rows};
 use crate::error::value_error;
-use crate::model::PyModel;
+use crate::model::{PyModel, WorkspacePool};
 
-/// Points per rayon task at least: a workspace per task stays cheap next to its points.
-const MIN_POINTS_PER_TASK: usize = 32;
+/// Points per rayon task at least: 64 of the cheapest call (about 15 us) are far more than a
+/// task's scheduling cost.
+const MIN_POINTS_PER_TASK: usize = 64;
+
+/// Tasks per thread: enough to even out threads that the OS runs slower.
+const TASKS_PER_THREAD: usize = 4;
 
 /// `f(workspace, k, outputs of point k)` for every point `k < points`; `widths[o]` entries of
-/// output `o` per point. The first failing point (lowest index) is the error, named by index.
+/// output `o` per point. Each task takes a workspace from `pool` (a new workspace costs about
+/// 80 us, as much as a few hundred calls) and puts it back. The first failing point (lowest
+/// index) is the error, named by index.
 fn par_points<F>(
     model: &Model,
+    pool: &WorkspacePool,
     points: usize,
     widths: &[usize],
     f: F,
@@ -26,29 +33,46 @@ fn par_points<F>(
 where
     F: Fn(&mut Workspace, usize, &mut [&mut [f64]]) -> Result<(), DynamicsError> + Sync,
 {
+    let per_task = points
+        .div_ceil(rayon::current_num_threads() * TASKS_PER_THREAD)
+        .max(MIN_POINTS_PER_TASK);
     let mut outs: Vec<Vec<f64>> = widths.iter().map(|w| vec![0.0; w * points]).collect();
     {
-        // One vector of output slices per point, so the points can go to threads freely.
-        let mut per_point: Vec<Vec<&mut [f64]>> = (0..points).map(|_| Vec::new()).collect();
+        // The output slices of each block of points, so the blocks can go to threads freely.
+        let blocks = points.div_ceil(per_task);
+        let mut per_block: Vec<Vec<&mut [f64]>> = (0..blocks).map(|_| Vec::new()).collect();
         for (out, &w) in outs.iter_mut().zip(widths) {
-            if w == 0 {
-                continue;
-            }
-            for (slot, chunk) in per_point.iter_mut().zip(out.chunks_mut(w)) {
-                slot.push(chunk);
+            let chunk = (w * per_task).max(1);
+            for (slot, part) in per_block.iter_mut().zip(out.chunks_mut(chunk)) {
+                slot.push(part);
             }
         }
-        let failures: Vec<(usize, DynamicsError)> = per_point
+        let failure = per_block
             .into_par_iter()
             .enumerate()
-            .with_min_len(MIN_POINTS_PER_TASK)
-            .map_init(
-                || Workspace::new(model),
-                |ws, (k, mut slots)| f(ws, k, &mut slots).err().map(|e| (k, e)),
-            )
-            .flatten()
-            .collect();
-        if let Some((k, e)) = failures.into_iter().min_by_key(|(k, _)| *k) {
+            .filter_map(|(b, mut parts)| {
+                let mut ws = pool.take(model);
+                let first = b * per_task;
+                let last = (first + per_task).min(points);
+                let mut points_of: Vec<_> = parts
+                    .iter_mut()
+                    .zip(widths)
+                    .map(|(part, &w)| part.chunks_mut(w.max(1)))
+                    .collect();
+                let mut slots: Vec<&mut [f64]> = Vec::with_capacity(widths.len());
+                for k in first..last {
+                    slots.clear();
+                    slots.extend(points_of.iter_mut().map(|p| p.next().unwrap_or_default()));
+                    if let Err(e) = f(&mut ws, k, &mut slots) {
+                        pool.put(ws);
+                        return Some((k, e));
+                    }
+                }
+                pool.put(ws);
+                None
+            })
+            .min_by_key(|(k, _)| *k);
+        if let Some((k, e)) = failure {
             return Err(format!("point {k}: {e}"));
         }
     }
@@ -63,17 +87,20 @@ fn row(x: &[f64], n: usize, k: usize) -> &[f64] {
 /// The model, its dof, the number of points and the three `(N, n)` inputs, copied.
 struct Inputs {
     model: Arc<Model>,
+    pool: Arc<WorkspacePool>,
     n: usize,
     points: usize,
     xs: [Vec<f64>; 3],
 }
 
 fn inputs(model: &Bound<'_, PyModel>, args: [(&str, &ArrayIn<'_>); 3]) -> PyResult<Inputs> {
+    let pool = model.get().pool.clone();
     let model = model.get().inner.clone();
     let n = model.dof();
     let (points, xs) = same_rows(args, n)?;
     Ok(Inputs {
         model,
+        pool,
         n,
         points,
         xs,
@@ -92,13 +119,14 @@ pub fn rnea_batch<'py>(
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let Inputs {
         model,
+        pool,
         n,
         points,
         xs: [q, v, a],
     } = inputs(model, [("Q", &q), ("V", &v), ("A", &a)])?;
     let mut outs = py
         .detach(|| {
-            par_points(&model, points, &[n], |ws, k, out| {
+            par_points(&model, &pool, points, &[n], |ws, k, out| {
                 let tau =
                     ws.inverse_dynamics(&model, row(&q, n, k), row(&v, n, k), row(&a, n, k))?;
                 out[0].copy_from_slice(tau);
@@ -120,13 +148,14 @@ pub fn aba_batch<'py>(
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let Inputs {
         model,
+        pool,
         n,
         points,
         xs: [q, v, tau],
     } = inputs(model, [("Q", &q), ("V", &v), ("TAU", &tau)])?;
     let mut outs = py
         .detach(|| {
-            par_points(&model, points, &[n], |ws, k, out| {
+            par_points(&model, &pool, points, &[n], |ws, k, out| {
                 let ddq =
                     ws.forward_dynamics(&model, row(&q, n, k), row(&v, n, k), row(&tau, n, k))?;
                 out[0].copy_from_slice(ddq);
@@ -168,13 +197,14 @@ pub fn compute_rnea_derivatives_batch<'py>(
 ) -> PyResult<Tensors3<'py>> {
     let Inputs {
         model,
+        pool,
         n,
         points,
         xs: [q, v, a],
     } = inputs(model, [("Q", &q), ("V", &v), ("A", &a)])?;
     let outs = py
         .detach(|| {
-            par_points(&model, points, &[n * n; 3], |ws, k, out| {
+            par_points(&model, &pool, points, &[n * n; 3], |ws, k, out| {
                 let lin = ws.linearize(&model, row(&q, n, k), row(&v, n, k), row(&a, n, k))?;
                 write_rows(&lin.c, out[0]);
                 write_rows(&lin.b, out[1]);
@@ -198,13 +228,14 @@ pub fn compute_aba_derivatives_batch<'py>(
 ) -> PyResult<Tensors3<'py>> {
     let Inputs {
         model,
+        pool,
         n,
         points,
         xs: [q, v, tau],
     } = inputs(model, [("Q", &q), ("V", &v), ("TAU", &tau)])?;
     let outs = py
         .detach(|| {
-            par_points(&model, points, &[n * n; 3], |ws, k, out| {
+            par_points(&model, &pool, points, &[n * n; 3], |ws, k, out| {
                 let ss = ws.state_space(&model, row(&q, n, k), row(&v, n, k), row(&tau, n, k))?;
                 write_block(&ss.f, (n, 0), (n, n), out[0]);
                 write_block(&ss.f, (n, n), (n, n), out[1]);

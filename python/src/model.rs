@@ -3,7 +3,7 @@
 //! its output arrays.
 
 use std::path::PathBuf;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use dynamics::{Model, Workspace};
 use numpy::PyArray1;
@@ -16,6 +16,28 @@ use crate::error::{model_error, value_error};
 #[derive(Debug)]
 pub struct PyModel {
     pub(crate) inner: Arc<Model>,
+    /// The batch calls' workspaces, kept from call to call.
+    pub(crate) pool: Arc<WorkspacePool>,
+}
+
+/// Workspaces of one model for the batch calls' tasks: a new workspace costs about 80 us (its
+/// derivative buffers), as much as a few hundred `rnea` calls, so they are kept and reused.
+#[derive(Debug, Default)]
+pub struct WorkspacePool(Mutex<Vec<Box<Workspace>>>);
+
+impl WorkspacePool {
+    /// A workspace of `model`: a kept one, or a new one.
+    pub fn take(&self, model: &Model) -> Box<Workspace> {
+        let kept = self.0.lock().ok().and_then(|mut v| v.pop());
+        kept.unwrap_or_else(|| Box::new(Workspace::new(model)))
+    }
+
+    /// Gives a workspace back for the next task.
+    pub fn put(&self, ws: Box<Workspace>) {
+        if let Ok(mut v) = self.0.lock() {
+            v.push(ws);
+        }
+    }
 }
 
 #[pymethods]
@@ -118,6 +140,7 @@ impl PyModel {
     pub(crate) fn new(model: Model) -> Self {
         Self {
             inner: Arc::new(model),
+            pool: Arc::default(),
         }
     }
 }
