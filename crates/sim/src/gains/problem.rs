@@ -154,3 +154,75 @@ impl<'a> GainProblem<'a> {
         super::schedule(self, true)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::DVector;
+
+    use super::*;
+    use crate::gains::tests::builtin_at_100_hz;
+
+    fn diag(v: &Option<Vec<f64>>) -> DMatrix<f64> {
+        DMatrix::from_diagonal(&DVector::from_vec(v.clone().unwrap()))
+    }
+
+    /// A problem written by hand from plain matrices gives the scenario's schedule, bit for
+    /// bit, for both sweeps.
+    #[test]
+    fn a_hand_built_problem_gives_the_scenarios_gains() {
+        let (s, robot, nominal) = builtin_at_100_hz();
+        let n = nominal.n;
+        for method in [SweepMethod::Continuous, SweepMethod::Discrete] {
+            let problem = GainProblem::new(
+                &robot.control,
+                &nominal,
+                TrackingCost {
+                    q: diag(&s.cost.q_diag),
+                    r: diag(&s.cost.r_diag),
+                },
+                TerminalCost {
+                    h: DMatrix::zeros(2 * n, 2 * n),
+                    constraint: true,
+                },
+                method,
+            )
+            .unwrap();
+            let ours = problem.solve().unwrap();
+            let theirs = crate::gains::gain_schedule(&robot.control, &s, &nominal, method).unwrap();
+            assert_eq!(ours.k1, theirs.k1, "{method:?}");
+            assert_eq!(ours.k2, theirs.k2, "{method:?}");
+            assert_eq!(ours.x0, theirs.x0, "{method:?}");
+        }
+    }
+
+    /// Weights of the wrong size or with a NaN are refused before any sweep.
+    #[test]
+    fn bad_weights_are_refused() {
+        let (s, robot, nominal) = builtin_at_100_hz();
+        let n = nominal.n;
+        let cost = || TrackingCost {
+            q: diag(&s.cost.q_diag),
+            r: diag(&s.cost.r_diag),
+        };
+        let terminal = TerminalCost {
+            h: DMatrix::zeros(2 * n, 2 * n),
+            constraint: false,
+        };
+        let method = SweepMethod::Discrete;
+        let mut short = cost();
+        short.r = DMatrix::identity(n - 1, n - 1);
+        let err = GainProblem::new(&robot.control, &nominal, short, terminal.clone(), method)
+            .unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            format!("dimension mismatch for cost R: expected {n}, got {}", n - 1)
+        );
+        let mut nan = cost();
+        nan.q[(0, 0)] = f64::NAN;
+        let err = GainProblem::new(&robot.control, &nominal, nan, terminal, method).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "invalid input at `cost Q`: non-finite weight"
+        );
+    }
+}
