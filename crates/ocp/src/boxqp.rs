@@ -6,6 +6,7 @@
 //! factor of `H_ff`, which the feedback gain reuses (`K_f = -H_ff⁻¹ Q_ux,f`, clamped rows zero).
 
 use crate::chol;
+use dynamics::algorithm::cholesky_solve_in_place;
 
 /// Tolerances of the projected Newton iteration.
 #[derive(Debug, Clone, Copy)]
@@ -124,7 +125,7 @@ impl BoxQp {
             for (a, &i) in self.free_idx[..nf].iter().enumerate() {
                 self.rhs[a] = -self.grad[i];
             }
-            chol::solve(&self.factor, nf, &mut self.rhs[..nf]);
+            cholesky_solve_in_place(&self.factor, nf, &mut self.rhs[..nf]);
             self.dx.iter_mut().for_each(|d| *d = 0.0);
             for (a, &i) in self.free_idx[..nf].iter().enumerate() {
                 self.dx[i] = self.rhs[a];

@@ -1,7 +1,9 @@
-//! In-place Cholesky `H = L Lᵀ` of the leading `n x n` block of a row-major buffer, and the
-//! solve with it: the box QP factors a different principal submatrix (the free controls) each
-//! time its active set changes, so a fixed-size nalgebra factor does not fit, and this one
-//! allocates nothing.
+//! In-place Cholesky `H = L Lᵀ` of the leading `n x n` block of a row-major buffer, solved with
+//! `dynamics::algorithm::cholesky_solve_in_place` (the same layout): the box QP factors a
+//! different principal submatrix (the free controls) each time its active set changes, so a
+//! fixed-size nalgebra factor does not fit, and this one allocates nothing. Not
+//! `dynamics::algorithm::cholesky_in_place`, which refuses pivots below 1e-13 of the largest
+//! diagonal entry (a mass-matrix test); here any positive pivot is a descent direction.
 
 /// Factors the row-major `n x n` matrix in `a` (stride `n`) in place, lower triangle = `L`.
 /// Returns `false` if a pivot is not positive (the matrix is not positive definite).
@@ -30,27 +32,10 @@ pub(crate) fn factor(a: &mut [f64], n: usize) -> bool {
     true
 }
 
-/// Solves `L Lᵀ y = b` in place in `b` with the factor from [`factor`].
-pub(crate) fn solve(l: &[f64], n: usize, b: &mut [f64]) {
-    for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[i * n + k] * b[k];
-        }
-        b[i] = s / l[i * n + i];
-    }
-    for i in (0..n).rev() {
-        let mut s = b[i];
-        for k in i + 1..n {
-            s -= l[k * n + i] * b[k];
-        }
-        b[i] = s / l[i * n + i];
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use dynamics::algorithm::cholesky_solve_in_place;
 
     #[test]
     fn solves_a_known_system() {
@@ -58,7 +43,7 @@ mod tests {
         let mut h = [4.0, 2.0, 2.0, 3.0];
         assert!(factor(&mut h, 2));
         let mut b = [2.0, 1.0];
-        solve(&h, 2, &mut b);
+        cholesky_solve_in_place(&h, 2, &mut b);
         assert!((b[0] - 0.5).abs() < 1e-15 && b[1].abs() < 1e-15);
     }
 

@@ -86,12 +86,7 @@ impl Dynamics for EulerArm {
             .ws
             .forward_dynamics(&self.model, q, v, &self.tau)
             .map_err(|source| OcpError::Robot { knot: k, source })?;
-        let dt = self.dt;
-        for i in 0..n {
-            let vn = v[i] + dt * a[i];
-            x_next[n + i] = vn;
-            x_next[i] = q[i] + dt * vn;
-        }
+        euler_step(self.dt, q, v, a, x_next);
         Ok(())
     }
 
@@ -111,12 +106,8 @@ impl Dynamics for EulerArm {
             .ws
             .state_space(&self.model, q, v, &self.tau)
             .map_err(|source| OcpError::Robot { knot: k, source })?;
+        euler_step(self.dt, q, v, &ss.qdd, x_next);
         let dt = self.dt;
-        for i in 0..n {
-            let vn = v[i] + dt * ss.qdd[i];
-            x_next[n + i] = vn;
-            x_next[i] = q[i] + dt * vn;
-        }
         for c in 0..2 * n {
             for r in 0..n {
                 // Row r of a_x (the lower half of F), column c.
@@ -137,5 +128,15 @@ impl Dynamics for EulerArm {
             }
         }
         Ok(())
+    }
+}
+
+/// Semi-implicit Euler over `dt`: `v' = v + dt a`, then `q' = q + dt v'`, into `x_next = (q', v')`.
+fn euler_step(dt: f64, q: &[f64], v: &[f64], a: &[f64], x_next: &mut [f64]) {
+    let n = q.len();
+    for i in 0..n {
+        let vn = v[i] + dt * a[i];
+        x_next[n + i] = vn;
+        x_next[i] = q[i] + dt * vn;
     }
 }

@@ -7,11 +7,11 @@
 //! [`BoxDdp::new`]; solving allocates nothing.
 
 use crate::boxqp::{BoxQp, BoxQpStatus};
-use crate::chol;
 use crate::cost::TrackingCost;
 use crate::error::{OcpError, check_vec};
 use crate::model::Dynamics;
 use crate::options::{Bounds, Options, TerminalMode};
+use dynamics::algorithm::cholesky_solve_in_place;
 use nalgebra::{DMatrix, DVector};
 
 /// Why a solve stopped.
@@ -624,7 +624,7 @@ impl BoxDdp {
                 for (a, &i) in self.qp.free_idx[..nf].iter().enumerate() {
                     self.rhs[a] = -self.qux[(i, j)];
                 }
-                chol::solve(&self.qp.factor, nf, &mut self.rhs[..nf]);
+                cholesky_solve_in_place(&self.qp.factor, nf, &mut self.rhs[..nf]);
                 for (a, &i) in self.qp.free_idx[..nf].iter().enumerate() {
                     gain[(i, j)] = self.rhs[a];
                 }
