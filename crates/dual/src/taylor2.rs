@@ -317,6 +317,56 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
         self.re += s;
     }
 
+    /// `self += x^T S x` in place for a constant symmetric `S` (`P x P`; only its symmetric
+    /// part would count anyway): with `y = S x.re` and `G` the gradients of the `x_a`,
+    /// `re += x.re . y`, `grad += 2 y^T G`, `hess_jk += 2 y . x_jk + 2 G_j^T S G_k`. The outer
+    /// part is `P` multiplications per Hessian part (the `P` products `x_a (S x)_a` would take
+    /// `4 P`, and the Hessians of `S x` first): the gyroscopic moment `w x I w` is three such
+    /// forms in `w`.
+    #[inline(always)]
+    pub fn add_quadratic_form<const P: usize>(&mut self, s: &[[f64; P]; P], x: [&Self; P]) {
+        if P == 0 {
+            return;
+        }
+        let mut y = [0.0; P];
+        for (ya, sa) in y.iter_mut().zip(s) {
+            *ya = terms_sum(sa, &x, |x| x.re);
+        }
+        let y2 = y.map(|y| 2.0 * y);
+        // `2 S G`, one row per `a`, skipping the zero entries of `S`.
+        let mut sg = [[0.0; N]; P];
+        for (sga, sa) in sg.iter_mut().zip(s) {
+            for (&c, xb) in sa.iter().zip(&x) {
+                if c != 0.0 {
+                    let c = 2.0 * c;
+                    for (o, g) in sga.iter_mut().zip(&xb.grad) {
+                        *o += c * g;
+                    }
+                }
+            }
+        }
+        for i in 0..H {
+            self.hess[i] += terms_sum(&y2, &x, |x| x.hess[i]);
+        }
+        // Column `k` of the triangle is contiguous: one vector loop over `j <= k`.
+        for k in 0..N {
+            let col = &mut self.hess[tri(0, k)..][..k + 1];
+            let sgk: [f64; P] = core::array::from_fn(|a| sg[a][k]);
+            let g: [&[f64]; P] = core::array::from_fn(|a| &x[a].grad[..k + 1]);
+            for j in 0..k + 1 {
+                let mut t = sgk[0] * g[0][j];
+                for a in 1..P {
+                    t += sgk[a] * g[a][j];
+                }
+                col[j] += t;
+            }
+        }
+        for j in 0..N {
+            self.grad[j] += terms_sum(&y2, &x, |x| x.grad[j]);
+        }
+        self.re += terms_sum(&y, &x, |x| x.re);
+    }
+
     /// `self = sum_p c_p x_p` (`ADD = false`) or `self += sum_p c_p x_p` (`ADD = true`) in
     /// place for constants `c_p`: one sweep over the parts for all `P` terms, so `self` is
     /// stored once (and, to overwrite, needs no zeroing first). The `x_p` may be on `M >= N`
@@ -344,6 +394,41 @@ impl<const N: usize, const H: usize> Taylor2<N, H> {
         if !ADD {
             self.grad[gn..].fill(0.0);
             self.hess[hn..].fill(0.0);
+        }
+    }
+
+    /// [`Taylor2::lin_comb_prefix`] on the first `W` directions of `self` and of the `x_p`
+    /// only (`HW = W (W + 1) / 2` Hessian parts; `W` at most `N` and `M`): the other parts of
+    /// `self` are neither read nor written, so a wide number holding a narrower value (zero
+    /// beyond `W`) is worked on in place.
+    #[inline(always)]
+    pub fn lin_comb_on<
+        const ADD: bool,
+        const P: usize,
+        const W: usize,
+        const HW: usize,
+        const M: usize,
+        const HM: usize,
+    >(
+        &mut self,
+        c: [f64; P],
+        x: [&Taylor2<M, HM>; P],
+    ) {
+        const {
+            assert!(
+                W <= N && W <= M && HW == W * (W + 1) / 2,
+                "a prefix of both widths"
+            )
+        };
+        let re = terms_sum(&c, &x, |x| x.re);
+        self.re = if ADD { self.re + re } else { re };
+        for j in 0..W {
+            let s = terms_sum(&c, &x, |x| x.grad[j]);
+            self.grad[j] = if ADD { self.grad[j] + s } else { s };
+        }
+        for i in 0..HW {
+            let s = terms_sum(&c, &x, |x| x.hess[i]);
+            self.hess[i] = if ADD { self.hess[i] + s } else { s };
         }
     }
 
@@ -724,6 +809,46 @@ mod tests {
         v.lin_comb_prefix::<false, 2, 4, 10>([2.0, -3.0], [&wx, &wy]);
         assert_eq!(w, v);
         assert!(w.grad[2..].iter().chain(&w.hess[3..]).all(|&h| h == 0.0));
+    }
+
+    #[test]
+    fn add_quadratic_form_is_the_sum_of_products() {
+        let x = Taylor2::<3, 6>::variable(0.3, 0).sin() * Taylor2::variable(2.0, 2);
+        let y = Taylor2::<3, 6>::variable(-1.1, 1).exp() + x;
+        let z = Taylor2::<3, 6>::variable(0.7, 2).cos() * y;
+        let s = [[0.5, -1.5, 0.0], [-1.5, 2.0, 0.25], [0.0, 0.25, -3.0]];
+        let mut f = y;
+        f.add_quadratic_form(&s, [&x, &y, &z]);
+        let v = [x, y, z];
+        let mut g = y;
+        for a in 0..3 {
+            for b in 0..3 {
+                g += v[a] * v[b] * s[a][b];
+            }
+        }
+        assert!((f.re - g.re).abs() < 1e-13);
+        for (a, b) in f.grad.iter().zip(&g.grad).chain(f.hess.iter().zip(&g.hess)) {
+            assert!((a - b).abs() < 1e-13, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn lin_comb_on_works_on_the_prefix_only() {
+        let x = Taylor2::<2, 3>::variable(0.3, 1).sin() * Taylor2::variable(2.0, 0);
+        let y = Taylor2::<2, 3>::variable(-0.4, 0).exp();
+        let (wx, wy): (Taylor2<4, 10>, Taylor2<4, 10>) = (x.widen(), y.widen());
+        // A wide output whose tail holds garbage: left as it is.
+        let mut o = Taylor2::<4, 10>::variable(7.0, 3) * Taylor2::variable(1.0, 2);
+        let tail = (o.grad[2..].to_vec(), o.hess[3..].to_vec());
+        o.lin_comb_on::<false, 2, 2, 3, 4, 10>([2.0, -3.0], [&wx, &wy]);
+        let mut e = Taylor2::<2, 3>::constant(0.0);
+        e.lin_comb_prefix::<false, 2, 2, 3>([2.0, -3.0], [&x, &y]);
+        assert_eq!(o.narrow::<2, 3>(), e);
+        assert_eq!((o.grad[2..].to_vec(), o.hess[3..].to_vec()), tail);
+        o.lin_comb_on::<true, 1, 2, 3, 4, 10>([0.5], [&wx]);
+        e.lin_comb_prefix::<true, 1, 2, 3>([0.5], [&x]);
+        assert_eq!(o.narrow::<2, 3>(), e);
+        assert_eq!((o.grad[2..].to_vec(), o.hess[3..].to_vec()), tail);
     }
 
     #[test]

@@ -72,6 +72,36 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// `self += x^T S x` (the gyroscopic moment's form) against the sum of its products, on
+    /// inputs that are nonlinear functions of the three directions and a random symmetric `S`
+    /// with zero entries (the form skips them).
+    #[test]
+    fn quadratic_form_matches_its_products(
+        p in prop::array::uniform3(-1.0f64..1.0),
+        s in prop::array::uniform6(prop_oneof![Just(0.0), -2.0f64..2.0]),
+    ) {
+        let v = [0, 1, 2].map(|i| T3::variable(p[i], i));
+        let x = [f_taylor(v), v[0].sin() * v[1], (v[2] * v[0]).exp() - v[1]];
+        let s = [[s[0], s[1], s[2]], [s[1], s[3], s[4]], [s[2], s[4], s[5]]];
+        let mut f = v[2];
+        f.add_quadratic_form(&s, [&x[0], &x[1], &x[2]]);
+        let mut g = v[2];
+        for a in 0..3 {
+            for b in 0..3 {
+                g += x[a] * x[b] * s[a][b];
+            }
+        }
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
+        prop_assert!(close(f.re, g.re));
+        for (a, b) in f.grad.iter().zip(&g.grad).chain(f.hess.iter().zip(&g.hess)) {
+            prop_assert!(close(*a, *b), "{a} vs {b}");
+        }
+    }
+}
+
 /// NaN outside the domain propagates into every part, as for `Dual`.
 #[test]
 fn nan_outside_the_domain() {
