@@ -495,3 +495,44 @@ fn linearize_reports_an_overflow() {
         );
     }
 }
+
+/// The same for `second_order` on each of its kernels: the chain pass (two revolute z
+/// joints), the tree passes (a prismatic joint: they screen what they store instead of the
+/// whole tensors) and the nested hyper-duals (`second_order_nested`); a finite call after the
+/// overflow gives the right tensors again.
+#[test]
+fn second_order_reports_an_overflow() {
+    let chain = DhModelBuilder::standard()
+        .link(good())
+        .link(good())
+        .build()
+        .unwrap();
+    let tree = DhModelBuilder::standard()
+        .link(good())
+        .link(DhLink::prismatic(0.0, 0.2, 0.0).inertial(1.0, [0.1, 0.0, 0.0], diag(0.01)))
+        .build()
+        .unwrap();
+    assert_eq!(tree.kernel(), dynamics::Kernel::Tree);
+    let big = [1e160, -1e160];
+    let (q, qd) = ([0.1, 0.2], [0.3, 0.4]);
+    for model in [chain, tree] {
+        let mut ws = Workspace::new(&model);
+        let want = ws.second_order(&model, &q, &qd, &[0.0; 2]).unwrap().clone();
+        for nested in [false, true] {
+            let e = if nested {
+                ws.second_order_nested(&model, &q, &big, &[0.0; 2])
+            } else {
+                ws.second_order(&model, &q, &big, &[0.0; 2])
+            };
+            assert_eq!(
+                e.unwrap_err(),
+                DynamicsError::NonFiniteOutput {
+                    what: "second_order"
+                }
+            );
+        }
+        let again = ws.second_order(&model, &q, &qd, &[0.0; 2]).unwrap();
+        assert_eq!(again.d2tau_dq2.as_slice(), want.d2tau_dq2.as_slice());
+        assert_eq!(again.dm_dq.as_slice(), want.dm_dq.as_slice());
+    }
+}

@@ -7,7 +7,7 @@
 //! which kernel each kind of model gets.
 
 mod common;
-use common::trees::{Gen, as_chain, body_gen, model};
+use common::trees::{Gen, as_chain, body_gen, humanoid_parents, model, model_in, with_parents};
 use common::{generic_dual_bc, rel_normwise, tensors_rel};
 use dynamics::{Kernel, Workspace};
 use proptest::prelude::*;
@@ -51,6 +51,42 @@ proptest! {
             let e = tensors_rel(&a, b);
             prop_assert!(e < 1e-11, "{:?}: {e:e}", m.kernel());
         }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(6))]
+
+    /// A torso with two arms and a head: the passes that reuse the force a side subtree (the
+    /// other arm, the head) sent the torso in an earlier pass, instead of running it again;
+    /// with the torso turning about gravity (its `q` cyclic, without a direction) or not, or
+    /// prismatic (always cyclic).
+    #[test]
+    fn side_subtrees_kept_between_passes_match_nested_duals(
+        gens in prop::collection::vec(body_gen(), 19),
+        (smooth, torso) in (prop::bool::ANY, 0..3u8),
+        state in (prop::collection::vec(-1.5..1.5f64, 19), prop::collection::vec(-2.0..2.0f64, 19), prop::collection::vec(-3.0..3.0f64, 19)),
+    ) {
+        let mut gens = with_parents(gens, &humanoid_parents());
+        let gravity = if torso == 1 {
+            // Vertical: about z, gravity along -z, the placement a translation.
+            gens[0].axis_kind = 0;
+            gens[0].prismatic = false;
+            gens[0].rpy = [0.0; 3];
+            [0.0, 0.0, -9.81]
+        } else {
+            gens[0].prismatic = torso == 2;
+            [0.3, -1.0, -9.81]
+        };
+        let m = model_in(&gens, smooth, gravity);
+        let parents: Vec<_> = m.bodies().iter().map(|b| b.parent).collect();
+        prop_assert_eq!(parents, humanoid_parents());
+        let (q, qd, qdd) = state;
+        let (mut fast, mut slow) = (Workspace::new(&m), Workspace::new(&m));
+        let a = fast.second_order(&m, &q, &qd, &qdd).unwrap().clone();
+        let b = slow.second_order_nested(&m, &q, &qd, &qdd).unwrap();
+        let e = tensors_rel(&a, b);
+        prop_assert!(e < 1e-11, "{:?}: {e:e}", m.kernel());
     }
 }
 
@@ -162,5 +198,55 @@ fn a_workspace_follows_models_with_other_kernels() {
             .unwrap()
             .clone();
         assert!(tensors_rel(&got, &want) < 1e-11, "{:?}", m.kernel());
+    }
+}
+
+/// One workspace handed tree models of the same dof with different plans (a chain with a
+/// prismatic joint, and a torso with two branches): each call's tensors are the model's, not
+/// partly the previous plan's (the passes write only their plan's pattern of entries).
+#[test]
+fn a_workspace_follows_trees_with_other_plans() {
+    let gens: Vec<Gen> = (0..8)
+        .map(|i| Gen {
+            parent: 0.0,
+            prismatic: i == 7,
+            axis_kind: (i % 3) as u8,
+            dir: [0.0, 1.0, 0.0],
+            rpy: [0.3 * i as f64, 0.1, 0.0],
+            xyz: [0.0, 0.1, 0.2],
+            mass: 1.0 + i as f64,
+            com: [0.0, 0.05, 0.1],
+            moments: [0.1, 0.1, 0.5],
+            axes: [0.0; 3],
+            act: [0.1; 4],
+        })
+        .collect();
+    let branches = [
+        None,
+        Some(0),
+        Some(1),
+        Some(2),
+        Some(0),
+        Some(4),
+        Some(5),
+        Some(6),
+    ];
+    let (chain, tree) = (
+        model(&as_chain(gens.clone()), false),
+        model(&with_parents(gens, &branches), false),
+    );
+    assert_eq!(
+        (chain.kernel(), tree.kernel()),
+        (Kernel::Tree, Kernel::Tree)
+    );
+    let (q, qd, qdd) = ([0.3; 8], [-0.2; 8], [0.5; 8]);
+    let mut shared = Workspace::new(&chain);
+    for m in [&chain, &tree, &chain, &tree] {
+        let got = shared.second_order(m, &q, &qd, &qdd).unwrap().clone();
+        let want = Workspace::new(m)
+            .second_order_nested(m, &q, &qd, &qdd)
+            .unwrap()
+            .clone();
+        assert!(tensors_rel(&got, &want) < 1e-11, "{:?}", m.bodies().len());
     }
 }

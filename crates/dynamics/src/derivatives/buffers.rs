@@ -3,7 +3,7 @@
 use super::chain_pass::ChainBuffers;
 use super::chain_pass2::Chain2Buffers;
 use super::seed::{HYPER_WIDTH, Hyper, Tangent};
-use super::tree_pass2::TreeBuffers;
+use super::tree_pass2::{SecondWriter, TreeBuffers};
 use super::types::{CostateHessian, Linearization, SecondOrder, StateSpace};
 use crate::data::Data;
 use crate::model::Model;
@@ -61,6 +61,9 @@ pub(crate) struct SecondBuffers {
     /// The second-order tree passes ([`super::tree_pass2`]).
     pub(crate) tree: TreeBuffers,
     pub(crate) so: SecondOrder,
+    /// Which kernel wrote `so` last (the tree passes leave the entries outside their plan's
+    /// pattern as they are).
+    pub(crate) writer: SecondWriter,
 }
 
 impl DerivativeBuffers {
@@ -73,6 +76,7 @@ impl DerivativeBuffers {
                 chain2: Chain2Buffers::new(n),
                 tree: TreeBuffers::new(n),
                 so: SecondOrder::zeros(n),
+                writer: None,
             })
         })
     }

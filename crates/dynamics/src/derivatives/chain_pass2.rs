@@ -107,8 +107,27 @@ impl OneHot2 {
         x: &mut Taylor2<W, H>,
         y: &mut Taylor2<W, H>,
     ) {
+        self.rotate_pair_on::<W, H, W, H>(s, k, x, y);
+    }
+
+    /// [`OneHot2::rotate_pair`] on the first `W` directions of numbers on `N >= W` (the other
+    /// parts neither read nor written: a wide buffer worked on in place).
+    #[inline(always)]
+    pub(crate) fn rotate_pair_on<
+        const W: usize,
+        const H: usize,
+        const N: usize,
+        const HN: usize,
+    >(
+        self,
+        s: OneHot2,
+        k: usize,
+        x: &mut Taylor2<N, HN>,
+        y: &mut Taylor2<N, HN>,
+    ) {
+        const { assert!(W <= N && H <= HN) };
         let c = self;
-        for (hx, hy) in x.hess.iter_mut().zip(y.hess.iter_mut()) {
+        for (hx, hy) in x.hess[..H].iter_mut().zip(y.hess[..H].iter_mut()) {
             let (a, b) = (*hx, *hy);
             *hx = c.re * a + s.re * b;
             *hy = c.re * b - s.re * a;
@@ -129,7 +148,7 @@ impl OneHot2 {
                 hy[tri(k, l)] += c.d * gy[l] - s.d * gx[l];
             }
         }
-        for (gx, gy) in x.grad.iter_mut().zip(y.grad.iter_mut()) {
+        for (gx, gy) in x.grad[..W].iter_mut().zip(y.grad[..W].iter_mut()) {
             let (a, b) = (*gx, *gy);
             *gx = c.re * a + s.re * b;
             *gy = c.re * b - s.re * a;
@@ -174,7 +193,30 @@ impl OneHot2 {
         x: &Taylor2<W, H>,
         out: &mut Taylor2<W, H>,
     ) {
-        out.add_scaled(self.re, x);
+        self.add_mul_to_dir_on::<W, H, W, H>(k, x, out);
+    }
+
+    /// [`OneHot2::add_mul_to_dir`] on the first `W` directions of numbers on `N >= W`.
+    #[inline(always)]
+    pub(crate) fn add_mul_to_dir_on<
+        const W: usize,
+        const H: usize,
+        const N: usize,
+        const HN: usize,
+    >(
+        self,
+        k: usize,
+        x: &Taylor2<N, HN>,
+        out: &mut Taylor2<N, HN>,
+    ) {
+        const { assert!(W <= N && H <= HN) };
+        out.re += self.re * x.re;
+        for (o, g) in out.grad[..W].iter_mut().zip(&x.grad[..W]) {
+            *o += self.re * g;
+        }
+        for (o, h) in out.hess[..H].iter_mut().zip(&x.hess[..H]) {
+            *o += self.re * h;
+        }
         if k < W {
             out.grad[k] += self.d * x.re;
             let col = &mut out.hess[tri(0, k)..][..k];
@@ -453,15 +495,7 @@ pub(crate) fn set_lin<
     row: [f64; 6],
     x: [&Taylor2<M, HM>; 6],
 ) {
-    let (mut c, mut xs) = ([0.0; 6], [x[0]; 6]);
-    let mut n = 0;
-    for (&r, xr) in row.iter().zip(x) {
-        if r != 0.0 {
-            c[n] = r;
-            xs[n] = xr;
-            n += 1;
-        }
-    }
+    let (c, xs, n) = nonzero_terms(row, x);
     /// The first `P` gathered terms.
     macro_rules! terms {
         ($p:literal) => {
@@ -484,6 +518,63 @@ pub(crate) fn set_lin<
         5 => terms!(5),
         _ => terms!(6),
     }
+}
+
+/// [`set_lin`] on the first `W` directions of `out` and the `x_c`, all on wider numbers (the
+/// other parts neither read nor written; [`Taylor2::lin_comb_on`]).
+#[inline(always)]
+pub(crate) fn set_lin_on<
+    const ADD: bool,
+    const W: usize,
+    const H: usize,
+    const N: usize,
+    const HN: usize,
+    const M: usize,
+    const HM: usize,
+>(
+    out: &mut Taylor2<N, HN>,
+    row: [f64; 6],
+    x: [&Taylor2<M, HM>; 6],
+) {
+    let (c, xs, n) = nonzero_terms(row, x);
+    macro_rules! terms {
+        ($p:literal) => {
+            out.lin_comb_on::<ADD, $p, W, H, M, HM>(
+                core::array::from_fn(|k| c[k]),
+                core::array::from_fn(|k| xs[k]),
+            )
+        };
+    }
+    match n {
+        0 => {
+            if !ADD {
+                out.re = 0.0;
+                out.grad[..W].fill(0.0);
+                out.hess[..H].fill(0.0);
+            }
+        }
+        1 => terms!(1),
+        2 => terms!(2),
+        3 => terms!(3),
+        4 => terms!(4),
+        5 => terms!(5),
+        _ => terms!(6),
+    }
+}
+
+/// The nonzero coefficients of `row` and their inputs, first, and their count.
+#[inline(always)]
+fn nonzero_terms<T>(row: [f64; 6], x: [&T; 6]) -> ([f64; 6], [&T; 6], usize) {
+    let (mut c, mut xs) = ([0.0; 6], [x[0]; 6]);
+    let mut n = 0;
+    for (&r, xr) in row.iter().zip(x) {
+        if r != 0.0 {
+            c[n] = r;
+            xs[n] = xr;
+            n += 1;
+        }
+    }
+    (c, xs, n)
 }
 
 /// `[m_r0, m_r1, m_r2, n_r0, n_r1, n_r2]`: row `r` of the block row `[m n]`.
@@ -531,8 +622,9 @@ pub(crate) fn central_mul<const W: usize, const H: usize>(
 }
 
 /// `f = I a + v x* I v` about the centre of mass (see `chain_pass::body_force`), `hv` a
-/// temporary: `hv = (I_c w, m u_c)`, `f_l = m a_c + w x m u_c`,
-/// `n = I_c alpha + w x I_c w + c x f_l`.
+/// temporary: `hv_l = m u_c` (`u_c = u - c x w`), `f_l = m a_c + w x m u_c`,
+/// `n = I_c alpha + w x I_c w + c x f_l`, the gyroscopic `w x I_c w` as three quadratic forms
+/// in `w` ([`Taylor2::add_quadratic_form`]: no Hessians of `I_c w`, fewer products).
 #[inline(always)]
 pub(crate) fn body_force<const W: usize, const H: usize>(
     inertia: &CentralInertia,
@@ -541,12 +633,23 @@ pub(crate) fn body_force<const W: usize, const H: usize>(
     hv: &mut Sv<W, H>,
     f: &mut Sv<W, H>,
 ) {
-    central_mul(inertia, v, hv);
+    let neg_mcx = Mat3::skew(&inertia.com)
+        .0
+        .map(|r| r.map(|c| -inertia.mass * c));
+    let mut m_one = [[0.0; 3]; 3];
+    for r in 0..3 {
+        m_one[r][r] = inertia.mass;
+    }
+    let wu = [&v[0], &v[1], &v[2], &v[3], &v[4], &v[5]];
+    for r in 0..3 {
+        set_lin::<false, W, H, W, H>(&mut hv[3 + r], row2(&neg_mcx, &m_one, r), wu);
+    }
     central_mul(inertia, a, f);
+    let w = [&v[0], &v[1], &v[2]];
     for r in 0..3 {
         let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
+        f[r].add_quadratic_form(&inertia.gyro[r], w);
         // (x x y)_r = x_r1 y_r2 - x_r2 y_r1.
-        f[r].add_mul_diff([(&v[r1], &hv[r2])], [(&v[r2], &hv[r1])]);
         f[3 + r].add_mul_diff([(&v[r1], &hv[3 + r2])], [(&v[r2], &hv[3 + r1])]);
     }
     let (n, fl) = f.split_at_mut(3);
@@ -580,7 +683,7 @@ pub(crate) fn base_acceleration(xf: &Placement, gravity: &[f64; 3]) -> [f64; 3] 
 /// leaves it as it is and no part along `q_0` is ever nonzero; the pass then runs without that
 /// direction (11 instead of 12, widths `2 i + 1`: 18 % fewer Hessian parts), the other parts
 /// bit for bit those of the 12-direction pass.
-fn q0_is_cyclic(base_acceleration_0: &[f64; 3]) -> bool {
+pub(crate) fn q0_is_cyclic(base_acceleration_0: &[f64; 3]) -> bool {
     base_acceleration_0[0] == 0.0 && base_acceleration_0[1] == 0.0
 }
 

@@ -26,5 +26,5 @@ mod types;
 pub(crate) use buffers::DerivativeBuffers;
 pub use seed::{FIRST_WIDTH, HYPER_WIDTH, Hyper, Tangent};
 pub use tensor::Tensor3;
-pub(crate) use tree_pass2::{Pass as TreePass, plan as tree_plan};
+pub(crate) use tree_pass2::{Plan as TreePlan, plan as tree_plan};
 pub use types::{CostateHessian, Linearization, SecondOrder, StateSpace};

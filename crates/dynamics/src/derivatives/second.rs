@@ -38,6 +38,7 @@ impl Workspace {
         match model.kernel.second() {
             SecondPass::Chain => {
                 let sb = self.deriv.second(model);
+                sb.writer = None;
                 chain_rnea2(model, &mut sb.chain2, q, qd, qdd);
                 let motor = &sb.chain2.motor_curvature;
                 match sb.chain2.tau() {
@@ -47,7 +48,7 @@ impl Workspace {
             }
             SecondPass::Tree => {
                 let sb = self.deriv.second(model);
-                tree_rnea2(
+                let finite = tree_rnea2(
                     model,
                     &model.tree_plan,
                     &mut sb.tree,
@@ -55,16 +56,22 @@ impl Workspace {
                     qd,
                     qdd,
                     &mut sb.so,
+                    &mut sb.writer,
                 );
-                // dM/dq is the mean of finite `vv` entries (`tree_pass2::finish`).
-                return self.check_second_order(false);
+                // The passes screen what they store (`tree_pass2::Out::screen`).
+                if !finite {
+                    return Err(DynamicsError::NonFiniteOutput {
+                        what: "second_order",
+                    });
+                }
+                return Ok(&self.deriv.second.as_ref().expect("allocated above").so);
             }
             SecondPass::Nested => {
                 self.hessian_blocks_nested(model, q, qd, qdd);
                 self.dm_dq_by_crba(model, q);
             }
         }
-        self.check_second_order(true)
+        self.check_second_order()
     }
 
     /// [`Workspace::second_order`] by the generic hyper-dual passes only (never the chain
@@ -82,7 +89,7 @@ impl Workspace {
         check_state(n, q, qd, "qdd", qdd)?;
         self.hessian_blocks_nested(model, q, qd, qdd);
         self.dm_dq_by_crba(model, q);
-        self.check_second_order(true)
+        self.check_second_order()
     }
 
     /// The three Hessian blocks of `tau` by `Dual<Dual<f64, 6>, 6>` RNEA passes over pairs of
@@ -90,7 +97,7 @@ impl Workspace {
     fn hessian_blocks_nested(&mut self, model: &Model, q: &[f64], qd: &[f64], qdd: &[f64]) {
         let n = self.n;
         let d = &mut self.deriv;
-        d.second(model);
+        d.second(model).writer = None;
         let so = &mut d.second.as_mut().expect("allocated above").so;
         let [hq, hqd, hqdd] = &mut d.h_in;
         for i in 0..n {
@@ -153,8 +160,7 @@ impl Workspace {
     }
 
     /// The finiteness check of all four tensors.
-    /// The finiteness check of the tensors (`dm_dq` too unless it is known finite from `vv`).
-    fn check_second_order(&self, check_dm: bool) -> Result<&SecondOrder, DynamicsError> {
+    fn check_second_order(&self) -> Result<&SecondOrder, DynamicsError> {
         let so = &self
             .deriv
             .second
@@ -164,7 +170,7 @@ impl Workspace {
         if !(so.d2tau_dq2.all_finite()
             && so.d2tau_dq_dqd.all_finite()
             && so.d2tau_dqd2.all_finite()
-            && (!check_dm || so.dm_dq.all_finite()))
+            && so.dm_dq.all_finite())
         {
             return Err(DynamicsError::NonFiniteOutput {
                 what: "second_order",

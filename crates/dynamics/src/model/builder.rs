@@ -220,7 +220,7 @@ impl ModelBuilder {
             only_child_is_next: Vec::new(),
             subspace: Vec::new(),
             kernel: Kernel::Generic,
-            tree_plan: Vec::new(),
+            tree_plan: Default::default(),
             central: None,
         };
         Ok(model.finish())

@@ -83,7 +83,7 @@ pub struct Model {
     pub(crate) kernel: Kernel,
     /// The second-order tree passes' plan (derived in `finish`; empty unless the kernel
     /// runs them).
-    pub(crate) tree_plan: Vec<crate::derivatives::TreePass>,
+    pub(crate) tree_plan: crate::derivatives::TreePlan,
     /// Each body's inertia about its centre of mass (derived in `finish`); `None` if a body has
     /// a first moment without mass.
     pub(crate) central: Option<Vec<CentralInertia>>,
@@ -209,8 +209,8 @@ impl Model {
             .collect();
         self.kernel = Kernel::choose(&self);
         self.tree_plan = match self.kernel.second() {
-            SecondPass::Tree => crate::derivatives::tree_plan(&self.bodies),
-            _ => Vec::new(),
+            SecondPass::Tree => crate::derivatives::tree_plan(&self),
+            _ => Default::default(),
         };
         self
     }

@@ -133,6 +133,10 @@ impl Model {
         }
         let mut m = self.clone();
         m.gravity = Vec3(gravity);
+        // Whether a root's coordinate is cyclic depends on gravity (`tree_pass2::plan`).
+        if m.kernel.second() == crate::model::SecondPass::Tree {
+            m.tree_plan = crate::derivatives::tree_plan(&m);
+        }
         Ok(m)
     }
 }

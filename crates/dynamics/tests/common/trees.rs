@@ -65,7 +65,12 @@ pub fn body_gen() -> impl Strategy<Value = Gen> {
 }
 
 pub fn model(gens: &[Gen], smooth: bool) -> Model {
-    let mut b = ModelBuilder::new().gravity([0.3, -1.0, -9.81]);
+    model_in(gens, smooth, [0.3, -1.0, -9.81])
+}
+
+/// [`model`] under the given gravity.
+pub fn model_in(gens: &[Gen], smooth: bool, gravity: [f64; 3]) -> Model {
+    let mut b = ModelBuilder::new().gravity(gravity);
     if smooth {
         b = b.coulomb_mode(CoulombMode::Smooth { eps: 0.5 });
     }
@@ -124,4 +129,30 @@ pub fn as_chain(mut gens: Vec<Gen>) -> Vec<Gen> {
         g.parent = (i as f64 - 0.5) / (i as f64 + 1.0);
     }
     gens
+}
+
+/// `gens` with the given parents (`None`: the base; each an earlier body).
+pub fn with_parents(mut gens: Vec<Gen>, parents: &[Option<usize>]) -> Vec<Gen> {
+    for (i, (g, p)) in gens.iter_mut().zip(parents).enumerate() {
+        // `model` takes body floor(parent (i + 1)) as the parent, the base if that is >= i.
+        g.parent = match p {
+            Some(p) => (*p as f64 + 0.5) / (i as f64 + 1.0),
+            None => 1.0 - 1e-9,
+        };
+    }
+    gens
+}
+
+/// A torso joint carrying two 7-joint arms with a finger each and a 2-joint head (19
+/// bodies, the shape of the `tree19` bench): three passes, two arm paths and the head's, each
+/// with side subtrees on the torso.
+pub fn humanoid_parents() -> Vec<Option<usize>> {
+    let mut p = vec![None];
+    for first in [1, 9] {
+        p.push(Some(0));
+        p.extend((first..first + 7).map(Some));
+    }
+    p.push(Some(0));
+    p.push(Some(17));
+    p
 }
