@@ -44,6 +44,9 @@ pub enum OcpError {
         knot: usize,
         source: dynamics::DynamicsError,
     },
+    /// The system does not provide what the chosen option needs.
+    #[error("the dynamics do not provide {0}")]
+    Unsupported(&'static str),
     /// The regularisation grew past its maximum without a positive-definite control Hessian.
     #[error("control Hessian not positive definite at knot {knot} with regularisation {mu:e}")]
     Regularisation { knot: usize, mu: f64 },

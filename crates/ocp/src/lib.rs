@@ -23,7 +23,7 @@ pub use cost::TrackingCost;
 pub use error::OcpError;
 pub use kkt::Kkt;
 pub use model::{Dynamics, Linear};
-pub use options::{Bounds, Options, TerminalMode};
+pub use options::{Bounds, Hessian, Options, TerminalMode};
 pub use reference::arm_reference;
 pub use robot::EulerArm;
 pub use solver::{BoxDdp, Report, Status};

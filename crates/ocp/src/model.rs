@@ -24,6 +24,25 @@ pub trait Dynamics {
         fx: &mut DMatrix<f64>,
         fu: &mut DMatrix<f64>,
     ) -> Result<(), OcpError>;
+
+    /// The second derivatives of the step contracted with a costate `p` (in the backward pass
+    /// the value gradient `V_x'` of knot `k + 1`): `h_xx = Σ_i p_i ∂²f_i/∂x²` (`nx x nx`),
+    /// `h_ux = Σ_i p_i ∂²f_i/∂u∂x` (`nu x nx`), `h_uu = Σ_i p_i ∂²f_i/∂u²` (`nu x nu`), what
+    /// [`crate::Hessian::Exact`] adds to `Q_xx`, `Q_ux`, `Q_uu`. Systems without them return
+    /// [`OcpError::Unsupported`] (the default), and only the Gauss-Newton pass can plan on them.
+    fn second_order(
+        &mut self,
+        k: usize,
+        x: &[f64],
+        u: &[f64],
+        p: &[f64],
+        hxx: &mut DMatrix<f64>,
+        hux: &mut DMatrix<f64>,
+        huu: &mut DMatrix<f64>,
+    ) -> Result<(), OcpError> {
+        let _ = (k, x, u, p, hxx, hux, huu);
+        Err(OcpError::Unsupported("second derivatives of the dynamics"))
+    }
 }
 
 /// A linear time-invariant system `x_{k+1} = A x_k + B u_k` (tests, and the known-answer
@@ -90,5 +109,22 @@ impl Dynamics for Linear {
         fx.copy_from(&self.a);
         fu.copy_from(&self.b);
         self.step(k, x, u, x_next)
+    }
+
+    /// A linear system has no second derivatives.
+    fn second_order(
+        &mut self,
+        _k: usize,
+        _x: &[f64],
+        _u: &[f64],
+        _p: &[f64],
+        hxx: &mut DMatrix<f64>,
+        hux: &mut DMatrix<f64>,
+        huu: &mut DMatrix<f64>,
+    ) -> Result<(), OcpError> {
+        hxx.fill(0.0);
+        hux.fill(0.0);
+        huu.fill(0.0);
+        Ok(())
     }
 }

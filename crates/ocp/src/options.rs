@@ -79,6 +79,30 @@ impl TerminalMode {
     }
 }
 
+/// The second-order model of the dynamics in the backward pass.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Hessian {
+    /// iLQR / Gauss-Newton (Crocoddyl's Box-DDP): `Q_xx = l_xx + f_xᵀV_xx'f_x` and likewise
+    /// `Q_ux`, `Q_uu`; the dynamics' curvature is left out. `Q_xx` is positive semidefinite
+    /// whenever `V_xx'` is, and a knot costs one linearization. The default: the MPC re-solves
+    /// take 2 iterations from a shifted plan and stop long before the last, quadratic, steps
+    /// where the exact terms pay; on the tracking problems here (small residuals) Gauss-Newton
+    /// needs as many iterations as full DDP (BENCHMARKS.md, `crates/ocp/tests/exact.rs`), each
+    /// about 3 times cheaper.
+    #[default]
+    GaussNewton,
+    /// Full DDP: `Q_xx`, `Q_ux`, `Q_uu` gain `Σ_i V_x',i ∇²f_i`, the exact second-order terms of
+    /// the step ([`crate::Dynamics::second_order`]; for an arm, from the inverse dynamics'
+    /// hyper-dual tensors), in every backward pass that follows a full step (`α = 1`, where the
+    /// local quadratic model is trusted); after a shortened or failed step, and in the first
+    /// iteration, the pass is Gauss-Newton's, since far from the optimum the exact curvature
+    /// (indefinite, scaled by large costates) gave longer searches (11 iterations against 7 on
+    /// the PUMA-560 test problem). Near the optimum this is Newton's method on the whole
+    /// trajectory: quadratic convergence, and on problems with large residuals far fewer
+    /// iterations (a pendulum swing-up: 8 against 19).
+    Exact,
+}
+
 /// Options of [`crate::BoxDdp`].
 #[derive(Debug, Clone, Copy)]
 pub struct Options {
@@ -105,6 +129,8 @@ pub struct Options {
     pub qp: BoxQpOptions,
     /// Terminal treatment.
     pub terminal: TerminalMode,
+    /// Second-order model of the dynamics in the backward pass.
+    pub hessian: Hessian,
 }
 
 impl Default for Options {
@@ -120,6 +146,7 @@ impl Default for Options {
             alpha_min: 1.0 / 1024.0,
             qp: BoxQpOptions::default(),
             terminal: TerminalMode::Penalty,
+            hessian: Hessian::GaussNewton,
         }
     }
 }

@@ -1,5 +1,6 @@
 //! Box-constrained DDP (iLQR with a control box, Tassa et al. 2014; Crocoddyl's `SolverBoxDDP`):
-//! Gauss-Newton backward pass with the projected-Newton QP on `Q_uu` at every knot
+//! Gauss-Newton backward pass (or, with [`Hessian::Exact`], full DDP: the dynamics' second
+//! derivatives contracted with `V_x'` added to `Q_xx`, `Q_ux`, `Q_uu`) with the projected-Newton QP on `Q_uu` at every knot
 //! (`crate::boxqp`), feedback rows of the clamped controls zeroed, a forward pass
 //! `u = clamp(ū + α k + K (x - x̄))` with a backtracking Armijo search on the cost, and
 //! Levenberg-Marquardt regularisation of `Q_uu`. A terminal equality is kept by an augmented
@@ -10,7 +11,7 @@ use crate::boxqp::{BoxQp, BoxQpStatus};
 use crate::cost::TrackingCost;
 use crate::error::{OcpError, check_vec};
 use crate::model::Dynamics;
-use crate::options::{Bounds, Options, TerminalMode};
+use crate::options::{Bounds, Hessian, Options, TerminalMode};
 use dynamics::algorithm::cholesky_solve_in_place;
 use nalgebra::{DMatrix, DVector};
 
@@ -68,6 +69,10 @@ pub struct BoxDdp {
     vfx: DMatrix<f64>,
     vfu: DMatrix<f64>,
     tux: DMatrix<f64>,
+    /// The dynamics' contracted second derivatives (exact Hessian only).
+    hxx: DMatrix<f64>,
+    hux: DMatrix<f64>,
+    huu: DMatrix<f64>,
     tu: DVector<f64>,
     kk: DVector<f64>,
     lx: Vec<f64>,
@@ -89,6 +94,9 @@ pub struct BoxDdp {
     /// The next solve starts from a state guess (not a rollout): its first step is taken in
     /// full, whatever its cost, as multiple-shooting solvers (Crocoddyl's FDDP) take theirs.
     guessed: bool,
+    /// The last iteration took the full step (`α = 1`): the quadratic model is trusted, and
+    /// [`Hessian::Exact`] adds the dynamics' curvature to the next backward pass.
+    full_step: bool,
 }
 
 impl BoxDdp {
@@ -126,6 +134,9 @@ impl BoxDdp {
             vfx: DMatrix::zeros(nx, nx),
             vfu: DMatrix::zeros(nx, nu),
             tux: DMatrix::zeros(nu, nx),
+            hxx: DMatrix::zeros(nx, nx),
+            hux: DMatrix::zeros(nu, nx),
+            huu: DMatrix::zeros(nu, nu),
             tu: DVector::zeros(nu),
             kk: DVector::zeros(nu),
             lx: vec![0.0; nx],
@@ -143,6 +154,7 @@ impl BoxDdp {
             cval: vec![0.0; nx],
             objective: 0.0,
             guessed: false,
+            full_step: false,
         })
     }
 
@@ -295,6 +307,7 @@ impl BoxDdp {
             self.objective = self.objective_of(cost, false);
         }
         self.reg = self.opts.reg_init;
+        self.full_step = false;
         let mut iterations = 0;
         let (status, outer) = match self.opts.terminal {
             TerminalMode::Penalty => (self.inner(dynamics, cost, bounds, x0, &mut iterations)?, 0),
@@ -356,7 +369,7 @@ impl BoxDdp {
             let guessed = std::mem::take(&mut self.guessed);
             self.linearize_all(dynamics)?;
             loop {
-                match self.backward(cost, bounds) {
+                match self.backward(dynamics, cost, bounds)? {
                     Ok(()) => break,
                     Err(knot) => {
                         self.reg = (self.reg * o.reg_factor).max(o.reg_min);
@@ -395,6 +408,7 @@ impl BoxDdp {
                         std::mem::swap(&mut self.us, &mut self.us_try);
                         self.objective = trial;
                         accepted = true;
+                        self.full_step = alpha == 1.0;
                         break;
                     }
                 }
@@ -408,6 +422,7 @@ impl BoxDdp {
                     self.reg = 0.0;
                 }
             } else {
+                self.full_step = false;
                 self.reg = (self.reg * o.reg_factor).max(o.reg_min);
                 if self.reg > o.reg_max {
                     return Ok(Status::Stalled);
@@ -571,10 +586,16 @@ impl BoxDdp {
         }
     }
 
-    /// The backward pass (Gauss-Newton: the dynamics' second derivatives left out). Fills the
-    /// feedforward steps, the gains and the predicted decrease `ΔV₁ = Σ kᵀQ_u`,
-    /// `ΔV₂ = ½ Σ kᵀQ_uu k`. `Err(knot)` where `Q_uu + μI` is not positive definite.
-    fn backward(&mut self, cost: &TrackingCost, bounds: &Bounds) -> Result<(), usize> {
+    /// The backward pass (Gauss-Newton: the dynamics' second derivatives left out; exact: added,
+    /// contracted with `V_x'`). Fills the feedforward steps, the gains and the predicted
+    /// decrease `ΔV₁ = Σ kᵀQ_u`, `ΔV₂ = ½ Σ kᵀQ_uu k`. `Ok(Err(knot))` where `Q_uu + μI` is not
+    /// positive definite; `Err` when the dynamics' second derivatives fail.
+    fn backward(
+        &mut self,
+        dynamics: &mut dyn Dynamics,
+        cost: &TrackingCost,
+        bounds: &Bounds,
+    ) -> Result<Result<(), usize>, OcpError> {
         let (nx, nu) = (self.nx, self.nu);
         self.terminal_value(cost);
         self.dv1 = 0.0;
@@ -597,6 +618,21 @@ impl BoxDdp {
             self.quu.copy_from(&cost.wr);
             self.quu.gemm_tr(1.0, fu, &self.vfu, 1.0);
             self.qux.gemm_tr(1.0, fu, &self.vfx, 0.0);
+            if self.opts.hessian == Hessian::Exact && self.full_step {
+                // Σ_i V_x',i ∇²f_i (self.vx still holds knot k + 1's gradient).
+                dynamics.second_order(
+                    k,
+                    x,
+                    u,
+                    self.vx.as_slice(),
+                    &mut self.hxx,
+                    &mut self.hux,
+                    &mut self.huu,
+                )?;
+                self.qxx += &self.hxx;
+                self.qux += &self.hux;
+                self.quu += &self.huu;
+            }
             self.quu_reg.copy_from(&self.quu);
             for i in 0..nu {
                 self.quu_reg[(i, i)] += self.reg;
@@ -614,7 +650,7 @@ impl BoxDdp {
                 &self.opts.qp,
             );
             if status == BoxQpStatus::NotPositiveDefinite {
-                return Err(k);
+                return Ok(Err(k));
             }
             // K_f = -H_ff⁻¹ Q_ux,f on the free rows, zero on the clamped ones.
             let gain = &mut self.gains[k];
@@ -653,7 +689,7 @@ impl BoxDdp {
                 }
             }
         }
-        Ok(())
+        Ok(Ok(()))
     }
 }
 
