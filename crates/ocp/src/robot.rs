@@ -238,7 +238,11 @@ impl EulerArm {
         }
         for a in 0..n {
             for c in 0..2 * n {
-                hux[(a, c)] = if c < n { -self.nay[(c, 2 * n + a)] } else { 0.0 };
+                hux[(a, c)] = if c < n {
+                    -self.nay[(c, 2 * n + a)]
+                } else {
+                    0.0
+                };
             }
         }
         huu.fill(0.0);

@@ -78,7 +78,10 @@ fn euler_second_derivatives_match_differences_of_the_jacobians() {
     arm.set_torque_offset(&[0.5, -1.0, 0.2, 0.0, 0.1, -0.1])
         .unwrap();
     let (err, scale) = hessian_error(&mut arm, &x, &u, &p);
-    assert!(scale > 1e-3, "a Hessian that is not trivially zero: {scale}");
+    assert!(
+        scale > 1e-3,
+        "a Hessian that is not trivially zero: {scale}"
+    );
     assert!(err < 1e-6, "relative error {err:e} (scale {scale:e})");
 }
 
@@ -254,4 +257,3 @@ fn exact_hessian_converges_more_tightly_on_the_puma() {
         assert!(ex.iterations <= gn.iterations + 2, "{gn:?} vs {ex:?}");
     }
 }
-
