@@ -2,6 +2,14 @@
 //! + ½ (x_N - x̄_N)ᵀ Q_f (x_N - x̄_N)`, the sampled form of the paper's eq. 42
 //! (`dt` the period, so `Q`, `R` are the continuous-time weights), with the reference
 //! `(x̄, ū)` given per knot (e.g. the nominal trajectory and its feedforward torque).
+//!
+//! State limits (joint positions and velocities, [`TrackingCost::set_state_limits`]) enter as
+//! an exterior quadratic penalty `½ ρ dt Σ_i max(0, x_i - h_i, l_i - x_i)²` at every knot
+//! (the terminal one included): zero inside the box, so a plan that stays inside pays nothing,
+//! and its gradient and Hessian (`ρ dt` on the violated entries, exact away from the box's
+//! faces) go into the backward pass and the KKT gradient like the tracking terms. A plan
+//! outside the box by `e` pays a pull of `ρ dt e`: with the box shrunk by a margin `m` and
+//! `ρ m` above the tracking cost's pull, the plan stays inside the true limits.
 
 use crate::error::{OcpError, check_vec};
 use nalgebra::DMatrix;
@@ -22,6 +30,12 @@ pub struct TrackingCost {
     u_ref: Vec<f64>,
     /// Per-knot multiplier `w_k` of the state weight (`w_k dt Q` at knot `k < n`, `w_n Q_f`).
     w_knot: Vec<f64>,
+    /// The period (for the state-limit penalty).
+    dt: f64,
+    /// State box (`±inf` where unlimited) and its penalty weight `ρ` (0: no limits).
+    x_lo: Vec<f64>,
+    x_hi: Vec<f64>,
+    w_limit: f64,
 }
 
 /// Checks that `m` is `dim x dim`, symmetric, finite, with a Cholesky factor of `m + shift I`
@@ -95,6 +109,10 @@ impl TrackingCost {
             x_ref: vec![0.0; (n + 1) * nx],
             u_ref: vec![0.0; n * nu],
             w_knot: vec![1.0; n + 1],
+            dt,
+            x_lo: vec![f64::NEG_INFINITY; nx],
+            x_hi: vec![f64::INFINITY; nx],
+            w_limit: 0.0,
         })
     }
 
@@ -176,9 +194,101 @@ impl TrackingCost {
         &self.u_ref[k * self.nu..(k + 1) * self.nu]
     }
 
-    /// Stage cost at knot `k`.
+    /// Limits the states to `lower <= x <= upper` (entries may be infinite: unlimited) by the
+    /// exterior penalty of weight `weight` (module documentation); `weight = 0` switches the
+    /// limits off.
+    pub fn set_state_limits(
+        &mut self,
+        lower: &[f64],
+        upper: &[f64],
+        weight: f64,
+    ) -> Result<(), OcpError> {
+        for (what, v) in [("state lower limit", lower), ("state upper limit", upper)] {
+            if v.len() != self.nx {
+                return Err(OcpError::Dimension {
+                    what,
+                    expected: self.nx,
+                    found: v.len(),
+                });
+            }
+            if let Some(index) = v.iter().position(|x| x.is_nan()) {
+                return Err(OcpError::NonFinite { what, index });
+            }
+        }
+        if let Some(index) = (0..self.nx).find(|&i| lower[i] > upper[i]) {
+            return Err(OcpError::InvertedBounds {
+                index,
+                lower: lower[index],
+                upper: upper[index],
+            });
+        }
+        if !(weight.is_finite() && weight >= 0.0) {
+            return Err(OcpError::BadOption {
+                name: "state limit weight",
+                value: weight,
+                range: "[0, inf)",
+            });
+        }
+        self.x_lo.copy_from_slice(lower);
+        self.x_hi.copy_from_slice(upper);
+        self.w_limit = weight;
+        Ok(())
+    }
+
+    /// `max_i max(0, x_i - h_i, l_i - x_i)`: how far `x` lies outside the state box.
+    pub fn limit_violation(&self, x: &[f64]) -> f64 {
+        (0..self.nx)
+            .map(|i| self.excess(i, x[i]).abs())
+            .fold(0.0, f64::max)
+    }
+
+    /// Signed excess of entry `i` over the box: `x - h` above it, `x - l` below, 0 inside.
+    fn excess(&self, i: usize, x: f64) -> f64 {
+        if x > self.x_hi[i] {
+            x - self.x_hi[i]
+        } else if x < self.x_lo[i] {
+            x - self.x_lo[i]
+        } else {
+            0.0
+        }
+    }
+
+    /// `½ ρ dt Σ e_i²`.
+    fn limit_penalty(&self, x: &[f64]) -> f64 {
+        if self.w_limit == 0.0 {
+            return 0.0;
+        }
+        let s: f64 = (0..self.nx).map(|i| self.excess(i, x[i]).powi(2)).sum();
+        0.5 * self.w_limit * self.dt * s
+    }
+
+    /// Adds `ρ dt e` to `g`.
+    fn add_limit_gradient(&self, x: &[f64], g: &mut [f64]) {
+        if self.w_limit == 0.0 {
+            return;
+        }
+        for i in 0..self.nx {
+            g[i] += self.w_limit * self.dt * self.excess(i, x[i]);
+        }
+    }
+
+    /// Adds the penalty's Hessian (`ρ dt` on the diagonal where `x` is outside the box) to
+    /// `h`, `nx x nx`.
+    pub(crate) fn add_limit_hessian(&self, x: &[f64], h: &mut DMatrix<f64>) {
+        if self.w_limit == 0.0 {
+            return;
+        }
+        for i in 0..self.nx {
+            if self.excess(i, x[i]) != 0.0 {
+                h[(i, i)] += self.w_limit * self.dt;
+            }
+        }
+    }
+
+    /// Stage cost at knot `k` (with the state-limit penalty).
     pub fn stage(&self, k: usize, x: &[f64], u: &[f64]) -> f64 {
         0.5 * (self.w_knot[k] * quad(&self.wq, x, self.x_ref(k)) + quad(&self.wr, u, self.u_ref(k)))
+            + self.limit_penalty(x)
     }
 
     /// Gradients of the stage cost: `l_x = w_k dt Q (x - x̄)`, `l_u = dt R (u - ū)` (the
@@ -186,18 +296,20 @@ impl TrackingCost {
     pub fn stage_gradient(&self, k: usize, x: &[f64], u: &[f64], lx: &mut [f64], lu: &mut [f64]) {
         mul_diff(&self.wq, x, self.x_ref(k), lx);
         lx.iter_mut().for_each(|v| *v *= self.w_knot[k]);
+        self.add_limit_gradient(x, lx);
         mul_diff(&self.wr, u, self.u_ref(k), lu);
     }
 
     /// Terminal tracking cost `½ (x - x̄_N)ᵀ Q_f (x - x̄_N)`.
     pub fn terminal(&self, x: &[f64]) -> f64 {
-        0.5 * self.w_knot[self.n] * quad(&self.wf, x, self.x_ref(self.n))
+        0.5 * self.w_knot[self.n] * quad(&self.wf, x, self.x_ref(self.n)) + self.limit_penalty(x)
     }
 
     /// Its gradient `Q_f (x - x̄_N)`.
     pub fn terminal_gradient(&self, x: &[f64], out: &mut [f64]) {
         mul_diff(&self.wf, x, self.x_ref(self.n), out);
         out.iter_mut().for_each(|v| *v *= self.w_knot[self.n]);
+        self.add_limit_gradient(x, out);
     }
 }
 

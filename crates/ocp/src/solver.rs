@@ -577,6 +577,7 @@ impl BoxDdp {
         cost.terminal_gradient(xn, self.vx.as_mut_slice());
         self.vxx.copy_from(&cost.wf);
         self.vxx *= cost.knot_weight(n);
+        cost.add_limit_hessian(xn, &mut self.vxx);
         if let TerminalMode::Constraint { .. } = self.opts.terminal {
             let xr = cost.x_ref(n);
             for i in 0..nx {
@@ -615,6 +616,7 @@ impl BoxDdp {
             self.vfu.gemm(1.0, &self.vxx, fu, 0.0);
             self.qxx.copy_from(&cost.wq);
             self.qxx.gemm_tr(1.0, fx, &self.vfx, cost.knot_weight(k));
+            cost.add_limit_hessian(x, &mut self.qxx);
             self.quu.copy_from(&cost.wr);
             self.quu.gemm_tr(1.0, fu, &self.vfu, 1.0);
             self.qux.gemm_tr(1.0, fu, &self.vfx, 0.0);
