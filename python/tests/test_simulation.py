@@ -20,7 +20,7 @@ def schedules(builtin):
 def test_builtin_is_the_papers_file(builtin):
     s = dt.Scenario.load(str(REPO / "scenarios" / "puma560_paper.toml"))
     assert (s.tf, s.rate_hz, s.controllers) == (builtin.tf, builtin.rate_hz, builtin.controllers)
-    assert builtin.controllers == ["feedforward", "pd", "computed_torque", "optimal"]
+    assert builtin.controllers == ["feedforward", "pd", "computed_torque", "optimal", "mpc"]
 
 
 @pytest.mark.parametrize("method", ["continuous", "discrete"])

@@ -6,9 +6,15 @@
 //! disturbance direction, a payload uniform in [0, `max_payload`] kg at the tool, and friction on
 //! with probability 1/2 (the friction of the scenario's first plant with friction, else the
 //! robot's own). Every controller of the scenario runs every case (in parallel with
-//! rayon). Success: final position error below `tolerance`, no torque limit exceeded
-//! (peak |tau| / limit <= 1) and no divergence. A diverged case is recorded as such (time and
-//! joint); the statistics count them and take the error percentiles over the others.
+//! rayon), twice: with a linear drive (the commanded torque applied as it is) and with the
+//! drive clipping at the torque limits (`saturation`); the scenario's own `timing.saturation`
+//! is not read. Success, the same with either drive: final position error below `tolerance`,
+//! no applied torque beyond the limits (peak |tau| / limit <= 1) and no divergence; with the
+//! clipping drive the torque part holds by construction, so success there is reaching the
+//! tolerance with the torque the drive can give. A run within the limits is the same with
+//! either drive (the clip is the identity there), so its clipping twin is not simulated again. A diverged case is recorded
+//! as such (time and joint); the statistics count them and take the error percentiles and the
+//! median RMS tracking error over the others.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -83,16 +89,22 @@ pub struct Case {
     pub friction: bool,
 }
 
-/// Outcome of one controller on one case.
+/// Outcome of one controller on one case with one drive.
 #[derive(Debug, Clone, Serialize)]
 pub struct Outcome {
     /// Controller name.
     pub controller: String,
     /// Case index.
     pub case: usize,
+    /// The drive clipped at the torque limits.
+    pub saturation: bool,
     /// Final position error (rad); absent when the run diverged.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub final_position_error: Option<f64>,
+    /// RMS position tracking error over the run, all joints (rad); absent when the run
+    /// diverged.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rms_position_error: Option<f64>,
     /// Max peak torque ratio over joints (up to the divergence, if any).
     pub peak_torque_ratio: f64,
     /// Present when the run diverged: where, and on which joint.
@@ -102,11 +114,13 @@ pub struct Outcome {
     pub success: bool,
 }
 
-/// Per-controller statistics.
+/// Statistics of one controller with one drive.
 #[derive(Debug, Clone, Serialize)]
 pub struct ControllerStats {
     /// Controller name.
     pub controller: String,
+    /// The drive clipped at the torque limits.
+    pub saturation: bool,
     /// Fraction of successful cases.
     pub success_rate: f64,
     /// Fraction of cases with the final position error below the tolerance (torque ignored).
@@ -122,6 +136,9 @@ pub struct ControllerStats {
     /// 95th percentile of the final position error of the cases that did not diverge (rad).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub p95_final_error: Option<f64>,
+    /// Median RMS position tracking error of the cases that did not diverge (rad).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub median_rms_error: Option<f64>,
     /// Success rate per cell, `[disturbance][mass]`.
     pub cell_success: Vec<Vec<f64>>,
 }
@@ -141,9 +158,9 @@ pub struct StudyReport {
     pub mass_edges: Vec<f64>,
     /// Drawn cases.
     pub cases: Vec<Case>,
-    /// Outcomes, controller-major.
+    /// Outcomes, controller-major, then the drive (linear, clipping), then the case.
     pub outcomes: Vec<Outcome>,
-    /// Per-controller statistics.
+    /// Statistics per controller and drive, in the order of the outcomes.
     pub stats: Vec<ControllerStats>,
     /// Wall time (s).
     pub wall_time: f64,
@@ -192,6 +209,38 @@ fn percentile(sorted: &[f64], p: f64) -> Option<f64> {
     sorted.get((last as f64 * p).round() as usize).copied()
 }
 
+/// The outcome of one run by the study's success criterion.
+fn outcome(
+    controller: &str,
+    case: usize,
+    saturation: bool,
+    m: metrics::RunMetrics,
+    tolerance: f64,
+) -> Outcome {
+    let peak = m.peak_torque_ratio.iter().cloned().fold(0.0, f64::max);
+    let converged = m.diverged.is_none();
+    let final_error = converged.then_some(m.final_position_error);
+    Outcome {
+        controller: controller.to_string(),
+        case,
+        saturation,
+        final_position_error: final_error,
+        rms_position_error: converged.then_some(m.rms_position_error),
+        peak_torque_ratio: peak,
+        success: final_error.is_some_and(|e| e < tolerance) && peak <= 1.0,
+        diverged: m.diverged,
+    }
+}
+
+/// The drive of a statistics row, as the tables and panels name it.
+pub fn drive_label(saturation: bool) -> &'static str {
+    if saturation {
+        "clips at limits"
+    } else {
+        "linear"
+    }
+}
+
 /// Runs the study.
 pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Result<StudyReport> {
     if opts.samples == 0 || opts.disturbance_cells == 0 || opts.mass_cells == 0 {
@@ -213,7 +262,8 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
     let runs = opts.samples as f64
         * opts.disturbance_cells as f64
         * opts.mass_cells as f64
-        * s.controllers.len() as f64;
+        * s.controllers.len() as f64
+        * 2.0; // the linear and the clipping drive
     Limits::from_env()?.check_runs("--samples", runs)?;
     let start = std::time::Instant::now();
     let nominal = prepare(s, robot)?;
@@ -237,7 +287,7 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
         .flat_map(|c| (0..cases.len()).map(move |k| (c, k)))
         .collect();
     let bar = progress_bar(opts.progress, jobs.len(), "monte carlo", "eta");
-    let outcomes: Vec<Result<Outcome>> = jobs
+    let outcomes: Vec<Result<Vec<Outcome>>> = jobs
         .par_iter()
         .map(|&(ci, k)| {
             let case = &cases[k];
@@ -253,49 +303,68 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
                 noise_qd: 0.0,
                 seed: 0,
             };
-            let mut plant = robot.plant(&spec)?;
-            let mut ctrl = make_controller(&s.controllers[ci], &nominal, robot, gains.as_ref())?;
             let mut x0 = vec![0.0; 2 * n];
             for i in 0..n {
                 x0[i] = s.trajectory.q0[i] + case.disturbance * case.direction[i];
             }
-            let lo = LoopOptions {
-                substeps: s.timing.substeps,
-                smooth_substeps: s.timing.smooth_substeps,
-                saturation: s.timing.saturation,
-                ..LoopOptions::default()
-            };
             let name = s.controllers[ci].name().to_string();
-            let tr = simulate_recording(plant.as_mut(), ctrl.as_mut(), &nominal, &x0, &lo)
-                .map_err(|e| in_run(e, &name, &spec.name, case.disturbance))?;
-            let m = metrics::compute(&name, &spec.name, case.disturbance, &tr, &nominal, &limits);
-            let peak = m.peak_torque_ratio.iter().cloned().fold(0.0, f64::max);
-            let final_error = m.diverged.is_none().then_some(m.final_position_error);
-            let out = Outcome {
-                controller: name,
-                case: k,
-                final_position_error: final_error,
-                peak_torque_ratio: peak,
-                success: final_error.is_some_and(|e| e < opts.tolerance) && peak <= 1.0,
-                diverged: m.diverged,
-            };
+            let mut pair = Vec::with_capacity(2);
+            for saturation in [false, true] {
+                if saturation {
+                    // Within the limits the clip is the identity: the clipping run would be
+                    // the same run, bit for bit.
+                    let linear: &Outcome = &pair[0];
+                    if linear.diverged.is_none() && linear.peak_torque_ratio <= 1.0 {
+                        let twin = Outcome {
+                            saturation: true,
+                            ..linear.clone()
+                        };
+                        pair.push(twin);
+                        continue;
+                    }
+                }
+                let mut plant = robot.plant(&spec)?;
+                let mut ctrl =
+                    make_controller(&s.controllers[ci], &nominal, robot, gains.as_ref())?;
+                let lo = LoopOptions {
+                    substeps: s.timing.substeps,
+                    smooth_substeps: s.timing.smooth_substeps,
+                    saturation,
+                    ..LoopOptions::default()
+                };
+                let tr = simulate_recording(plant.as_mut(), ctrl.as_mut(), &nominal, &x0, &lo)
+                    .map_err(|e| in_run(e, &name, &spec.name, case.disturbance))?;
+                let m =
+                    metrics::compute(&name, &spec.name, case.disturbance, &tr, &nominal, &limits);
+                pair.push(outcome(&name, k, saturation, m, opts.tolerance));
+            }
             bar.inc(1);
-            Ok(out)
+            Ok(pair)
         })
         .collect();
     bar.finish_and_clear();
-    let outcomes = outcomes.into_iter().collect::<Result<Vec<_>>>()?;
+    let pairs = outcomes.into_iter().collect::<Result<Vec<_>>>()?;
+    // Controller-major, then the drive, then the case (the jobs are controller-major).
+    let mut outcomes = Vec::with_capacity(2 * pairs.len());
+    for c in 0..s.controllers.len() {
+        let of_c = &pairs[c * cases.len()..(c + 1) * cases.len()];
+        for drive in 0..2 {
+            outcomes.extend(of_c.iter().map(|p| p[drive].clone()));
+        }
+    }
     let mut stats = Vec::new();
-    for c in &s.controllers {
+    for (c, saturation) in s.controllers.iter().flat_map(|c| [(c, false), (c, true)]) {
         let mine: Vec<&Outcome> = outcomes
             .iter()
-            .filter(|o| o.controller == c.name())
+            .filter(|o| o.controller == c.name() && o.saturation == saturation)
             .collect();
         let rate = |f: &dyn Fn(&Outcome) -> bool| {
             mine.iter().filter(|o| f(o)).count() as f64 / mine.len().max(1) as f64
         };
         let mut errs: Vec<f64> = mine.iter().filter_map(|o| o.final_position_error).collect();
         errs.sort_by(f64::total_cmp);
+        let mut rms: Vec<f64> = mine.iter().filter_map(|o| o.rms_position_error).collect();
+        rms.sort_by(f64::total_cmp);
         let mut cell = vec![vec![0.0; opts.mass_cells]; opts.disturbance_cells];
         for o in &mine {
             let (i, j) = cases[o.case].cell;
@@ -305,6 +374,7 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
         }
         stats.push(ControllerStats {
             controller: c.name().to_string(),
+            saturation,
             success_rate: rate(&|o: &Outcome| o.success),
             converged_rate: rate(&|o: &Outcome| {
                 o.final_position_error.is_some_and(|e| e < opts.tolerance)
@@ -313,6 +383,7 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
             diverged: mine.iter().filter(|o| o.diverged.is_some()).count(),
             median_final_error: percentile(&errs, 0.5),
             p95_final_error: percentile(&errs, 0.95),
+            median_rms_error: percentile(&rms, 0.5),
             cell_success: cell,
         });
     }
@@ -333,21 +404,23 @@ pub fn run(s: &Scenario, robot: &dyn RobotProvider, opts: &StudyOptions) -> Resu
     })
 }
 
-/// Markdown table of the per-controller statistics.
+/// Markdown table of the statistics, a row per controller and drive.
 pub fn table(r: &StudyReport) -> String {
     let mut s = String::from(
-        "| controller | success rate | final error < tol | within torque limits | diverged | median final error (rad) | 95th pct final error (rad) |\n| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n",
+        "| controller | drive | success rate | final error < tol | within torque limits | diverged | median RMS error (rad) | median final error (rad) | 95th pct final error (rad) |\n| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n",
     );
     let e = |v: Option<f64>| v.map_or_else(|| "-".to_string(), |v| format!("{v:.3e}"));
     for c in &r.stats {
         let _ = writeln!(
             s,
-            "| {} | {:.1}% | {:.1}% | {:.1}% | {} | {} | {} |",
+            "| {} | {} | {:.1}% | {:.1}% | {:.1}% | {} | {} | {} | {} |",
             c.controller,
+            drive_label(c.saturation),
             100.0 * c.success_rate,
             100.0 * c.converged_rate,
             100.0 * c.within_limits_rate,
             c.diverged,
+            e(c.median_rms_error),
             e(c.median_final_error),
             e(c.p95_final_error)
         );
@@ -358,10 +431,10 @@ pub fn table(r: &StudyReport) -> String {
 /// Terminal summary.
 pub fn summary(r: &StudyReport) -> String {
     format!(
-        "dualtrack study: {} ({} cases x {} controllers, seed {}, tolerance {} rad, {:.1} s)\n\n{}",
+        "dualtrack study: {} ({} cases x {} controllers x 2 drives, seed {}, tolerance {} rad, {:.1} s)\n\n{}",
         r.scenario,
         r.cases.len(),
-        r.stats.len(),
+        r.stats.len() / 2,
         r.seed,
         r.tolerance,
         r.wall_time,
@@ -411,7 +484,7 @@ pub fn write(r: &StudyReport, dir: &Path) -> Result<()> {
     let mut json = serde_json::to_string_pretty(r).map_err(|e| fail(e.to_string()))?;
     json.push('\n');
     let md = format!(
-        "# Robustness study: {}\n\nSeed {}, success = final position error < {} rad and no torque limit exceeded.\nWall time {:.1} s.\n\n{}",
+        "# Robustness study: {}\n\nSeed {}, success = final position error < {} rad and no applied torque beyond the limits, with a linear drive and with a drive that clips at the limits (where the torque part holds by construction).\nWall time {:.1} s.\n\n{}",
         r.scenario,
         r.seed,
         r.tolerance,
@@ -422,7 +495,12 @@ pub fn write(r: &StudyReport, dir: &Path) -> Result<()> {
         .stats
         .iter()
         .map(|c| HeatPanel {
-            title: format!("{} ({:.0}% overall)", c.controller, 100.0 * c.success_rate),
+            title: format!(
+                "{}, drive {} ({:.0}% overall)",
+                c.controller,
+                drive_label(c.saturation),
+                100.0 * c.success_rate
+            ),
             x_label: "initial disturbance d (rad)".into(),
             y_label: "link mass factor".into(),
             x_edges: r.disturbance_edges.clone(),
@@ -539,34 +617,107 @@ kd = [1e7]
         let wild: Vec<&Outcome> = r
             .outcomes
             .iter()
-            .filter(|o| o.controller == "wild")
+            .filter(|o| o.controller == "wild" && !o.saturation)
             .collect();
         assert_eq!(wild.len(), 2);
         for o in &wild {
             assert!(o.diverged.is_some() && !o.success);
             let t = o.diverged.as_ref().unwrap().t;
             assert!((0.0..=0.5).contains(&t), "{t}");
-            assert!(o.final_position_error.is_none());
+            assert!(o.final_position_error.is_none() && o.rms_position_error.is_none());
         }
-        let stats = |c: &str| r.stats.iter().find(|x| x.controller == c).unwrap();
-        assert_eq!(stats("wild").diverged, 2);
-        assert!(stats("wild").median_final_error.is_none());
-        assert_eq!(stats("ff").diverged, 0);
-        assert!(stats("ff").median_final_error.unwrap().is_finite());
+        let stats = |c: &str, sat: bool| {
+            r.stats
+                .iter()
+                .find(|x| x.controller == c && x.saturation == sat)
+                .unwrap()
+        };
+        assert_eq!(stats("wild", false).diverged, 2);
+        assert!(stats("wild", false).median_final_error.is_none());
+        assert!(stats("wild", false).median_rms_error.is_none());
+        assert_eq!(stats("ff", false).diverged, 0);
+        assert!(stats("ff", false).median_final_error.unwrap().is_finite());
+        assert!(stats("ff", false).median_rms_error.unwrap() > 0.0);
+        // The clipping drive bounds the wild torque at the limit: it no longer diverges.
+        assert_eq!(stats("wild", true).diverged, 0);
+        assert_eq!(stats("wild", true).within_limits_rate, 1.0);
         let dir = std::env::temp_dir().join(format!("dualtrack-mc-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         write(&r, &dir).unwrap();
         let text = std::fs::read_to_string(dir.join("study.json")).unwrap();
         assert!(!text.contains("null"), "{text}");
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-        assert_eq!(v["stats"][1]["diverged"], 2);
-        assert!(v["outcomes"][2]["diverged"]["t"].is_f64());
+        // stats: ff linear, ff clipping, wild linear, wild clipping.
+        assert_eq!(v["stats"][2]["diverged"], 2);
+        assert_eq!(v["stats"][3]["saturation"], true);
+        // outcomes: ff (2 linear, 2 clipping), then wild.
+        assert!(v["outcomes"][4]["diverged"]["t"].is_f64());
+        assert!(v["outcomes"][0]["rms_position_error"].is_f64());
         let row = table(&r);
         assert!(
-            row.contains("| wild | 0.0% | 0.0% |") && row.contains("| 2 | - | - |"),
+            row.contains("| wild | linear | 0.0% | 0.0% |") && row.contains("| 2 | - | - | - |"),
             "{row}"
         );
+        assert!(row.contains("| wild | clips at limits |"), "{row}");
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// The clipping drive's outcomes are those of a run with `saturation` on: simulated again
+    /// for a controller beyond the limits, the linear run's twin for one within them.
+    #[test]
+    fn clipping_outcomes_are_those_of_a_clipping_run() {
+        let text = SCENARIO.replace("kp = [1e9]\nkd = [1e7]", "kp = [1000.0]\nkd = [40.0]");
+        let s = Scenario::from_toml(&text).unwrap();
+        let opts = StudyOptions {
+            samples: 2,
+            disturbance_cells: 1,
+            mass_cells: 1,
+            progress: false,
+            ..StudyOptions::default()
+        };
+        let r = run(&s, &Pendulum, &opts).unwrap();
+        let cases = draw_cases(1, &opts);
+        let nominal = prepare(&s, &Pendulum).unwrap();
+        for o in &r.outcomes {
+            let c = s
+                .controllers
+                .iter()
+                .find(|c| c.name() == o.controller)
+                .unwrap();
+            let case = &cases[o.case];
+            let mut plant = Pendulum
+                .plant(&PlantSpec {
+                    mass_scale: case.mass_scale,
+                    ..s.plants[0].clone()
+                })
+                .unwrap();
+            let mut ctrl = make_controller(c, &nominal, &Pendulum, None).unwrap();
+            let x0 = [
+                s.trajectory.q0[0] + case.disturbance * case.direction[0],
+                0.0,
+            ];
+            let lo = LoopOptions {
+                substeps: 1,
+                smooth_substeps: 1,
+                saturation: o.saturation,
+                ..LoopOptions::default()
+            };
+            let tr = simulate_recording(plant.as_mut(), ctrl.as_mut(), &nominal, &x0, &lo).unwrap();
+            let m = metrics::compute(&o.controller, "p", case.disturbance, &tr, &nominal, &[50.0]);
+            assert_eq!(
+                o.final_position_error,
+                Some(m.final_position_error),
+                "{o:?}"
+            );
+            assert_eq!(o.rms_position_error, Some(m.rms_position_error), "{o:?}");
+            let peak = m.peak_torque_ratio[0];
+            assert_eq!(o.peak_torque_ratio, peak, "{o:?}");
+            if o.controller == "wild" {
+                // 1000 N m/rad on more than 0.05 rad: beyond the 50 N m limit unless clipped.
+                assert_eq!(peak <= 1.0, o.saturation, "{o:?}");
+                assert!(o.saturation || !o.success, "{o:?}");
+            }
+        }
     }
 
     #[test]

@@ -807,7 +807,7 @@ mod tests {
         assert_eq!(s.ticks(), 2000);
         assert_eq!((s.timing.substeps, s.timing.smooth_substeps), (10, 2));
         assert_eq!(s.disturbances.magnitudes, vec![0.05, 0.1, 0.2, 0.4]);
-        assert_eq!(s.controllers.len(), 4);
+        assert_eq!(s.controllers.len(), 5);
         assert_eq!(s.cost_r(6).unwrap()[3][3], 0.37);
     }
 

@@ -342,7 +342,8 @@ fn init_then_run_a_urdf_arm_from_any_directory() {
 
 /// Issue 24: the issue's reproduction, the built-in scenario with `armature = false`: `run`
 /// exits 0, the default method says it took the discrete sweep, the paper's PD gains diverge
-/// on the light wrist and are recorded as such, the optimal controller reaches the final state.
+/// on the light wrist and are recorded as such, the optimal controller reaches the final state,
+/// the MPC row stays within the torque limits.
 #[test]
 fn the_rigid_puma_study_survives_its_diverging_pd() {
     let dir = tmp("rigid");
@@ -365,12 +366,21 @@ fn the_rigid_puma_study_survives_its_diverging_pd() {
     assert!(!json.contains("null"));
     let m: Value = serde_json::from_str(&json).unwrap();
     let runs = m["runs"].as_array().unwrap();
-    assert_eq!(runs.len(), 8);
+    assert_eq!(runs.len(), 10);
     for r in runs {
         let diverged = r.get("diverged").is_some();
         assert_eq!(diverged, r["controller"] == "pd", "{r}");
         if r["controller"] == "optimal" && r["plant"] == "nominal" {
             assert!(r["final_position_error"].as_f64().unwrap() < 1e-6, "{r}");
+        }
+        if r["controller"] == "mpc" {
+            // The built-in's MPC row (issue 26): within the limits by construction.
+            let peak = r["peak_torque_ratio"].as_array().unwrap();
+            assert!(peak.iter().all(|p| p.as_f64().unwrap() <= 1.0), "{r}");
+            eprintln!(
+                "mpc on {}: final error {}",
+                r["plant"], r["final_position_error"]
+            );
         }
     }
     let _ = std::fs::remove_dir_all(&dir);

@@ -19,8 +19,12 @@ fn rigid_puma_with_pd() -> (Scenario, ModelRobot) {
     s.plants.retain(|p| p.name == "nominal");
     s.disturbances.magnitudes = vec![0.05];
     s.disturbances.plot_magnitude = None;
-    s.controllers
-        .retain(|c| !matches!(c, ControllerSpec::Feedforward { .. }));
+    s.controllers.retain(|c| {
+        !matches!(
+            c,
+            ControllerSpec::Feedforward { .. } | ControllerSpec::Mpc { .. }
+        )
+    });
     let robot = ModelRobot::from_spec(&s.robot).unwrap();
     (s, robot)
 }
@@ -97,7 +101,13 @@ fn the_monte_carlo_study_counts_diverged_cases_without_null() {
         ..StudyOptions::default()
     };
     let report = montecarlo::run(&s, &robot, &opts).unwrap();
-    let stats = |name: &str| report.stats.iter().find(|c| c.controller == name).unwrap();
+    let stats = |name: &str| {
+        report
+            .stats
+            .iter()
+            .find(|c| c.controller == name && !c.saturation)
+            .unwrap()
+    };
     assert_eq!(stats("pd").diverged, 2);
     assert_eq!(stats("pd").median_final_error, None);
     assert_eq!(stats("optimal").diverged, 0);
@@ -106,7 +116,12 @@ fn the_monte_carlo_study_counts_diverged_cases_without_null() {
             .median_final_error
             .is_some_and(f64::is_finite)
     );
-    for o in report.outcomes.iter().filter(|o| o.controller == "pd") {
+    // With the linear drive (the clipping one bounds the torque of the light wrist).
+    for o in report
+        .outcomes
+        .iter()
+        .filter(|o| o.controller == "pd" && !o.saturation)
+    {
         let d = o.diverged.as_ref().unwrap();
         assert_eq!(d.joint, 6);
         assert!(o.final_position_error.is_none() && !o.success);

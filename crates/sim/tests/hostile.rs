@@ -112,7 +112,7 @@ fn zero_points(n: usize) -> String {
 }
 
 /// The traces a `run` keeps for its outputs are bounded before any run starts: the built-in
-/// study's 32 runs of 2001 ticks on 6 joints (1.2 million numbers) fail under a limit of one
+/// study's 40 runs of 2001 ticks on 6 joints (1.4 million numbers) fail under a limit of one
 /// million, named by key and variable, and nothing is written.
 #[test]
 fn run_traces_beyond_the_limit_are_refused_before_any_run() {

@@ -122,7 +122,7 @@ fn runs(ticks: usize, magnitudes: &[f64], opts: &LoopOptions) -> (Vec<Run>, Vec<
                         Box::new(Optimal::new(name, nominal.clone(), gains.clone()).unwrap())
                     }
                     // The plant's step selection does not depend on the controller; the
-                    // scenarios this test reads have no MPC entry.
+                    // MPC runs (the built-in has one) are left out.
                     ControllerSpec::Mpc { .. } => continue,
                 };
                 let before = plant.calls;
