@@ -257,3 +257,76 @@ fn exact_hessian_converges_more_tightly_on_the_puma() {
         assert!(ex.iterations <= gn.iterations + 2, "{gn:?} vs {ex:?}");
     }
 }
+
+/// Issue 26: a smooth Coulomb friction the derivatives can see. The full PUMA-560 (armature,
+/// viscous friction and Coulomb friction as `tanh(qd / 0.05)`) at velocities of the order of
+/// the smoothing scale, where the friction's curvature is largest: the step's Jacobians
+/// against central differences of the step, its contracted Hessian against central
+/// differences of the Jacobians, and the friction visibly in both.
+#[test]
+fn smooth_coulomb_friction_derivatives_match_differences() {
+    let smooth = puma560::model()
+        .with_coulomb_mode(dynamics::CoulombMode::Smooth { eps: 0.05 })
+        .unwrap();
+    let x = [
+        0.3, -0.5, 0.8, 0.1, -0.2, 0.4, 0.03, -0.02, 0.05, 0.04, -0.06, 0.01,
+    ];
+    let u = [10.0, -20.0, 5.0, 1.0, -2.0, 0.5];
+    let p = [
+        1.5, -0.7, 2.0, 0.3, -1.1, 0.9, -0.4, 0.8, 1.2, -2.5, 0.6, 0.2,
+    ];
+    let dt = 0.01;
+    let mut arm = EulerArm::new(smooth, dt).unwrap();
+    let (mut fx, mut fu) = (DMatrix::zeros(12, 12), DMatrix::zeros(12, 6));
+    let mut next = [0.0; 12];
+    arm.linearize(0, &x, &u, &mut next, &mut fx, &mut fu)
+        .unwrap();
+    let h = 1e-6;
+    let (mut xp, mut xm) = ([0.0; 12], [0.0; 12]);
+    for j in 0..12 {
+        let (mut xa, mut xb) = (x, x);
+        xa[j] += h;
+        xb[j] -= h;
+        arm.step(0, &xa, &u, &mut xp).unwrap();
+        arm.step(0, &xb, &u, &mut xm).unwrap();
+        for i in 0..12 {
+            let fd = (xp[i] - xm[i]) / (2.0 * h);
+            assert!(
+                (fd - fx[(i, j)]).abs() < 1e-7 * (1.0 + fx[(i, j)].abs()),
+                "f_x ({i}, {j}): {fd} vs {}",
+                fx[(i, j)]
+            );
+        }
+    }
+    let (err, scale) = hessian_error(&mut arm, &x, &u, &p);
+    assert!(err < 1e-6, "relative error {err:e} (scale {scale:e})");
+    // The friction is in the derivatives: the velocity Jacobian differs from the frictionless
+    // model's by far more than the tolerance.
+    let mut plain = EulerArm::new(puma560::model().without_friction(), dt).unwrap();
+    let (mut fx0, mut fu0) = (DMatrix::zeros(12, 12), DMatrix::zeros(12, 6));
+    plain
+        .linearize(0, &x, &u, &mut next, &mut fx0, &mut fu0)
+        .unwrap();
+    assert!((&fx - &fx0).amax() > 0.1, "{}", (&fx - &fx0).amax());
+    let (mut h0, mut hs) = (
+        [
+            DMatrix::zeros(12, 12),
+            DMatrix::zeros(6, 12),
+            DMatrix::zeros(6, 6),
+        ],
+        [
+            DMatrix::zeros(12, 12),
+            DMatrix::zeros(6, 12),
+            DMatrix::zeros(6, 6),
+        ],
+    );
+    let [a, b, c] = &mut h0;
+    plain.second_order(0, &x, &u, &p, a, b, c).unwrap();
+    let [a, b, c] = &mut hs;
+    arm.second_order(0, &x, &u, &p, a, b, c).unwrap();
+    assert!(
+        (&hs[0] - &h0[0]).amax() > 0.1 * scale,
+        "{}",
+        (&hs[0] - &h0[0]).amax()
+    );
+}
