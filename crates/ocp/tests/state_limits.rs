@@ -21,7 +21,7 @@ fn peak(xs: &[f64], nx: usize, i: usize, abs: bool) -> f64 {
 fn a_plan_that_would_leave_the_limits_stays_inside_them() {
     let n = 200;
     let (mut arm, mut cost, bounds, ur) = puma::problem(n, 100.0);
-    let x0 = cost.x_ref(0).to_vec();
+    let x0 = puma::disturbed_start(&cost, 0.0);
     let solve = |arm: &mut ocp::EulerArm, cost: &TrackingCost| {
         let mut ddp = BoxDdp::new(12, 6, n, Options::default()).unwrap();
         ddp.set_controls(&ur).unwrap();
