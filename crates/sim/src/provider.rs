@@ -52,4 +52,10 @@ pub trait RobotProvider: Sync {
     fn planning_model(&self) -> Option<dynamics::Model> {
         None
     }
+    /// The planning model with the robot's friction, its Coulomb step smoothed to
+    /// `tanh(qd / eps)` (derivatives that see it); `Ok(None)` where there is no model.
+    fn planning_model_with_friction(&self, eps: f64) -> Result<Option<dynamics::Model>> {
+        let _ = eps;
+        Ok(None)
+    }
 }

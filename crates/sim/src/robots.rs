@@ -158,6 +158,32 @@ impl RobotProvider for ModelRobot {
     fn planning_model(&self) -> Option<Model> {
         Some(self.control.clone())
     }
+    fn planning_model_with_friction(&self, eps: f64) -> Result<Option<Model>> {
+        // The friction of a `friction = true` plant on the control model, nothing else.
+        let spec = PlantSpec {
+            name: "plan".into(),
+            friction: true,
+            viscous: None,
+            coulomb: None,
+            mass_scale: 1.0,
+            payload_mass: 0.0,
+            payload_com: vec![0.0; 3],
+            noise_q: 0.0,
+            noise_qd: 0.0,
+            seed: 0,
+        };
+        let m = self
+            .plant_model(&spec, None)
+            .map_err(|e| match e {
+                SimError::Invalid { message, .. } => {
+                    SimError::invalid("controllers.plan_friction", message)
+                }
+                e => e,
+            })?
+            .with_coulomb_mode(dynamics::CoulombMode::Smooth { eps })
+            .map_err(|e| SimError::invalid("controllers.friction_eps", e.to_string()))?;
+        Ok(Some(m))
+    }
 }
 
 #[cfg(test)]

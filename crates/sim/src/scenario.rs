@@ -317,7 +317,39 @@ pub enum ControllerSpec {
         q_diag: Vec<f64>,
         /// Torque weights (n).
         r_diag: Vec<f64>,
+        /// Plan with the robot's friction (viscous and Coulomb, the coefficients of a
+        /// `friction = true` plant), the Coulomb step smoothed to `tanh(qd / friction_eps)` so
+        /// that the plan's derivatives see it. Default false: plan on the control model.
+        #[serde(default)]
+        plan_friction: bool,
+        /// Velocity scale of the smoothed Coulomb friction of the plan, rad/s. Its slope
+        /// `Fc / eps` acts as a damping the plan's explicit Euler step must resolve:
+        /// `knot_dt Fc / (eps M)` well below 1 (the PUMA-560 at 10 ms: eps = 0.05 made the
+        /// plan's rollouts unstable, the default 0.5 does not).
+        #[serde(default = "mpc_friction_eps")]
+        friction_eps: f64,
+        /// Keep the plan inside the model's joint position and velocity limits (where
+        /// finite), shrunk by `limit_margin`, by an exterior penalty of weight `limit_weight`
+        /// (`ocp::TrackingCost::set_state_limits`). Default false.
+        #[serde(default)]
+        state_limits: bool,
+        /// Weight of the state-limit penalty (per unit of time, like Q).
+        #[serde(default = "mpc_limit_weight")]
+        limit_weight: f64,
+        /// Margin inside the limits the plan aims at (rad, rad/s).
+        #[serde(default = "mpc_limit_margin")]
+        limit_margin: f64,
     },
+}
+
+fn mpc_friction_eps() -> f64 {
+    0.5
+}
+fn mpc_limit_weight() -> f64 {
+    1e6
+}
+fn mpc_limit_margin() -> f64 {
+    0.01
 }
 
 fn mpc_horizon() -> usize {
@@ -493,10 +525,30 @@ impl Scenario {
                     r_diag,
                     knot_dt,
                     horizon,
+                    friction_eps,
+                    limit_weight,
+                    limit_margin,
                     ..
                 } => {
+                    for (what, v) in [
+                        ("limit_weight", limit_weight),
+                        ("limit_margin", limit_margin),
+                    ] {
+                        if !(v.is_finite() && *v >= 0.0) {
+                            return Err(SimError::invalid(
+                                format!("{key}.{what}"),
+                                format!("must be finite and >= 0, got {v}"),
+                            ));
+                        }
+                    }
                     check_nonneg(&format!("{key}.q_diag"), q_diag, 2 * n)?;
                     check_nonneg(&format!("{key}.r_diag"), r_diag, n)?;
+                    if !(friction_eps.is_finite() && *friction_eps > 0.0) {
+                        return Err(SimError::invalid(
+                            format!("{key}.friction_eps"),
+                            format!("must be finite and > 0, got {friction_eps}"),
+                        ));
+                    }
                     if !(knot_dt.is_finite() && *knot_dt > 0.0) {
                         return Err(SimError::invalid(
                             format!("{key}.knot_dt"),

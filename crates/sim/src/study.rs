@@ -177,8 +177,18 @@ pub(crate) fn make_controller(
             final_weight,
             q_diag,
             r_diag,
+            plan_friction,
+            friction_eps,
+            state_limits,
+            limit_weight,
+            limit_margin,
         } => {
-            let model = robot.planning_model().ok_or_else(|| {
+            let model = if *plan_friction {
+                robot.planning_model_with_friction(*friction_eps)?
+            } else {
+                robot.planning_model()
+            };
+            let model = model.ok_or_else(|| {
                 SimError::invalid("controllers", "an mpc controller needs a model-based robot")
             })?;
             let settings = MpcSettings {
@@ -190,6 +200,7 @@ pub(crate) fn make_controller(
                 final_weight: *final_weight,
                 q_diag: q_diag.clone(),
                 r_diag: r_diag.clone(),
+                state_limits: state_limits.then_some((*limit_weight, *limit_margin)),
             };
             Box::new(Mpc::new(name, nominal.clone(), model, settings)?)
         }

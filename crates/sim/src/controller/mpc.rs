@@ -41,6 +41,10 @@ pub struct MpcSettings {
     pub q_diag: Vec<f64>,
     /// Torque weights (diagonal of `R`, `n`).
     pub r_diag: Vec<f64>,
+    /// Joint position and velocity limits in the plan, `(weight, margin)`: the model's finite
+    /// limits shrunk by `margin`, kept by an exterior penalty of `weight`
+    /// (`ocp::TrackingCost::set_state_limits`); `None`: no state limits.
+    pub state_limits: Option<(f64, f64)>,
 }
 
 /// The receding-horizon box-DDP controller.
@@ -77,6 +81,34 @@ impl std::fmt::Debug for Mpc {
             .field("settings", &self.s)
             .finish_non_exhaustive()
     }
+}
+
+/// The model's joint position and velocity limits as a state box, shrunk by `margin` where
+/// finite (a box narrower than twice the margin collapses to its middle).
+fn state_box(model: &Model, margin: f64) -> (Vec<f64>, Vec<f64>) {
+    let n = model.dof();
+    let (mut lower, mut upper) = (vec![f64::NEG_INFINITY; 2 * n], vec![f64::INFINITY; 2 * n]);
+    for (i, p) in model.position_limits().iter().enumerate() {
+        let mid = 0.5 * (p[0] + p[1]);
+        if p[0].is_finite() {
+            lower[i] = (p[0] + margin).min(if p[1].is_finite() { mid } else { f64::INFINITY });
+        }
+        if p[1].is_finite() {
+            upper[i] = (p[1] - margin).max(if p[0].is_finite() {
+                mid
+            } else {
+                f64::NEG_INFINITY
+            });
+        }
+    }
+    for (i, v) in model.velocity_limits().iter().enumerate() {
+        if v.is_finite() {
+            let w = (v - margin).max(0.0);
+            lower[n + i] = -w;
+            upper[n + i] = w;
+        }
+    }
+    (lower, upper)
 }
 
 fn ocp_err(key: &str, e: ocp::OcpError) -> SimError {
@@ -117,8 +149,15 @@ impl Mpc {
             ));
         }
         let qf: Vec<f64> = s.q_diag.iter().map(|q| q * s.terminal_scale).collect();
-        let cost = TrackingCost::diagonal(s.horizon, s.knot_dt, &s.q_diag, &s.r_diag, &qf)
+        let mut cost = TrackingCost::diagonal(s.horizon, s.knot_dt, &s.q_diag, &s.r_diag, &qf)
             .map_err(|e| ocp_err("controllers.q_diag", e))?;
+        if let Some((weight, margin)) = s.state_limits {
+            let (lower, upper) = state_box(&model, margin);
+            if lower.len() == cost.nx() {
+                cost.set_state_limits(&lower, &upper, weight)
+                    .map_err(|e| ocp_err("controllers.state_limits", e))?;
+            }
+        }
         if cost.nx() != 2 * n || cost.nu() != n {
             return Err(SimError::invalid(
                 "controllers.q_diag",
@@ -293,5 +332,31 @@ impl Controller for Mpc {
         self.prev_t = t;
         self.have_prev = true;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::state_box;
+
+    /// The PUMA-560's position limits shrunk by the margin; no velocity limits (infinite), so
+    /// the velocity entries stay unlimited.
+    #[test]
+    fn the_state_box_is_the_models_limits_less_the_margin() {
+        let m = puma560::model();
+        let (lower, upper) = state_box(&m, 0.01);
+        for (i, p) in m.position_limits().iter().enumerate() {
+            assert_eq!(
+                (lower[i], upper[i]),
+                (p[0] + 0.01, p[1] - 0.01),
+                "joint {i}"
+            );
+        }
+        assert!(lower[6..].iter().all(|l| *l == f64::NEG_INFINITY));
+        assert!(upper[6..].iter().all(|u| *u == f64::INFINITY));
+        // A box narrower than twice the margin collapses to its middle.
+        let (lo, hi) = state_box(&m, 100.0);
+        let p = m.position_limits()[0];
+        assert_eq!((lo[0], hi[0]), (0.5 * (p[0] + p[1]), 0.5 * (p[0] + p[1])));
     }
 }
