@@ -87,8 +87,9 @@ pub enum Hessian {
     /// whenever `V_xx'` is, and a knot costs one linearization. The default: the MPC re-solves
     /// take 2 iterations from a shifted plan and stop long before the last, quadratic, steps
     /// where the exact terms pay; on the tracking problems here (small residuals) Gauss-Newton
-    /// needs as many iterations as full DDP (BENCHMARKS.md, `crates/ocp/tests/exact.rs`), each
-    /// about 3 times cheaper.
+    /// needs about as many iterations as full DDP (BENCHMARKS.md, `crates/ocp/tests/exact.rs`),
+    /// each without the exact pass's extra `state_space` and `second_order` per knot (on the
+    /// PUMA-560 5.3 µs of tensors against the 1.7 µs linearization, BENCHMARKS.md).
     #[default]
     GaussNewton,
     /// Full DDP: `Q_xx`, `Q_ux`, `Q_uu` gain `Σ_i V_x',i ∇²f_i`, the exact second-order terms of
