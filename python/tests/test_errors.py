@@ -87,3 +87,16 @@ def test_scenario_errors(tmp_path):
     with pytest.raises(ValueError, match="no controller named"):
         dt.simulate(dt.Scenario.builtin(), "nonesuch")
     assert (REPO / "scenarios" / "ur5.toml").is_file()
+
+
+def test_parse_errors_name_the_file_and_place(tmp_path):
+    """The typed `SimError::Parse` (file, line, column) as one line, from a file and from text."""
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[robot]\nname = "puma560"\nno_such_key = 1\n')
+    with pytest.raises(ValueError) as e:
+        dt.Scenario.load(str(bad))
+    msg = str(e.value)
+    assert msg.startswith(f"cannot parse scenario: {bad}: line 3, column "), msg
+    assert "no_such_key" in msg and "\n" not in msg
+    with pytest.raises(ValueError, match=r"^cannot parse scenario: line 3, column \d+.*no_such_key"):
+        dt.Scenario.from_toml(bad.read_text())

@@ -21,7 +21,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::controller::Controller;
-use crate::error::{Result, SimError};
+use crate::error::{Result, SimError, describe_named};
 use crate::nominal::Nominal;
 use crate::rng::Gaussian;
 use crate::robot::RobotDynamics;
@@ -262,10 +262,11 @@ fn check_state(x: &[f64], t: f64, opts: &LoopOptions) -> Result<()> {
 /// A dynamics error with the time of the failing step.
 fn at_time(e: SimError, t: f64) -> SimError {
     match e {
-        SimError::Dynamics(message) => SimError::StepFailed { t, message },
-        SimError::DynamicsError(e) => SimError::StepFailed {
+        SimError::Dynamics { joint, source } => SimError::StepFailed { t, joint, source },
+        SimError::DynamicsError(source) => SimError::StepFailed {
             t,
-            message: e.to_string(),
+            joint: None,
+            source,
         },
         e => e,
     }
@@ -301,24 +302,30 @@ pub fn simulate_recording(
     let mut tr = Trace::empty(n);
     let mut reached = 0;
     let out = run_loop(plant, controller, nominal, x0, opts, &mut tr, &mut reached);
-    let what = match out {
-        Ok(()) => return Ok(tr),
-        Err(SimError::Diverged { t, joint, what }) => Divergence { t, joint, what },
-        Err(SimError::Dynamics(message) | SimError::StepFailed { message, .. })
-            if plant.dof() == n =>
-        {
-            let x = &tr.x[reached * 2 * n..(reached + 1) * 2 * n];
-            let joint = (0..n)
-                .max_by(|&a, &b| x[n + a].abs().total_cmp(&x[n + b].abs()))
-                .map_or(1, |j| j + 1);
-            Divergence {
-                t: reached as f64 * nominal.h,
-                joint,
-                what: format!("dynamics failed: {message}"),
-            }
+    // A failed dynamics evaluation: blamed on the fastest joint at the start of the period.
+    let failed = |tr: &Trace, message: String| {
+        let x = &tr.x[reached * 2 * n..(reached + 1) * 2 * n];
+        let joint = (0..n)
+            .max_by(|&a, &b| x[n + a].abs().total_cmp(&x[n + b].abs()))
+            .map_or(1, |j| j + 1);
+        Divergence {
+            t: reached as f64 * nominal.h,
+            joint,
+            what: format!("dynamics failed: {message}"),
         }
-        Err(e) => return Err(e),
     };
+    let what =
+        match out {
+            Ok(()) => return Ok(tr),
+            Err(SimError::Diverged { t, joint, what }) => Divergence { t, joint, what },
+            Err(
+                SimError::Dynamics { joint, source } | SimError::StepFailed { joint, source, .. },
+            ) if plant.dof() == n => failed(&tr, describe_named(&source, joint.as_deref())),
+            Err(SimError::MpcFailed { source, .. }) if plant.dof() == n => {
+                failed(&tr, format!("first MPC solve: {source}"))
+            }
+            Err(e) => return Err(e),
+        };
     tr.t.truncate(reached + 1);
     tr.x.truncate((reached + 1) * 2 * n);
     tr.tau.truncate(reached * n);

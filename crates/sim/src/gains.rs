@@ -29,7 +29,7 @@ use sweep::{ConstantBlocks, FnModel, GainSchedule, Interpolation, Stage, SweepOp
 
 use crate::controller::FeedbackGains;
 use crate::costate::costate_backward;
-use crate::error::{Result, SimError};
+use crate::error::{Evaluation, Result, SimError};
 use crate::model_dynamics::dyn_err;
 use crate::nominal::Nominal;
 use crate::sampled;
@@ -131,7 +131,11 @@ impl StageEval<'_> {
         let ss = self
             .ws
             .state_space(self.model, &self.q, &self.qd, &self.tau)
-            .map_err(|e| SimError::Dynamics(format!("state_space at t = {t}: {e}")))?;
+            .map_err(|source| SimError::DynamicsAt {
+                evaluation: Evaluation::StateSpace,
+                t,
+                source,
+            })?;
         out.f.copy_from(&ss.f);
         out.g.copy_from(&ss.g);
         Ok(())
@@ -165,7 +169,11 @@ impl StageEval<'_> {
             let h = self
                 .ws
                 .costate_hessian(self.model, &self.q, &self.qd, &self.tau, &self.lam)
-                .map_err(|e| SimError::Dynamics(format!("costate_hessian at t = {t}: {e}")))?;
+                .map_err(|source| SimError::DynamicsAt {
+                    evaluation: Evaluation::CostateHessian,
+                    t,
+                    source,
+                })?;
             out.hxx += &h.xx;
             out.hxu += &h.xtau;
             out.huu += &h.tautau;
@@ -331,8 +339,8 @@ fn schedule(p: &GainProblem<'_>, stream_knots: bool) -> Result<GainSchedule> {
                 })
             });
             queue.finish();
-            let vectors = nominal_vectors.join().map_err(|_| {
-                SimError::Sweep("the thread forming the nominal vectors panicked".into())
+            let vectors = nominal_vectors.join().map_err(|_| SimError::Panicked {
+                what: "the thread forming the nominal vectors",
             })?;
             result.map(|sched| (sched, vectors))
         })
@@ -490,12 +498,17 @@ pub(crate) mod tests {
                 .unwrap();
             p.options.threads = threads;
             let err = schedule(&p, stream).unwrap_err();
-            match err {
-                SimError::Dynamics(msg) => {
+            match &err {
+                SimError::DynamicsAt {
+                    evaluation: Evaluation::StateSpace,
+                    t,
+                    source: dynamics::DynamicsError::NonFiniteInput { index: 2, .. },
+                } => {
                     assert!(
-                        msg.contains("t = 1.5"),
-                        "{threads} threads, {stream}: {msg}"
+                        (t - 1.5).abs() < 1e-12,
+                        "{threads} threads, {stream}: {err}"
                     );
+                    assert!(err.to_string().contains("t = 1.5"), "{err}");
                 }
                 other => panic!("{threads} threads, streamed {stream}: {other}"),
             }

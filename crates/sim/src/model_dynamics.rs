@@ -3,7 +3,7 @@
 
 use dynamics::{CoulombMode, DynamicsError, Model, Workspace};
 
-use crate::error::{Result, SimError};
+use crate::error::{Result, SimError, describe_named, joint_index};
 use crate::robot::RobotDynamics;
 
 /// A dynamics model with its workspace.
@@ -34,30 +34,23 @@ pub fn dyn_err(e: DynamicsError) -> SimError {
     SimError::from(e)
 }
 
-/// A dynamics error's message with the joint it concerns named as in the model (the error
-/// itself carries a 0-based index).
-pub fn describe(model: &Model, e: &DynamicsError) -> String {
-    let name = |i: usize| {
-        model
-            .joint_names()
-            .nth(i)
-            .map_or_else(|| format!("{}", i + 1), |n| format!("`{n}`"))
-    };
-    match e {
-        DynamicsError::SingularMassMatrix { pivot, value } => format!(
-            "mass matrix is not positive definite: pivot {value:e} at joint {}",
-            name(*pivot)
-        ),
-        DynamicsError::NonFiniteInput { what, index } => {
-            format!("`{what}` of joint {} is not finite", name(*index))
-        }
-        e => e.to_string(),
-    }
+/// The model's name of the joint a dynamics error concerns (the error itself carries a 0-based
+/// index), if it concerns one.
+pub fn joint_name(model: &Model, e: &DynamicsError) -> Option<String> {
+    joint_index(e).and_then(|i| model.joint_names().nth(i).map(str::to_owned))
 }
 
-/// Converts a dynamics error of `model`, its joint named ([`describe`]).
+/// A dynamics error's message with the joint it concerns named as in the model.
+pub fn describe(model: &Model, e: &DynamicsError) -> String {
+    describe_named(e, joint_name(model, e).as_deref())
+}
+
+/// Converts a dynamics error of `model`, its joint named ([`SimError::Dynamics`]).
 pub fn model_err(model: &Model, e: DynamicsError) -> SimError {
-    SimError::Dynamics(describe(model, &e))
+    SimError::Dynamics {
+        joint: joint_name(model, &e),
+        source: e,
+    }
 }
 
 impl RobotDynamics for ModelDynamics {

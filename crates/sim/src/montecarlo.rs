@@ -489,7 +489,9 @@ mod tests {
             }))
         }
         fn optimal_gains(&self, _s: &Scenario, _n: &Nominal) -> Result<OptimalGains> {
-            Err(SimError::Sweep("not used".into()))
+            Err(SimError::GainsMissing {
+                controller: "not used".into(),
+            })
         }
     }
 

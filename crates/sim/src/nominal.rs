@@ -75,11 +75,10 @@ impl Nominal {
             )?;
         }
         if let Some(i) = tau0.iter().position(|v| !v.is_finite()) {
-            return Err(SimError::Dynamics(format!(
-                "non-finite nominal torque at t = {}, joint {}",
-                (i / n) as f64 * h,
-                i % n + 1
-            )));
+            return Err(SimError::NonFiniteNominal {
+                t: (i / n) as f64 * h,
+                joint: i % n + 1,
+            });
         }
         Ok(Self {
             path,

@@ -17,8 +17,7 @@
 use dynamics::{Model, Workspace};
 use nalgebra::DMatrix;
 
-use crate::error::{Result, SimError};
-use crate::model_dynamics::dyn_err;
+use crate::error::{Evaluation, Result, SimError};
 use crate::nominal::Nominal;
 
 /// The radius above which a sampled feedback is called unstable (a margin for round-off in
@@ -61,8 +60,10 @@ pub fn knot_linear(
         nominal.row(&nominal.qdd, k),
     );
     let t = k as f64 * nominal.h;
-    let at = |e: dynamics::DynamicsError| {
-        SimError::Dynamics(format!("linearization at t = {t} s: {}", dyn_err(e)))
+    let at = |source| SimError::DynamicsAt {
+        evaluation: Evaluation::Linearization,
+        t,
+        source,
     };
     let lin = ws.linearize(model, q, qd, qdd).map_err(at)?;
     let (a, b, c) = (lin.a.clone(), lin.b.clone(), lin.c.clone());
@@ -76,9 +77,7 @@ pub fn knot_linear(
     aug.view_mut((0, 2 * n), (2 * n, n)).copy_from(&(&ss.g * h));
     let e = aug.exp();
     if e.iter().any(|v| !v.is_finite()) {
-        return Err(SimError::Dynamics(format!(
-            "the zero-order-hold discretization at t = {t} s is not finite"
-        )));
+        return Err(SimError::NonFiniteDiscretization { t });
     }
     Ok(KnotLinear {
         t,

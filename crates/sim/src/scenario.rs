@@ -8,7 +8,7 @@ use dynamics::Model;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Result, SimError};
+use crate::error::{Result, SimError, TextPlace};
 use crate::gains::{GainProblem, TerminalCost, TrackingCost};
 use crate::limits::Limits;
 use crate::nominal::Nominal;
@@ -352,7 +352,7 @@ impl ControllerSpec {
 impl Scenario {
     /// Parses TOML text; unknown keys and wrong types are errors naming the key.
     pub fn from_toml(text: &str) -> Result<Self> {
-        toml::from_str(text).map_err(|e| SimError::Parse(one_line_toml_error(text, &e)))
+        toml::from_str(text).map_err(|e| toml_error(text, &e))
     }
 
     /// The built-in paper scenario.
@@ -367,7 +367,11 @@ impl Scenario {
     pub fn from_file(path: &std::path::Path) -> Result<Self> {
         let text = Limits::from_env()?.read_input("scenario", path)?;
         let mut s = Self::from_toml(&text).map_err(|e| match e {
-            SimError::Parse(m) => SimError::Parse(format!("{}: {m}", path.display())),
+            SimError::Parse { place, message, .. } => SimError::Parse {
+                file: Some(path.display().to_string()),
+                place,
+                message,
+            },
             e => e,
         })?;
         let folder = path.parent().unwrap_or(std::path::Path::new(""));
@@ -586,33 +590,35 @@ impl Scenario {
     }
 }
 
-/// The parser's error on one line: `line L, column C: message` (its own rendering quotes the
-/// source over several lines).
-fn one_line_toml_error(text: &str, e: &toml::de::Error) -> String {
+/// The parser's error with its place (line, column, the text there), one line (its own rendering
+/// quotes the source over several lines).
+fn toml_error(text: &str, e: &toml::de::Error) -> SimError {
     let message = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
-    match e.span() {
-        Some(span) => {
-            let before = &text.as_bytes()[..span.start.min(text.len())];
-            let line = before.iter().filter(|&&c| c == b'\n').count() + 1;
-            let column = before.iter().rev().take_while(|&&c| c != b'\n').count() + 1;
-            // The text at the span names the key or value when the message does not.
-            let at: String = text
-                .get(span.clone())
-                .unwrap_or("")
-                .lines()
-                .next()
-                .unwrap_or("")
-                .trim()
-                .chars()
-                .take(40)
-                .collect();
-            if at.is_empty() || message.contains(&at) {
-                format!("line {line}, column {column}: {message}")
-            } else {
-                format!("line {line}, column {column}, at `{at}`: {message}")
-            }
+    let place = e.span().map(|span| {
+        let before = &text.as_bytes()[..span.start.min(text.len())];
+        let line = before.iter().filter(|&&c| c == b'\n').count() + 1;
+        let column = before.iter().rev().take_while(|&&c| c != b'\n').count() + 1;
+        // The text at the span names the key or value when the message does not.
+        let at: String = text
+            .get(span.clone())
+            .unwrap_or("")
+            .lines()
+            .next()
+            .unwrap_or("")
+            .trim()
+            .chars()
+            .take(40)
+            .collect();
+        TextPlace {
+            line,
+            column,
+            at: (!at.is_empty() && !message.contains(&at)).then_some(at),
         }
-        None => message,
+    });
+    SimError::Parse {
+        file: None,
+        place,
+        message,
     }
 }
 

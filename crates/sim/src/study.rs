@@ -91,34 +91,29 @@ pub(crate) fn gains_if_needed(
 
 /// A failure of the optimal-gain computation, naming the scenario keys it comes from.
 pub fn in_sweep(e: SimError, method: impl std::fmt::Debug) -> SimError {
-    let method = format!("{method:?}").to_lowercase();
-    let at = format!("optimal gains (cost.method = {method}, from the cost and trajectory keys)");
-    match e {
-        SimError::Sweep(m) => SimError::Sweep(format!("{at}: {m}")),
-        SimError::Dynamics(m) => SimError::Dynamics(format!("{at}: {m}")),
-        SimError::SweepError(e) => SimError::Sweep(format!("{at}: {e}")),
-        SimError::DynamicsError(e) => SimError::Dynamics(format!("{at}: {e}")),
-        e => e,
+    if !e.is_computation() {
+        return e;
+    }
+    SimError::InGains {
+        method: format!("{method:?}").to_lowercase(),
+        source: Box::new(e),
     }
 }
 
 /// A failure of one closed-loop run, naming its controller, plant and disturbance.
 pub(crate) fn in_run(e: SimError, controller: &str, plant: &str, d: f64) -> SimError {
-    let at = format!("controller `{controller}`, plant `{plant}`, d = {d}");
     match e {
         SimError::Diverged { t, joint, what } => SimError::Diverged {
             t,
             joint,
-            what: format!("{what}; {at}"),
+            what: format!("{what}; controller `{controller}`, plant `{plant}`, d = {d}"),
         },
-        SimError::StepFailed { t, message } => SimError::StepFailed {
-            t,
-            message: format!("{message}; {at}"),
+        e if e.is_computation() => SimError::InRun {
+            controller: controller.to_owned(),
+            plant: plant.to_owned(),
+            d,
+            source: Box::new(e),
         },
-        SimError::Dynamics(m) => SimError::Dynamics(format!("{m}; {at}")),
-        SimError::Sweep(m) => SimError::Sweep(format!("{m}; {at}")),
-        SimError::DynamicsError(e) => SimError::Dynamics(format!("{e}; {at}")),
-        SimError::SweepError(e) => SimError::Sweep(format!("{e}; {at}")),
         e => e,
     }
 }
@@ -163,8 +158,9 @@ pub(crate) fn make_controller(
             zeta,
         )?),
         ControllerSpec::Optimal { name } => {
-            let g =
-                gains.ok_or_else(|| SimError::Sweep("optimal gains were not computed".into()))?;
+            let g = gains.ok_or_else(|| SimError::GainsMissing {
+                controller: name.clone(),
+            })?;
             Box::new(Optimal::new(name, nominal.clone(), g.gains.clone())?)
         }
         ControllerSpec::Mpc {

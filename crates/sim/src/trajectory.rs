@@ -9,7 +9,7 @@
 //! every segment an exact quintic with a closed form, and the whole path is C2 (velocity and
 //! acceleration continuous, both zero at the vias).
 
-use crate::error::{Result, SimError};
+use crate::error::{Result, TrajectoryError};
 
 /// Desired joint position, velocity and acceleration at one time.
 #[derive(Debug, Clone, PartialEq)]
@@ -42,19 +42,24 @@ impl Quintic {
     /// ```
     pub fn new(qa: Vec<f64>, qb: Vec<f64>, duration: f64) -> Result<Self> {
         if qa.len() != qb.len() || qa.is_empty() {
-            return Err(SimError::Trajectory(format!(
-                "end points have lengths {} and {}",
-                qa.len(),
-                qb.len()
-            )));
+            return Err(TrajectoryError::EndLengths {
+                start: qa.len(),
+                end: qb.len(),
+            }
+            .into());
         }
         if !(duration.is_finite() && duration > 0.0) {
-            return Err(SimError::Trajectory(format!(
-                "duration must be finite and > 0, got {duration}"
-            )));
+            return Err(TrajectoryError::Duration { duration }.into());
         }
-        if qa.iter().chain(&qb).any(|v| !v.is_finite()) {
-            return Err(SimError::Trajectory("non-finite end point".into()));
+        for (end, point) in [("start", &qa), ("end", &qb)] {
+            if let Some(j) = point.iter().position(|v| !v.is_finite()) {
+                return Err(TrajectoryError::NonFinitePoint {
+                    end,
+                    joint: j + 1,
+                    value: point[j],
+                }
+                .into());
+            }
         }
         Ok(Self { qa, qb, duration })
     }
@@ -104,26 +109,25 @@ impl Path {
     /// `times[0]` must be 0 and the times strictly increasing.
     pub fn through(points: &[Vec<f64>], times: &[f64]) -> Result<Self> {
         if points.len() < 2 || points.len() != times.len() {
-            return Err(SimError::Trajectory(format!(
-                "need at least two points with one time each, got {} points and {} times",
-                points.len(),
-                times.len()
-            )));
+            return Err(TrajectoryError::TooFewPoints {
+                points: points.len(),
+                times: times.len(),
+            }
+            .into());
         }
         if times[0] != 0.0 {
-            return Err(SimError::Trajectory("the first time must be 0".into()));
+            return Err(TrajectoryError::FirstTime { t: times[0] }.into());
         }
         let mut segments = Vec::with_capacity(points.len() - 1);
         for k in 0..points.len() - 1 {
             let dt = times[k + 1] - times[k];
             if dt.is_nan() || dt <= 0.0 {
-                return Err(SimError::Trajectory(format!(
-                    "times must increase strictly: t[{}] = {} after t[{}] = {}",
-                    k + 1,
-                    times[k + 1],
-                    k,
-                    times[k]
-                )));
+                return Err(TrajectoryError::NotIncreasing {
+                    point: k + 1,
+                    t: times[k + 1],
+                    previous: times[k],
+                }
+                .into());
             }
             segments.push(Quintic::new(points[k].clone(), points[k + 1].clone(), dt)?);
         }

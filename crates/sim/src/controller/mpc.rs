@@ -176,7 +176,7 @@ impl Mpc {
         let a = self
             .ws
             .forward_dynamics(&self.model, q, qd, &self.work)
-            .map_err(|e| SimError::Dynamics(e.to_string()))?;
+            .map_err(SimError::from)?;
         for i in 0..n {
             // measured minus modelled acceleration
             self.qdd[i] = (x[n + i] - qd[i]) / dt - a[i];
@@ -184,7 +184,7 @@ impl Mpc {
         let m = self
             .ws
             .mass_matrix(&self.model, q)
-            .map_err(|e| SimError::Dynamics(e.to_string()))?;
+            .map_err(SimError::from)?;
         let beta = dt / (self.s.observer_tc + dt);
         for i in 0..n {
             let r: f64 = (0..n).map(|j| m[(i, j)] * self.qdd[j]).sum();
@@ -231,7 +231,7 @@ impl Mpc {
         }
         self.arm
             .set_torque_offset(&self.d_hat)
-            .map_err(|e| SimError::Dynamics(e.to_string()))?;
+            .map_err(SimError::from)?;
         if first {
             let (_, ur) = self.cost.reference_mut();
             let ur: &[f64] = ur;
@@ -250,10 +250,7 @@ impl Mpc {
             // A failed re-solve keeps the previous (shifted) plan, as a real controller would;
             // without any plan there is nothing to fall back on.
             Err(e) if first => {
-                return Err(SimError::StepFailed {
-                    t,
-                    message: format!("first MPC solve: {e}"),
-                });
+                return Err(SimError::MpcFailed { t, source: e });
             }
             Err(_) => {}
         }

@@ -21,10 +21,10 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Mutex, OnceLock, PoisonError};
 use std::time::{Duration, Instant};
 
-use dynamics::{Model, Workspace};
+use dynamics::{DynamicsError, Model, Workspace};
 use sweep::{BoxError, KnotSource, MatrixRef, Stage, StageRef};
 
-use crate::error::{Result, SimError};
+use crate::error::{Evaluation, Result, SimError};
 use crate::nominal::Nominal;
 
 /// `F`, `G` at knot `k`, written column-major into `f`, `g`.
@@ -35,7 +35,7 @@ fn linearize_knot(
     k: usize,
     f: &mut [f64],
     g: &mut [f64],
-) -> Result<()> {
+) -> std::result::Result<(), DynamicsError> {
     ws.state_space_at_acceleration_into(
         model,
         nominal.row(&nominal.q, k),
@@ -44,7 +44,15 @@ fn linearize_knot(
         f,
         g,
     )
-    .map_err(|e| SimError::Dynamics(format!("state space at t = {}: {e}", k as f64 * nominal.h)))
+}
+
+/// The error of knot `k`'s linearization.
+fn knot_error(nominal: &Nominal, k: usize, source: DynamicsError) -> SimError {
+    SimError::DynamicsAt {
+        evaluation: Evaluation::StateSpace,
+        t: k as f64 * nominal.h,
+        source,
+    }
 }
 
 /// Stages with `F`, `G` at every knot of `nominal` (`H` blocks zero), on `threads` threads
@@ -57,7 +65,8 @@ pub(super) fn knot_stages(model: &Model, nominal: &Nominal, threads: usize) -> R
         let mut ws = Workspace::new(model);
         for (i, st) in chunk.iter_mut().enumerate() {
             let (f, g) = (st.f.as_mut_slice(), st.g.as_mut_slice());
-            linearize_knot(model, nominal, &mut ws, first + i, f, g)?;
+            linearize_knot(model, nominal, &mut ws, first + i, f, g)
+                .map_err(|e| knot_error(nominal, first + i, e))?;
         }
         Ok(())
     };
@@ -77,8 +86,9 @@ pub(super) fn knot_stages(model: &Model, nominal: &Nominal, threads: usize) -> R
             })
             .collect();
         handles.into_iter().try_for_each(|h| {
-            h.join()
-                .map_err(|_| SimError::Dynamics("a knot linearization thread panicked".into()))?
+            h.join().map_err(|_| SimError::Panicked {
+                what: "a knot linearization thread",
+            })?
         })
     })?;
     Ok(stages)
@@ -109,7 +119,7 @@ fn linearize_knot_into(
     ws: &mut Workspace,
     k: usize,
     out: &mut [f64],
-) -> Result<()> {
+) -> std::result::Result<(), DynamicsError> {
     let nx = 2 * nominal.n;
     let (f, g) = out.split_at_mut(nx * nx);
     linearize_knot(model, nominal, ws, k, f, g)
@@ -131,8 +141,15 @@ impl KnotValues<'_> {
     }
 }
 
-/// What a knot's slot holds once set: its values, or the error message.
-type KnotSlot<'a> = OnceLock<std::result::Result<KnotValues<'a>, String>>;
+/// What a knot's slot holds once set: its values, or why it has none.
+type KnotSlot<'a> = OnceLock<std::result::Result<KnotValues<'a>, KnotFailure>>;
+
+/// Why a knot has no values: its dynamics error, or a panic of the thread computing it.
+#[derive(Debug, Clone)]
+enum KnotFailure {
+    Dynamics(DynamicsError),
+    Panicked,
+}
 
 /// The knot linearizations shared by the sweep's thread and helper threads; each knot is computed
 /// once, by whichever thread claims it (claims go from the last knot down, the order in which
@@ -141,7 +158,7 @@ pub(super) struct KnotQueue<'a> {
     model: &'a Model,
     nominal: &'a Nominal,
     /// Each knot's `F`, `G` once computed (the `H` blocks are not stored: the table holds them
-    /// constant), or the error message.
+    /// constant), or why it has none.
     slots: Vec<KnotSlot<'a>>,
     /// Each knot's place in the slab, until the first thread to compute the knot takes it.
     places: Vec<Mutex<Option<&'a mut [f64]>>>,
@@ -224,11 +241,7 @@ impl<'a> KnotQueue<'a> {
                     .map(|()| KnotValues::Own(own))
             }
         };
-        let _ = self.slots[k].set(r.map_err(|e| match e {
-            SimError::Dynamics(msg) => msg,
-            SimError::DynamicsError(e) => e.to_string(),
-            other => other.to_string(),
-        }));
+        let _ = self.slots[k].set(r.map_err(KnotFailure::Dynamics));
     }
 
     /// Knot `k`'s `F`, `G` as a stage (its `H` blocks empty: the table holds them constant).
@@ -278,8 +291,18 @@ impl<'a> KnotQueue<'a> {
     /// The error of knot `k` as the batch computation reports it, if it failed.
     pub(super) fn error(&self, k: usize) -> Option<SimError> {
         match self.slots[k].get() {
-            Some(Err(msg)) => Some(SimError::Dynamics(msg.clone())),
+            Some(Err(failure)) => Some(self.failure_error(k, failure)),
             _ => None,
+        }
+    }
+
+    /// Knot `k`'s failure as the batch computation reports it.
+    fn failure_error(&self, k: usize, failure: &KnotFailure) -> SimError {
+        match failure {
+            KnotFailure::Dynamics(e) => knot_error(self.nominal, k, e.clone()),
+            KnotFailure::Panicked => SimError::Panicked {
+                what: "a knot linearization",
+            },
         }
     }
 }
@@ -289,7 +312,7 @@ struct FillOnUnwind<'s, 'a>(&'s KnotSlot<'a>);
 
 impl Drop for FillOnUnwind<'_, '_> {
     fn drop(&mut self) {
-        let _ = self.0.set(Err("the knot linearization panicked".into()));
+        let _ = self.0.set(Err(KnotFailure::Panicked));
     }
 }
 
@@ -321,9 +344,9 @@ impl KnotSource for KnotReader<'_, '_> {
             if let Some(r) = q.slots[k].get() {
                 return match r {
                     Ok(values) => Ok(q.stage(values.as_slice())),
-                    Err(msg) => {
+                    Err(failure) => {
                         self.failed.set(Some(k));
-                        Err(msg.clone().into())
+                        Err(Box::new(q.failure_error(k, failure)))
                     }
                 };
             }
