@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use dualtrack_sim::init::{InitOptions, scenario_text};
+use dualtrack_cli::init::{InitOptions, scenario_text};
 use dualtrack_sim::robots::ModelRobot;
 use dualtrack_sim::scenario::{ControllerSpec, Scenario};
 use dualtrack_sim::study::run_study;

@@ -14,8 +14,8 @@ use nalgebra::DMatrix;
 use serde::Serialize;
 use serde_json::Value;
 
-use crate::error::{Result, SimError};
-use crate::model_dynamics::describe;
+use dualtrack_sim::error::{Result, SimError};
+use dualtrack_sim::model_dynamics::describe;
 
 /// One input point.
 #[derive(Debug, Clone, PartialEq)]

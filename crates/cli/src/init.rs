@@ -19,7 +19,7 @@
 //!   matrix's diagonal, the inertia with the other joints held, as a PD holds them; the gravity
 //!   stiffness on top) and computed torque with natural frequency `omega`, `zeta = 1`;
 //!   `omega = omega_0` halved until the sampled loop on the linearized model is stable at the
-//!   rate ([`crate::sampled`]).
+//!   rate ([`dualtrack_sim::sampled`]).
 //! - **Plants.** The nominal one and one with friction: the URDF's `<dynamics damping friction>`
 //!   where it has any, else viscous `0.2 m_i omega_0` (a damping ratio of 0.1) and Coulomb
 //!   `0.2 tau_i`.
@@ -30,11 +30,11 @@ use std::fmt::Write as _;
 
 use dynamics::{JointKind, Model, Workspace};
 
-use crate::error::{Result, SimError};
-use crate::robots::ModelRobot;
-use crate::sampled;
-use crate::scenario::Scenario;
-use crate::study::prepare;
+use dualtrack_sim::error::{Result, SimError};
+use dualtrack_sim::robots::ModelRobot;
+use dualtrack_sim::sampled;
+use dualtrack_sim::scenario::Scenario;
+use dualtrack_sim::study::prepare;
 
 /// Options of [`scenario_text`].
 #[derive(Debug, Clone, PartialEq)]
@@ -357,8 +357,8 @@ pub fn scenario_text(
         ));
     }
     // The same limits as every other URDF input (file size, XML depth, joints).
-    let limits = crate::limits::Limits::from_env()?;
-    let full = crate::robots::urdf_model_within("--robot", urdf, &limits)?;
+    let limits = dualtrack_sim::limits::Limits::from_env()?;
+    let full = dualtrack_sim::robots::urdf_model_within("--robot", urdf, &limits)?;
     if full.dof() == 0 {
         return Err(SimError::invalid("--robot", "the URDF has no moving joint"));
     }

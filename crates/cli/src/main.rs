@@ -5,12 +5,13 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
+use dualtrack_cli::{eval, init};
 use dualtrack_sim::error::{Result, SimError};
 use dualtrack_sim::limits::Limits;
 use dualtrack_sim::provider::RobotProvider as _;
 use dualtrack_sim::robots::{ModelRobot, full_model_within};
 use dualtrack_sim::scenario::{MethodChoice, Scenario};
-use dualtrack_sim::{atomic, eval, gains, init, montecarlo, output, study};
+use dualtrack_sim::{atomic, gains, montecarlo, output, study};
 
 #[derive(Parser, Debug)]
 #[command(

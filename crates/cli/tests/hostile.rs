@@ -646,9 +646,9 @@ proptest! {
     ])) {
         let z = "[0.1,0.2,0.3,0.4,0.5,0.6]";
         let text = splice(&format!(r#"{{"points": [{{"q": {z}, "qd": {z}, "qdd": {z}}}]}}"#), at, len, with);
-        match dualtrack_sim::eval::parse_points(&text, 6) {
+        match dualtrack_cli::eval::parse_points(&text, 6) {
             Ok(points) => {
-                let _ = dualtrack_sim::eval::evaluate(&puma560::model(), &points, false);
+                let _ = dualtrack_cli::eval::evaluate(&puma560::model(), &points, false);
             }
             Err(e) => prop_assert_eq!(e.exit_code(), 2),
         }
