@@ -1,9 +1,10 @@
 //! The `dualtrack` Python module: robot dynamics and their exact derivatives with Pinocchio's
 //! names (numpy float64 in and out), their batch forms, and the gain schedules and closed-loop
-//! runs of the simulation library.
+//! runs of the simulation library, and the box-constrained DDP solver.
 
 mod arrays;
 mod batch;
+mod box_ddp;
 mod error;
 mod model;
 mod simulation;
@@ -33,5 +34,6 @@ fn dualtrack(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulation::gain_schedule, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::run, m)?)?;
     m.add_function(wrap_pyfunction!(simulation::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(box_ddp::solve_box_ddp, m)?)?;
     Ok(())
 }
