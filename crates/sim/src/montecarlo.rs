@@ -567,7 +567,9 @@ mod tests {
             }))
         }
         fn optimal_gains(&self, _s: &Scenario, _n: &Nominal) -> Result<OptimalGains> {
-            Err(SimError::Sweep("not used".into()))
+            Err(SimError::GainsMissing {
+                controller: "not used".into(),
+            })
         }
     }
 
