@@ -622,9 +622,8 @@ pub(crate) fn central_mul<const W: usize, const H: usize>(
 }
 
 /// `f = I a + v x* I v` about the centre of mass (see `chain_pass::body_force`), `hv` a
-/// temporary: `hv_l = m u_c` (`u_c = u - c x w`), `f_l = m a_c + w x m u_c`,
-/// `n = I_c alpha + w x I_c w + c x f_l`, the gyroscopic `w x I_c w` as three quadratic forms
-/// in `w` ([`Taylor2::add_quadratic_form`]: no Hessians of `I_c w`, fewer products).
+/// temporary: `hv = (I_c w, m u_c)`, `f_l = m a_c + w x m u_c`,
+/// `n = I_c alpha + w x I_c w + c x f_l`.
 #[inline(always)]
 pub(crate) fn body_force<const W: usize, const H: usize>(
     inertia: &CentralInertia,
@@ -633,23 +632,12 @@ pub(crate) fn body_force<const W: usize, const H: usize>(
     hv: &mut Sv<W, H>,
     f: &mut Sv<W, H>,
 ) {
-    let neg_mcx = Mat3::skew(&inertia.com)
-        .0
-        .map(|r| r.map(|c| -inertia.mass * c));
-    let mut m_one = [[0.0; 3]; 3];
-    for r in 0..3 {
-        m_one[r][r] = inertia.mass;
-    }
-    let wu = [&v[0], &v[1], &v[2], &v[3], &v[4], &v[5]];
-    for r in 0..3 {
-        set_lin::<false, W, H, W, H>(&mut hv[3 + r], row2(&neg_mcx, &m_one, r), wu);
-    }
+    central_mul(inertia, v, hv);
     central_mul(inertia, a, f);
-    let w = [&v[0], &v[1], &v[2]];
     for r in 0..3 {
         let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
-        f[r].add_quadratic_form(&inertia.gyro[r], w);
         // (x x y)_r = x_r1 y_r2 - x_r2 y_r1.
+        f[r].add_mul_diff([(&v[r1], &hv[r2])], [(&v[r2], &hv[r1])]);
         f[3 + r].add_mul_diff([(&v[r1], &hv[3 + r2])], [(&v[r2], &hv[3 + r1])]);
     }
     let (n, fl) = f.split_at_mut(3);

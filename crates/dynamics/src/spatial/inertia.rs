@@ -100,8 +100,6 @@ pub(crate) struct CentralInertia {
     pub(crate) mass: f64,
     pub(crate) com: Vec3<f64>,
     pub(crate) rot_com: Mat3<f64>,
-    /// `(w x I_c w)_r = w^T G_r w` with `G_r` symmetric ([`gyroscopic_forms`]).
-    pub(crate) gyro: [[[f64; 3]; 3]; 3],
 }
 
 impl CentralInertia {
@@ -111,34 +109,12 @@ impl CentralInertia {
         if i.mass == 0.0 && i.first_moment.0 != [0.0; 3] {
             return None;
         }
-        let rot_com = i.rot_com();
         Some(CentralInertia {
             mass: i.mass,
             com: i.com(),
-            rot_com,
-            gyro: gyroscopic_forms(&rot_com.0),
+            rot_com: i.rot_com(),
         })
     }
-}
-
-/// The symmetric matrices `G_r` of the quadratic forms `(w x I w)_r = w^T G_r w`:
-/// `w_r1 (I w)_r2 - w_r2 (I w)_r1 = w^T A_r w` with `A_r = e_r1 I_r2^T - e_r2 I_r1^T`
-/// (`r1, r2` the next indices, `I_r` the rows of `I`), and `G_r = (A_r + A_r^T) / 2`.
-pub(crate) fn gyroscopic_forms(inertia: &[[f64; 3]; 3]) -> [[[f64; 3]; 3]; 3] {
-    core::array::from_fn(|r| {
-        let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
-        let a = |p: usize, q: usize| {
-            let mut x = 0.0;
-            if p == r1 {
-                x += inertia[r2][q];
-            }
-            if p == r2 {
-                x -= inertia[r1][q];
-            }
-            x
-        };
-        core::array::from_fn(|p| core::array::from_fn(|q| 0.5 * (a(p, q) + a(q, p))))
-    })
 }
 
 impl<S: Scalar> Add for Inertia<S> {
