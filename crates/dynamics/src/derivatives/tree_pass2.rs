@@ -9,8 +9,9 @@
 //!   ancestors') only, so two arms on a torso have no cross terms. Every pair of joints on a
 //!   path is covered by one pass: the path itself when it has at most [`PASS_JOINTS`] joints,
 //!   else the pairs of its chunks of `PASS_JOINTS / 2`; passes whose union fits are merged.
-//! * Active joints are numbered in body order (`q_j -> 2 p`, `qd_j -> 2 p + 1` for the `p`-th),
-//!   so body `i`'s forward quantities, which depend on its ancestors' and its own joints only,
+//! * Active joints are numbered in body order (`q_j -> 2 p`, `qd_j -> 2 p + 1` for the `p`-th;
+//!   a root whose coordinate is cyclic has `qd` only, see [`plan`], and the later ones shift
+//!   by one), so body `i`'s forward quantities, which depend on its ancestors' and its own joints only,
 //!   lie in a prefix of the directions: up to its deepest active ancestor-or-self (`fw`); its
 //!   accumulated force in the prefix that also covers its subtree (`bw`). Each body runs on
 //!   `Taylor2<W, ..>` of that width rounded up to a built width (`built_width`; 0 = plain values: a body no
