@@ -474,8 +474,11 @@ pub(crate) mod tests {
                     .flat_map(|k| k.iter().map(|v| v.to_bits()))
                     .collect()
             };
-            assert_eq!(bits(&base.k1), bits(&batch.k1), "{method:?}: baseline K1");
-            assert_eq!(bits(&base.k2), bits(&batch.k2), "{method:?}: baseline K2");
+            // (Debug builds run the baseline build only: `simd::dispatched!`.)
+            if cfg!(not(debug_assertions)) {
+                assert_eq!(bits(&base.k1), bits(&batch.k1), "{method:?}: baseline K1");
+                assert_eq!(bits(&base.k2), bits(&batch.k2), "{method:?}: baseline K2");
+            }
             for threads in [1, 2, 3] {
                 let streamed = run(threads, true);
                 assert_eq!(streamed.k1, batch.k1, "{method:?}, {threads} threads");

@@ -84,6 +84,10 @@ pub fn with_arch<R>(arch: pulp::Arch, f: impl FnOnce() -> R) -> R {
 /// parameters). Everything the body calls must be inlined into it (`#[inline(always)]`, or
 /// small) to take the instruction set; a function that is called instead runs its own baseline
 /// build.
+///
+/// Built with debug assertions (the `dev` and `test` profiles) the function is the baseline
+/// build alone, whatever [`arch`] says; the tests that compare the builds bit for bit run in
+/// optimized builds (`cargo test --release`).
 #[macro_export]
 macro_rules! dispatched {
     (
@@ -98,17 +102,28 @@ macro_rules! dispatched {
             #[inline(always)]
             #[allow(clippy::too_many_arguments)]
             fn body<$($lt,)* $(const $c: $ct),*>($($arg: $ty),*) $(-> $ret)? $body
-            struct Call<$($lt,)* $(const $c: $ct),*> {
-                $($arg: $ty,)*
-            }
-            impl<$($lt,)* $(const $c: $ct),*> $crate::pulp::WithSimd for Call<$($lt,)* $($c),*> {
-                type Output = $crate::dispatched!(@ret $($ret)?);
-                #[inline(always)]
-                fn with_simd<S: $crate::pulp::Simd>(self, _: S) -> Self::Output {
-                    body::<$($c),*>($(self.$arg),*)
+            // Debug builds (the tests' profiles) build the baseline only: the builds per
+            // instruction set are an optimization, and each is another copy of the derivative
+            // passes for LLVM (most of `cargo test`'s time from a clean checkout).
+            #[cfg(debug_assertions)]
+            let out = body::<$($c),*>($($arg),*);
+            #[cfg(not(debug_assertions))]
+            let out = {
+                struct Call<$($lt,)* $(const $c: $ct),*> {
+                    $($arg: $ty,)*
                 }
-            }
-            $crate::arch().dispatch(Call::<$($c),*> { $($arg),* })
+                impl<$($lt,)* $(const $c: $ct),*> $crate::pulp::WithSimd
+                    for Call<$($lt,)* $($c),*>
+                {
+                    type Output = $crate::dispatched!(@ret $($ret)?);
+                    #[inline(always)]
+                    fn with_simd<S: $crate::pulp::Simd>(self, _: S) -> Self::Output {
+                        body::<$($c),*>($(self.$arg),*)
+                    }
+                }
+                $crate::arch().dispatch(Call::<$($c),*> { $($arg),* })
+            };
+            out
         }
     };
     (@ret) => { () };

@@ -19,6 +19,10 @@ fn assert_same(a: &GainSchedule, b: &GainSchedule, what: &str) {
 }
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "debug builds run the baseline build only (`simd::dispatched!`): cargo test --release"
+)]
 fn the_accelerated_kernels_give_the_baseline_schedules() {
     if std::arch::is_x86_feature_detected!("avx2") && std::env::var_os("DUALTRACK_SIMD").is_none() {
         assert!(simd::is_accelerated(), "AVX2 present, not chosen");

@@ -61,6 +61,10 @@ fn states(count: usize) -> Vec<[Vec<f64>; 3]> {
 /// The dispatched build (AVX2 on this machine if it has it) gives the baseline's bits for
 /// the value, every first derivative and every second derivative.
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "debug builds run the baseline build only (`simd::dispatched!`): cargo test --release"
+)]
 fn the_chain_passes_give_the_same_bits_on_every_instruction_set() {
     let model = arm();
     if std::arch::is_x86_feature_detected!("avx2") && std::env::var_os("DUALTRACK_SIMD").is_none() {

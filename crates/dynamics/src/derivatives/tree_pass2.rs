@@ -217,6 +217,9 @@ fn passes(bodies: &[Body], cyclic: &[bool]) -> Vec<Pass> {
     passes
 }
 
+/// The active `(joint, direction)` pairs above a side root: equal keys, equal forces.
+type SideKey = Vec<(usize, usize)>;
+
 /// The [`Mode`] of every body in every pass: side roots keyed by the active directions of
 /// their ancestors, `(joint, direction)` pairs; the first pass with a key records, the later
 /// ones with the same key reuse. A body with two keys (in different passes) is run as usual
@@ -224,7 +227,7 @@ fn passes(bodies: &[Body], cyclic: &[bool]) -> Vec<Pass> {
 fn side_modes(bodies: &[Body], passes: &mut [Pass]) {
     let n = bodies.len();
     // Per body, the key of the pass that recorded it and that pass's index.
-    let mut kept: Vec<Option<(Vec<(usize, usize)>, usize)>> = vec![None; n];
+    let mut kept: Vec<Option<(SideKey, usize)>> = vec![None; n];
     for pi in 0..passes.len() {
         let pass = &passes[pi];
         // Ancestors-or-self of an active joint (the bodies whose subtree has one).
@@ -233,10 +236,10 @@ fn side_modes(bodies: &[Body], passes: &mut [Pass]) {
             if pass.dqd[i] != NONE {
                 on_path[i] = true;
             }
-            if on_path[i] {
-                if let Some(p) = bodies[i].parent {
-                    on_path[p] = true;
-                }
+            if on_path[i]
+                && let Some(p) = bodies[i].parent
+            {
+                on_path[p] = true;
             }
         }
         let mut mode = vec![Mode::Run; n];
@@ -268,10 +271,11 @@ fn side_modes(bodies: &[Body], passes: &mut [Pass]) {
         }
         // Below a reused root (parents come first, so one sweep in body order).
         for i in 0..n {
-            if let Some(p) = bodies[i].parent {
-                if matches!(mode[p], Mode::Reuse | Mode::Skip) && !on_path[i] {
-                    mode[i] = Mode::Skip;
-                }
+            if let Some(p) = bodies[i].parent
+                && matches!(mode[p], Mode::Reuse | Mode::Skip)
+                && !on_path[i]
+            {
+                mode[i] = Mode::Skip;
             }
         }
         passes[pi].mode = mode;
