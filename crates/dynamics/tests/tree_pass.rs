@@ -129,9 +129,9 @@ fn each_model_gets_its_kernel() {
     ))
     .unwrap();
     assert_eq!(puma.kernel(), Kernel::PermChain6);
-    // Axes along z and y in the file, aligned to z: six revolute joints (its placements'
-    // rotations by rpy = pi/2 are not exact signed permutations in floating point).
-    assert_eq!(robot("ur5").kernel(), Kernel::Revolute6);
+    // Axes along z and y in the file, aligned to z; its quarter turns about the joints' axes
+    // (rpy = 1.57079632679, not exactly pi/2) moved into the joint angles: signed permutations.
+    assert_eq!(robot("ur5").kernel(), Kernel::PermChain6);
     // Seven revolute joints and two prismatic fingers on the hand: a tree.
     assert_eq!(robot("panda").kernel(), Kernel::Tree);
     let gens: Vec<Gen> = (0..9)
@@ -162,14 +162,13 @@ fn each_model_gets_its_kernel() {
     assert_eq!(model(&as_chain(gens.clone()), false).kernel(), Kernel::Tree);
 }
 
-/// One workspace handed two models of the same dof whose second-order kernels differ (the
-/// chain pass, then the tree passes, then the chain pass again) gives each model's tensors.
-#[test]
-fn a_workspace_follows_models_with_other_kernels() {
-    let gens: Vec<Gen> = (0..6)
+/// `n` bodies whose axes cycle through +z, -x and the direction (0, 1, 0), the last joint
+/// prismatic (parents set by `as_chain` or by the test).
+fn mixed_bodies(n: usize) -> Vec<Gen> {
+    (0..n)
         .map(|i| Gen {
             parent: 0.0,
-            prismatic: i == 5,
+            prismatic: i == n - 1,
             axis_kind: (i % 3) as u8,
             dir: [0.0, 1.0, 0.0],
             rpy: [0.3 * i as f64, 0.1, 0.0],
@@ -180,7 +179,14 @@ fn a_workspace_follows_models_with_other_kernels() {
             axes: [0.0; 3],
             act: [0.1; 4],
         })
-        .collect();
+        .collect()
+}
+
+/// One workspace handed two models of the same dof whose second-order kernels differ (the
+/// chain pass, then the tree passes, then the chain pass again) gives each model's tensors.
+#[test]
+fn a_workspace_follows_models_with_other_kernels() {
+    let gens = mixed_bodies(6);
     let mut revolute = gens.clone();
     revolute[5].prismatic = false;
     let (chain, tree) = (
@@ -206,21 +212,7 @@ fn a_workspace_follows_models_with_other_kernels() {
 /// partly the previous plan's (the passes write only their plan's pattern of entries).
 #[test]
 fn a_workspace_follows_trees_with_other_plans() {
-    let gens: Vec<Gen> = (0..8)
-        .map(|i| Gen {
-            parent: 0.0,
-            prismatic: i == 7,
-            axis_kind: (i % 3) as u8,
-            dir: [0.0, 1.0, 0.0],
-            rpy: [0.3 * i as f64, 0.1, 0.0],
-            xyz: [0.0, 0.1, 0.2],
-            mass: 1.0 + i as f64,
-            com: [0.0, 0.05, 0.1],
-            moments: [0.1, 0.1, 0.5],
-            axes: [0.0; 3],
-            act: [0.1; 4],
-        })
-        .collect();
+    let gens = mixed_bodies(8);
     let branches = [
         None,
         Some(0),

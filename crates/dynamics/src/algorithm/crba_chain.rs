@@ -245,8 +245,8 @@ mod tests {
             .unwrap()
     }
 
-    /// DH arms with quarter-turn twists and offsets take the kernel; prismatic joints,
-    /// other offsets, trees and chains longer than the arrays do not.
+    /// DH arms with quarter-turn twists and any offsets take the kernel; prismatic joints,
+    /// other twists, trees and chains longer than the arrays do not.
     #[test]
     fn detects_revolute_z_chains_with_permutation_placements() {
         let rev = |a, d, alpha| DhLink::revolute(a, d, alpha);
@@ -262,9 +262,14 @@ mod tests {
         let mut prismatic = puma_like.clone();
         prismatic[2] = DhLink::prismatic(0.1, 0.0, FRAC_PI_2);
         assert!(!is_rev_z_perm_chain(&arm(prismatic)));
+        // Any joint offset is a turn about the joint's axis, moved into the joint angle
+        // (`Body::angle_offset`); a twist that is not a quarter turn is not.
         let mut offset = puma_like.clone();
         offset[3] = offset[3].clone().offset(0.3);
-        assert!(!is_rev_z_perm_chain(&arm(offset)));
+        assert!(is_rev_z_perm_chain(&arm(offset)));
+        let mut twisted = puma_like.clone();
+        twisted[3] = rev(0.0, 0.43, 0.3);
+        assert!(!is_rev_z_perm_chain(&arm(twisted)));
         assert!(is_rev_z_perm_chain(&arm(vec![rev(0.5, 0.1, 0.0); 8])));
         assert!(!is_rev_z_perm_chain(&arm(vec![rev(0.5, 0.1, 0.0); 9])));
         let body = |name: &str, parent: Option<&str>| {

@@ -30,12 +30,13 @@ pub(crate) fn crba_local(model: &Model, data: &mut Data<f64>, armature: bool) {
     crba_into(model, local, ycrb, mass, armature);
 }
 
-/// `[cos q_j, sin q_j]` of the joints after the root (the root's entry is unused).
+/// `[cos, sin]` of the joint angles after the root (the root's entry is unused).
 #[inline(always)]
-fn chain_cos_sin<S: Real>(q: &[S]) -> [[f64; 2]; MAX_CHAIN] {
+fn chain_cos_sin<S: Real>(model: &Model, q: &[S]) -> [[f64; 2]; MAX_CHAIN] {
     let mut cs = [[1.0, 0.0]; MAX_CHAIN];
-    for (c, qj) in cs[1..].iter_mut().zip(q.get(1..).unwrap_or(&[])) {
-        let (s, co) = sin_cos(re(*qj));
+    let later = q.get(1..).unwrap_or(&[]).iter().zip(&model.bodies[1..]);
+    for (c, (qj, b)) in cs[1..].iter_mut().zip(later) {
+        let (s, co) = sin_cos(b.joint_angle(re(*qj)));
         *c = [co, s];
     }
     cs
@@ -47,7 +48,7 @@ fn chain_cos_sin<S: Real>(q: &[S]) -> [[f64; 2]; MAX_CHAIN] {
 /// fold their placements into `data.local` and run [`crba_local`].
 pub(crate) fn crba_f64<S: Real>(model: &Model, data: &mut Data<f64>, q: &[S], armature: bool) {
     if is_rev_z_perm_chain(model) {
-        let cs = chain_cos_sin(q);
+        let cs = chain_cos_sin(model, q);
         crba_chain(model, |j| cs[j], &mut data.mass, armature);
         return;
     }
@@ -59,7 +60,7 @@ pub(crate) fn crba_f64<S: Real>(model: &Model, data: &mut Data<f64>, q: &[S], ar
 /// `data.mass`.
 pub(crate) fn mass_matrix_f64(model: &Model, data: &mut Data<f64>, q: &[f64], mass: &mut [f64]) {
     if is_rev_z_perm_chain(model) {
-        let cs = chain_cos_sin(q);
+        let cs = chain_cos_sin(model, q);
         crba_chain(model, |j| cs[j], mass, true);
         return;
     }

@@ -23,11 +23,11 @@ impl<S: Real> JointXf<S> {
     pub(crate) fn new(b: &Body, q: S) -> Self {
         match b.kind {
             JointKind::Revolute if b.axis.0 == [0.0, 0.0, 1.0] => {
-                let (s, c) = q.sin_cos();
+                let (s, c) = b.joint_angle(q).sin_cos();
                 JointXf::RevZ { c, s }
             }
             JointKind::Revolute => JointXf::Rev {
-                r: Mat3::rotation(&b.axis, q),
+                r: Mat3::rotation(&b.axis, b.joint_angle(q)),
             },
             JointKind::Prismatic => JointXf::Prism {
                 p: b.axis.scale_s(q),

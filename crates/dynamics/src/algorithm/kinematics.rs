@@ -11,7 +11,9 @@ use crate::spatial::{Mat3, Motion, Transform, Vec3, cross_c, mulc};
 #[inline(always)]
 pub fn joint_transform<S: Real>(body: &Body, q: S) -> Transform<S> {
     match body.kind {
-        JointKind::Revolute => Transform::from_rotation(Mat3::rotation(&body.axis, q)),
+        JointKind::Revolute => {
+            Transform::from_rotation(Mat3::rotation(&body.axis, body.joint_angle(q)))
+        }
         JointKind::Prismatic => Transform::from_translation(Vec3::from_f64(&body.axis).scale(q)),
     }
 }

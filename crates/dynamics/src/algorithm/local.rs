@@ -40,11 +40,11 @@ impl LocalXf {
         let p = b.placement.translation;
         match kind {
             Subspace::RevZ => {
-                let (s, c) = super::sincos::sin_cos(q);
+                let (s, c) = super::sincos::sin_cos(b.joint_angle(q));
                 Self::rev_z(b, c, s)
             }
             Subspace::Rev => LocalXf {
-                e: b.placement.rotation * Mat3::rotation(&b.axis, q),
+                e: b.placement.rotation * Mat3::rotation(&b.axis, b.joint_angle(q)),
                 t: p,
                 cs: [1.0, 0.0],
             },

@@ -31,11 +31,11 @@ use crate::model::Model;
 use crate::spatial::{Inertia, Motion, Vec3};
 
 /// A force `(n, f)` as six numbers `n_x, n_y, n_z, f_x, f_y, f_z`.
-type Force6 = [f64; 6];
+pub(super) type Force6 = [f64; 6];
 
 /// `a x b`.
 #[inline(always)]
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+pub(super) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -55,7 +55,7 @@ fn cross2(a: [Pair; 3], b: [Pair; 3]) -> [Pair; 3] {
 
 /// Lane `k` of three pairs.
 #[inline(always)]
-fn lane(p: &[Pair; 3], k: usize) -> [f64; 3] {
+pub(super) fn lane(p: &[Pair; 3], k: usize) -> [f64; 3] {
     [p[0].0[k], p[1].0[k], p[2].0[k]]
 }
 
@@ -64,7 +64,7 @@ fn lane(p: &[Pair; 3], k: usize) -> [f64; 3] {
 /// `v x* p = (w_v x p_n + l_v x p_f, w_v x p_f)` (as `Inertia::mul_motion` and
 /// `Motion::cross_force`).
 #[inline(always)]
-fn body_force(y: &Inertia<f64>, w: [Pair; 3], l: [Pair; 3]) -> Force6 {
+pub(super) fn body_force(y: &Inertia<f64>, w: [Pair; 3], l: [Pair; 3]) -> Force6 {
     let io = &y.rot_origin.0;
     let h = y.first_moment.0;
     let sp = Pair::splat;
@@ -92,7 +92,7 @@ fn body_force(y: &Inertia<f64>, w: [Pair; 3], l: [Pair; 3]) -> Force6 {
 /// `v += z qd`, `a += z qdd + v x z qd` on the lanes (`v` in 0, `a` in 1), as
 /// [`add_joint_motion`] does for a joint about z.
 #[inline(always)]
-fn add_rev_z(w: &mut [Pair; 3], l: &mut [Pair; 3], qd: f64, qdd: f64) {
+pub(super) fn add_rev_z(w: &mut [Pair; 3], l: &mut [Pair; 3], qd: f64, qdd: f64) {
     w[2].0[0] += qd;
     w[0].0[1] += w[1].0[0] * qd;
     w[1].0[1] -= w[0].0[0] * qd;
@@ -104,7 +104,7 @@ fn add_rev_z(w: &mut [Pair; 3], l: &mut [Pair; 3], qd: f64, qdd: f64) {
 /// `pXi* F`: `f' = E f`, `n' = E n + t x f'`, with `n` and `f` in the two lanes of each
 /// rotated pair.
 #[inline(always)]
-fn act_force<const Z: usize>(x: &RzPerm<Z>, f: &Force6) -> Force6 {
+pub(super) fn act_force<const Z: usize>(x: &RzPerm<Z>, f: &Force6) -> Force6 {
     let r = x.rotate([Pair([f[0], f[3]]), Pair([f[1], f[4]]), Pair([f[2], f[5]])]);
     let (en, fl) = (lane(&r, 0), lane(&r, 1));
     let tf = cross(x.t, fl);
@@ -172,13 +172,14 @@ pub(crate) fn rnea_chain(
     // Every joint's `sin_cos` first, two at a time.
     let mut j = 0;
     while j + 1 < n {
-        let [(s0, c0), (s1, c1)] = sin_cos2([q[j], q[j + 1]]);
+        let angles = [bodies[j].joint_angle(q[j]), bodies[j + 1].joint_angle(q[j + 1])];
+        let [(s0, c0), (s1, c1)] = sin_cos2(angles);
         cs[j] = [c0, s0];
         cs[j + 1] = [c1, s1];
         j += 2;
     }
     if j < n {
-        let (s, c) = sin_cos(q[j]);
+        let (s, c) = sin_cos(bodies[j].joint_angle(q[j]));
         cs[j] = [c, s];
     }
     let x0 = LocalXf::rev_z(b0, cs[0][0], cs[0][1]);

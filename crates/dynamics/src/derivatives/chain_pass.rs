@@ -25,7 +25,7 @@
 use super::motor::motor_torque;
 use super::onehot::OneHot;
 use super::seed::{FIRST_WIDTH, Tangent};
-use crate::model::{JointKind, Model};
+use crate::model::{Body, JointKind, Model};
 use crate::scalar::Real;
 use crate::spatial::{CentralInertia, ConstXf, Force, Motion, Vec3};
 use dual::Dual;
@@ -83,29 +83,68 @@ impl ChainBuffers {
     }
 
     /// The joint angles' sines and cosines for [`chain_rnea`] at `q`.
-    pub(crate) fn set_angles(&mut self, q: &[f64]) {
-        for (sc, &x) in self.sin_cos.iter_mut().zip(q) {
-            *sc = x.sin_cos();
+    pub(crate) fn set_angles(&mut self, model: &Model, q: &[f64]) {
+        for ((sc, &x), b) in self.sin_cos.iter_mut().zip(q).zip(&model.bodies) {
+            *sc = b.joint_angle(x).sin_cos();
         }
     }
 }
 
-/// Direction of `q_i` (`qd_i` is the next one) in the chunk starting at joint `j0`, or
-/// [`OneHot::NONE`] outside it.
-#[inline(always)]
-pub(crate) fn q_direction(i: usize, j0: usize) -> usize {
-    if i >= j0 && i < j0 + CHUNK_JOINTS {
-        2 * (i - j0)
-    } else {
-        OneHot::NONE
+/// One pass: its joints (at most [`CHUNK_JOINTS`], in body order) and each body's direction
+/// of `q_i` (`2 p` for the chunk's `p`-th joint, `qd_i` the next one; [`OneHot::NONE`] for the
+/// other bodies).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct Chunk {
+    pub(crate) joints: Vec<usize>,
+    pub(crate) dir: Vec<usize>,
+}
+
+/// The chunks of a model's joints (bodies in topological order). A body's width is its
+/// deepest direction among its ancestors and itself, so a chunk that ran along two branches
+/// would widen the second branch's bodies by the first's directions, which they do not
+/// depend on: each chunk is a run of joints along one root-to-leaf path (a body continues the
+/// chunk that ends at its parent while it has room; a serial chain is cut every
+/// [`CHUNK_JOINTS`] joints), then the smallest chunks are merged while their union fits (a
+/// pass costs every body's plain values; a short branch's few widened bodies cost less).
+pub(crate) fn chunk_plan(bodies: &[Body]) -> Vec<Chunk> {
+    let mut runs: Vec<Vec<usize>> = Vec::new();
+    for (i, b) in bodies.iter().enumerate() {
+        let open = runs
+            .iter()
+            .position(|r| r.len() < CHUNK_JOINTS && r.last().copied() == b.parent);
+        match open {
+            Some(r) => runs[r].push(i),
+            None => runs.push(vec![i]),
+        }
     }
+    loop {
+        let mut by_size: Vec<usize> = (0..runs.len()).collect();
+        by_size.sort_by_key(|&r| (runs[r].len(), r));
+        let [a, b, ..] = by_size[..] else { break };
+        if runs[a].len() + runs[b].len() > CHUNK_JOINTS {
+            break;
+        }
+        let (keep, gone) = (a.min(b), a.max(b));
+        let moved = runs.remove(gone);
+        runs[keep].extend(moved);
+        runs[keep].sort_unstable();
+    }
+    runs.into_iter()
+        .map(|joints| {
+            let mut dir = vec![OneHot::NONE; bodies.len()];
+            for (p, &j) in joints.iter().enumerate() {
+                dir[j] = 2 * p;
+            }
+            Chunk { joints, dir }
+        })
+        .collect()
 }
 
 simd::dispatched! {
-    /// `tau(q, qd, qdd)` on `Dual<f64, 12>` with the derivatives along the joints `j0 .. j0 + 6`
-    /// (interleaved, see the module doc) into `buf.tau`. `motor` adds armature and friction.
-    /// Requires [`applies`], and `buf.set_angles(q)` first; a call with `j0 > 0` reuses the
-    /// plain values of the last call with `j0 = 0`, which must have had the same state. Built
+    /// `tau(q, qd, qdd)` on `Dual<f64, 12>` with the derivatives along the joints of `chunk`
+    /// (interleaved, see the module doc) into `buf.tau`, armature and friction included.
+    /// Requires [`applies`], and `buf.set_angles(q)` first; a call that is not `first` reuses
+    /// the plain values of the last `first` call, which must have had the same state. Built
     /// for each instruction set, run in the CPU's best ([`simd`]), bit for bit the baseline's.
     pub(crate) fn chain_rnea['a][](
         model: &'a Model,
@@ -113,7 +152,8 @@ simd::dispatched! {
         q: &'a [f64],
         qd: &'a [f64],
         qdd: &'a [f64],
-        j0: usize,
+        chunk: &'a Chunk,
+        first: bool,
     ) {
         let g = Vec3::<Tangent>::from_f64(&model.gravity);
         let a0 = Motion::new(Vec3::zeros(), -g);
@@ -121,7 +161,7 @@ simd::dispatched! {
         let central = model.central.as_deref().unwrap_or_default();
         let bodies = model.bodies.iter().zip(&model.xf).zip(central);
         for (i, ((b, xf), y)) in bodies.enumerate() {
-            let kq = q_direction(i, j0);
+            let kq = chunk.dir[i];
             let prismatic = b.kind == JointKind::Prismatic;
             let joint = if prismatic {
                 let qi = OneHot::variable(q[i], kq);
@@ -144,17 +184,17 @@ simd::dispatched! {
                 f: &mut buf.f[i],
             };
             // Width of body i: the directions of its ancestors and itself in the chunk. Its own
-            // are the last of them when it is in the chunk; past the chunk, its parent's (a
-            // body on another branch than the chunk's joints needs none).
+            // are the last of them when it is in the chunk (directions follow the body
+            // order); else its parent's (none without an active ancestor).
             let width = if kq != OneHot::NONE {
                 kq + 2
             } else {
-                b.parent.filter(|_| i > j0).map_or(0, |p| buf.width[p])
+                b.parent.map_or(0, |p| buf.width[p])
             };
             let was = buf.width[i];
             buf.width[i] = width;
             buf.sub[i] = width;
-            if width == 0 && j0 > 0 {
+            if width == 0 && !first {
                 // No direction of this chunk reaches the body: its plain values are the first
                 // chunk's (the same state). v, a stay; the force restarts from its own.
                 if was > 0 {
@@ -179,7 +219,7 @@ simd::dispatched! {
                 (6 | 8, true) => forward_body::<8, true>(args),
                 (_, true) => forward_body::<FIRST_WIDTH, true>(args),
             }
-            if j0 == 0 {
+            if first {
                 buf.own_f[i] = plain(&buf.f[i]);
             }
         }
@@ -190,7 +230,7 @@ simd::dispatched! {
             if let Some(p) = model.bodies[i].parent {
                 buf.sub[p] = buf.sub[p].max(w);
             }
-            if w == 0 && j0 > 0 {
+            if w == 0 && !first {
                 // Plain values only, the first chunk's: tau_i and the force sent to the parent.
                 buf.tau[i].eps = [0.0; FIRST_WIDTH];
                 if let Some(p) = model.bodies[i].parent {
@@ -460,5 +500,77 @@ fn pad6<const W: usize>(
     for k in 0..3 {
         pad(&x.0[k], &mut ox.0[k]);
         pad(&y.0[k], &mut oy.0[k]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{CHUNK_JOINTS, OneHot, chunk_plan};
+    use crate::model::{BodySpec, ModelBuilder};
+
+    fn joints(parents: &[Option<usize>]) -> Vec<Vec<usize>> {
+        let mut b = ModelBuilder::new();
+        for (i, p) in parents.iter().enumerate() {
+            let mut s = BodySpec::new(format!("b{i}"));
+            s.parent = p.map(|p| format!("b{p}"));
+            s.mass = 1.0;
+            s.inertia = [[0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.1]];
+            b = b.body(s);
+        }
+        let m = b.build().unwrap();
+        let chunks = chunk_plan(m.bodies());
+        assert_eq!(m.chunks, chunks);
+        // Every joint in one chunk, at its direction; the others without one.
+        let mut seen = vec![0; parents.len()];
+        for c in &chunks {
+            assert!(!c.joints.is_empty() && c.joints.len() <= CHUNK_JOINTS);
+            assert!(c.joints.windows(2).all(|w| w[0] < w[1]));
+            for (i, &d) in c.dir.iter().enumerate() {
+                match c.joints.iter().position(|&j| j == i) {
+                    Some(p) => assert_eq!(d, 2 * p),
+                    None => assert_eq!(d, OneHot::NONE),
+                }
+            }
+            for &j in &c.joints {
+                seen[j] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&s| s == 1));
+        chunks.into_iter().map(|c| c.joints).collect()
+    }
+
+    fn chain(n: usize) -> Vec<Option<usize>> {
+        (0..n).map(|i| i.checked_sub(1)).collect()
+    }
+
+    /// Chains are cut every six joints; a tree along its paths, the short branches merged.
+    #[test]
+    fn chunks_follow_the_paths() {
+        assert_eq!(joints(&chain(6)), [(0..6).collect::<Vec<_>>()]);
+        assert_eq!(
+            joints(&chain(14)),
+            [(0..6).collect(), (6..12).collect(), vec![12, 13]]
+        );
+        // An arm with two fingers on its hand (the Panda): the hand's joint with both.
+        let mut panda = chain(7);
+        panda.extend([Some(6), Some(6)]);
+        assert_eq!(joints(&panda), [(0..6).collect(), vec![6, 7, 8]]);
+        // A torso with two 7-joint arms with a finger each and a 2-joint head: no chunk runs
+        // along two arms; the second arm's hand and finger share one with the head.
+        let mut tree = vec![None];
+        for first in [1, 9] {
+            tree.push(Some(0));
+            tree.extend((first..first + 7).map(Some));
+        }
+        tree.extend([Some(0), Some(17)]);
+        assert_eq!(
+            joints(&tree),
+            [
+                (0..6).collect::<Vec<_>>(),
+                vec![6, 7, 8],
+                (9..15).collect(),
+                vec![15, 16, 17, 18],
+            ]
+        );
     }
 }

@@ -688,7 +688,7 @@ simd::dispatched! {
         qdd: &'a [f64],
     ) {
         for (i, b) in model.bodies.iter().enumerate() {
-            buf.rot[i] = OneHot2::sin_cos(q[i]);
+            buf.rot[i] = OneHot2::sin_cos(b.joint_angle(q[i]));
             if b.parent.is_none() {
                 buf.base[i] = base_acceleration(&model.placements[i], &model.gravity.0);
             }

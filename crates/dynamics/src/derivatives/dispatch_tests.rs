@@ -77,10 +77,11 @@ fn the_chain_passes_give_the_same_bits_on_every_instruction_set() {
     // Both layouts of the second-order pass: q_0 cyclic, and not (tilted gravity).
     let tilted = arm_with([0.5, 0.0, -9.8], Transform::identity());
     for [q, qd, qdd] in states(50) {
-        base.set_angles(&q);
-        fast.set_angles(&q);
-        baseline(&mut || chain_rnea(&model, &mut base, &q, &qd, &qdd, 0));
-        chain_rnea(&model, &mut fast, &q, &qd, &qdd, 0);
+        base.set_angles(&model, &q);
+        fast.set_angles(&model, &q);
+        let chunk = &model.chunks[0];
+        baseline(&mut || chain_rnea(&model, &mut base, &q, &qd, &qdd, chunk, true));
+        chain_rnea(&model, &mut fast, &q, &qd, &qdd, chunk, true);
         for (a, b) in base.tau.iter().zip(&fast.tau) {
             assert_eq!(a.re.to_bits(), b.re.to_bits());
             assert_eq!(bits(&a.eps), bits(&b.eps), "first order at {q:?}");

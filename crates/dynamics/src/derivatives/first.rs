@@ -2,7 +2,7 @@
 //! eq. (12)-(13), by one `Dual<f64, 12>` RNEA pass over `(q, qd)` (chunked for larger `n`)
 //! plus the f64 CRBA for `A = M`.
 
-use super::chain_pass::{self, CHUNK_JOINTS, chain_rnea, q_direction};
+use super::chain_pass::{self, chain_rnea};
 use super::seed::{FIRST_WIDTH, Tangent, chunks, seed1};
 use super::types::{Linearization, StateSpace};
 use crate::algorithm::{
@@ -54,20 +54,18 @@ impl Workspace {
         let n = self.n;
         let d = &mut self.deriv;
         if chain_pass::applies(model) {
-            d.chain.set_angles(q);
-            for j0 in chunks(n, CHUNK_JOINTS) {
-                chain_rnea(model, &mut d.chain, q, qd, qdd, j0);
-                // Column-major stores: direction 2 (j - j0) is column j of C, the next one of B
-                // (a whole column per inner loop: no index arithmetic per entry).
-                let cols = j0 * n..n.min(j0 + CHUNK_JOINTS) * n;
-                let c = &mut d.lin.c.as_mut_slice()[cols.clone()];
-                let b = &mut d.lin.b.as_mut_slice()[cols];
+            d.chain.set_angles(model, q);
+            for (at, chunk) in model.chunks.iter().enumerate() {
+                chain_rnea(model, &mut d.chain, q, qd, qdd, chunk, at == 0);
+                // Column-major stores: direction 2 p is column j of C for the chunk's p-th joint
+                // j, the next one of B (a whole column per inner loop).
                 for (tau, t) in d.lin.tau.iter_mut().zip(&d.chain.tau) {
                     *tau = t.re;
                 }
-                let columns = c.chunks_exact_mut(n).zip(b.chunks_exact_mut(n));
-                for (jj, (cj, bj)) in columns.enumerate() {
-                    let k = q_direction(j0 + jj, j0);
+                for (p, &j) in chunk.joints.iter().enumerate() {
+                    let k = 2 * p;
+                    let cj = &mut d.lin.c.as_mut_slice()[j * n..(j + 1) * n];
+                    let bj = &mut d.lin.b.as_mut_slice()[j * n..(j + 1) * n];
                     for ((ci, bi), t) in cj.iter_mut().zip(bj.iter_mut()).zip(&d.chain.tau) {
                         *ci = t.eps[k];
                         *bi = t.eps[k + 1];

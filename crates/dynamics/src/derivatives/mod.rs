@@ -24,6 +24,7 @@ mod tree_pass2;
 mod types;
 
 pub(crate) use buffers::DerivativeBuffers;
+pub(crate) use chain_pass::{Chunk, chunk_plan};
 pub use seed::{FIRST_WIDTH, HYPER_WIDTH, Hyper, Tangent};
 pub use tensor::Tensor3;
 pub(crate) use tree_pass2::{Plan as TreePlan, plan as tree_plan};

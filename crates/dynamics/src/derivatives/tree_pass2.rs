@@ -420,7 +420,7 @@ simd::dispatched! {
         let n = model.bodies.len();
         for (i, b) in model.bodies.iter().enumerate() {
             buf.rot[i] = match b.kind {
-                JointKind::Revolute => OneHot2::sin_cos(q[i]),
+                JointKind::Revolute => OneHot2::sin_cos(b.joint_angle(q[i])),
                 JointKind::Prismatic => (OneHot2::variable(q[i]), OneHot2::variable(q[i])),
             };
         }

@@ -15,11 +15,14 @@
 //! Only [`crate::Data::joint_frames`] and the fields of [`super::Body`] are expressed in the
 //! aligned frames.
 
-use super::Body;
+use super::{Body, JointKind};
 use crate::spatial::{Mat3, Transform, Vec3};
 
 /// An axis within this distance of a signed basis vector is that basis vector.
 const BASIS_TOLERANCE: f64 = 1e-12;
+/// Entries within this distance of `0` or `+-1` are those of a signed permutation up to
+/// round-off (the placements' own test, `spatial::sparse`).
+const SNAP: f64 = 4.0 * f64::EPSILON;
 
 /// The rotation `R` with `R e_z = axis` (columns: the new frame's `x`, `y`, `z` in the old
 /// frame): a signed permutation for a signed basis vector, else the smallest rotation.
@@ -85,9 +88,115 @@ pub(super) fn align_joint_frames(bodies: &mut [Body], tool_body: usize, tool: &m
     }
 }
 
+/// Moves into the joint angle the turn of each revolute joint's aligned placement about the
+/// joint's own axis, where that leaves a signed permutation ([`permutation_by_turn`]):
+/// `E Rz(q) = P Rz(q + offset)` with `P = E Rz(-offset)`, the link frame unchanged. URDF files
+/// write quarter turns as `rpy = 1.57079632679`, 4.9e-12 short of `pi/2`, about the joint's
+/// axis (the UR5's shoulder and wrist): their placements become exact signed permutations,
+/// and the chain kernels of signed-permutation placements apply.
+pub(super) fn move_turns_into_joints(bodies: &mut [Body]) {
+    for b in bodies.iter_mut().filter(|b| b.kind == JointKind::Revolute) {
+        if let Some((turn, p)) = permutation_by_turn(&b.placement.rotation) {
+            // P = E Rz(phi): E Rz(q) = P Rz(q - phi).
+            b.angle_offset -= turn.0[1][0].atan2(turn.0[0][0]);
+            b.placement = Transform::new(p, b.placement.translation);
+        }
+    }
+}
+
+/// For `E`, the rotation of an aligned joint frame in its aligned parent frame, that takes the
+/// joint axis `e_z` to a signed basis vector `b` of the parent frame: the turn `Rz(phi)` about
+/// the joint axis that makes `P = E Rz(phi)` a signed permutation, and `P` (columns `u`,
+/// `b x u`, `b`, with `u` the basis vector orthogonal to `b` nearest to `E e_x`, so the turn
+/// is at most an eighth of a turn). `None` where `E` already is one up to round-off, or `E e_z`
+/// is not a basis vector.
+fn permutation_by_turn(e: &Mat3<f64>) -> Option<(Mat3<f64>, Mat3<f64>)> {
+    let m = &e.0;
+    let snapped = |x: f64| x.abs() <= SNAP || (x.abs() - 1.0).abs() <= SNAP;
+    if m.iter().flatten().all(|&x| snapped(x)) {
+        return None;
+    }
+    let col = |j: usize| [m[0][j], m[1][j], m[2][j]];
+    let (x, y, z) = (col(0), col(1), col(2));
+    let kb = (0..3).max_by(|&a, &c| z[a].abs().total_cmp(&z[c].abs()))?;
+    let mut b = [0.0; 3];
+    b[kb] = z[kb].signum();
+    if (0..3).any(|k| (z[k] - b[k]).abs() > BASIS_TOLERANCE) {
+        return None;
+    }
+    let ku = (0..3)
+        .filter(|&k| k != kb)
+        .max_by(|&a, &c| x[a].abs().total_cmp(&x[c].abs()))?;
+    let sign = x[ku].signum();
+    let mut u = [0.0; 3];
+    u[ku] = sign;
+    // Rz(phi) e_x = (cos phi, sin phi, 0) and E Rz(phi) e_x = u: cos phi = u . E e_x,
+    // sin phi = u . E e_y (E orthonormal, u orthogonal to E e_z).
+    let (c, s) = (sign * x[ku], sign * y[ku]);
+    let h = c.hypot(s);
+    let (c, s) = (c / h, s / h);
+    let turn = Mat3([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]);
+    let v = [
+        b[1] * u[2] - b[2] * u[1],
+        b[2] * u[0] - b[0] * u[2],
+        b[0] * u[1] - b[1] * u[0],
+    ];
+    let p = Mat3([[u[0], v[0], b[0]], [u[1], v[1], b[1]], [u[2], v[2], b[2]]]);
+    let turned = *e * turn;
+    let close = (0..3).all(|i| (0..3).all(|j| (turned.0[i][j] - p.0[i][j]).abs() <= BASIS_TOLERANCE));
+    close.then_some((turn, p))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every signed permutation `P` of determinant 1 turned by `Rz(theta)` about the joint
+    /// axis: the turn found undoes it and gives a signed permutation with the same axis (`P`
+    /// itself within an eighth of a turn); a permutation is left alone, and so is a rotation
+    /// whose `E e_z` is not a basis vector.
+    #[test]
+    fn a_turn_about_the_axis_gives_the_permutation_back() {
+        let mut perms = Vec::new();
+        for col in [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]] {
+            for signs in 0..8 {
+                let mut m = [[0.0; 3]; 3];
+                for (i, &c) in col.iter().enumerate() {
+                    m[i][c] = if signs >> i & 1 == 1 { -1.0 } else { 1.0 };
+                }
+                let d = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+                    - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+                    + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+                if d > 0.0 {
+                    perms.push(Mat3(m));
+                }
+            }
+        }
+        assert_eq!(perms.len(), 24);
+        let z = Vec3([0.0, 0.0, 1.0]);
+        for p in &perms {
+            assert!(permutation_by_turn(p).is_none());
+            for theta in [1e-11, -4.9e-12, 0.3, -0.7, 0.78, 1.57079632679, 2.5, -3.1] {
+                let e = *p * Mat3::rotation(&z, theta);
+                let (turn, back) = permutation_by_turn(&e).expect("a turned permutation");
+                if theta.abs() < std::f64::consts::FRAC_PI_4 {
+                    assert_eq!(back, *p, "theta {theta}");
+                }
+                assert!(back.0.iter().flatten().all(|&x| x == 0.0 || x.abs() == 1.0));
+                assert_eq!(back.mul_vec(&z), p.mul_vec(&z), "theta {theta}");
+                let t = e * turn;
+                for i in 0..3 {
+                    for j in 0..3 {
+                        assert!((t.0[i][j] - back.0[i][j]).abs() < 1e-15, "theta {theta}");
+                    }
+                }
+                let phi = turn.0[1][0].atan2(turn.0[0][0]);
+                assert!(phi.abs() <= std::f64::consts::FRAC_PI_4 + 1e-12, "theta {theta}");
+            }
+            let tilted = *p * Mat3::rotation(&Vec3([1.0, 0.0, 0.0]), 0.2);
+            assert!(permutation_by_turn(&tilted).is_none());
+        }
+    }
 
     #[test]
     fn rotation_takes_z_onto_the_axis() {

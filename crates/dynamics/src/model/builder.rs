@@ -186,6 +186,7 @@ impl ModelBuilder {
                 kind: s.kind,
                 axis,
                 placement: s.placement,
+                angle_offset: 0.0,
                 inertia,
                 frame: s.frame,
                 actuator: s.actuator,
@@ -220,6 +221,7 @@ impl ModelBuilder {
             only_child_is_next: Vec::new(),
             subspace: Vec::new(),
             kernel: Kernel::Generic,
+            chunks: Vec::new(),
             tree_plan: Default::default(),
             central: None,
         };

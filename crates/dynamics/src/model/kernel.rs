@@ -9,8 +9,9 @@ use super::{JointKind, Model};
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kernel {
     /// A serial chain of at most 6 revolute joints whose placements (after the root's) are
-    /// signed permutations (every DH arm with twists in multiples of `pi/2`: the PUMA-560, the
-    /// UR5): the f64 chain kernels (`algorithm::rnea_chain`, `crba_chain`), the first-order
+    /// signed permutations (every DH arm with twists in multiples of `pi/2`, the PUMA-560; URDF
+    /// arms whose turns about the joint axes `Model::finish` moves into the angles, the UR5):
+    /// the f64 chain kernels (`algorithm::rnea_chain`, `crba_chain`), the first-order
     /// chain pass (`derivatives::chain_pass`) and the second-order chain pass
     /// (`derivatives::chain_pass2`).
     PermChain6,

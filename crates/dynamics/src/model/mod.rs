@@ -37,8 +37,14 @@ pub struct Body {
     /// Unit joint axis in the joint frame: `+z` once the model is built (every constructor
     /// aligns the joint frame with the axis given, see `Model`).
     pub axis: Vec3<f64>,
-    /// Placement of the joint frame in the parent joint frame at `q = 0` (`parentM_joint`).
+    /// Placement of the joint frame in the parent joint frame at `q = -angle_offset`
+    /// (`parentM_joint`).
     pub placement: Transform<f64>,
+    /// A revolute joint turns by `q + angle_offset` from its placement (0 for prismatic
+    /// joints, and where nothing was moved): a turn of the given placement about the joint's
+    /// own axis, moved into the joint when the model is built so that the placement becomes a
+    /// signed permutation (see `Model`).
+    pub angle_offset: f64,
     /// Spatial inertia of the link in the joint frame.
     pub inertia: Inertia<f64>,
     /// The link's own frame (e.g. the DH frame {i}) in the joint frame, for kinematics output.
@@ -49,13 +55,27 @@ pub struct Body {
     pub limits: JointLimits,
 }
 
+impl Body {
+    /// The angle a revolute joint turns by at coordinate `q`: `q + angle_offset`.
+    #[inline(always)]
+    pub fn joint_angle<S: crate::scalar::Real>(&self, q: S) -> S {
+        if self.angle_offset == 0.0 {
+            q
+        } else {
+            q + crate::scalar::cst::<S>(self.angle_offset)
+        }
+    }
+}
+
 /// An immutable fixed-base kinematic tree of revolute and prismatic joints, in topological
 /// order (parents before children). Build it with [`ModelBuilder`], [`DhModelBuilder`] or
 /// [`from_urdf_file`]; every constructor validates, and turns each joint frame so that its
 /// axis is `+z` (Pinocchio's `RZ` / `PZ` joints; the rotation folded into the placements, the
 /// inertias, the link frames and the tool), so the fields of [`Body`] and
 /// [`crate::Data::joint_frames`] are in those aligned frames; link frames, the tool frame and
-/// every joint-space quantity are as given.
+/// every joint-space quantity are as given. A placement's turn about its revolute joint's own
+/// axis is moved into the joint ([`Body::angle_offset`]) where that leaves a signed
+/// permutation, so a URDF quarter turn written `1.57079632679` gets the kernels of exact ones.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
     pub(crate) bodies: Vec<Body>,
@@ -81,6 +101,8 @@ pub struct Model {
     pub(crate) subspace: Vec<crate::algorithm::Subspace>,
     /// The kernels every entry point runs: the one dispatch point (derived in `finish`).
     pub(crate) kernel: Kernel,
+    /// The first-order chain pass's chunks of joints (derived in `finish`).
+    pub(crate) chunks: Vec<crate::derivatives::Chunk>,
     /// The second-order tree passes' plan (derived in `finish`; empty unless the kernel
     /// runs them).
     pub(crate) tree_plan: crate::derivatives::TreePlan,
@@ -173,6 +195,7 @@ impl Model {
     /// its axis ([`align`]), so every joint is about or along its frame's `z`.
     pub(crate) fn finish(mut self) -> Self {
         align::align_joint_frames(&mut self.bodies, self.tool_body, &mut self.tool);
+        align::move_turns_into_joints(&mut self.bodies);
         self.torque_limits = self.bodies.iter().map(|b| b.limits.torque).collect();
         self.velocity_limits = self.bodies.iter().map(|b| b.limits.velocity).collect();
         self.position_limits = self.bodies.iter().map(|b| b.limits.position).collect();
@@ -208,6 +231,7 @@ impl Model {
             .map(|b| CentralInertia::of(&b.inertia))
             .collect();
         self.kernel = Kernel::choose(&self);
+        self.chunks = crate::derivatives::chunk_plan(&self.bodies);
         self.tree_plan = match self.kernel.second() {
             SecondPass::Tree => crate::derivatives::tree_plan(&self),
             _ => Default::default(),
