@@ -14,6 +14,9 @@ pub struct Data<S> {
     pub(crate) joint: Vec<crate::algorithm::JointXf<S>>,
     /// `liMi(q)` folded for the f64 kernels (unused by other scalars).
     pub(crate) local: Vec<crate::algorithm::LocalXf>,
+    /// `[cos, sin]` of each revolute joint's angle, from the f64 tree RNEA's forward pass to
+    /// its backward pass.
+    pub(crate) cs: Vec<[f64; 2]>,
     /// ABA (f64): articulated inertias `I^A`, `U = I^A S` and `D = S^T U + armature`.
     pub(crate) art: Vec<crate::algorithm::ArtInertia>,
     pub(crate) aba_u: Vec<Force<f64>>,
@@ -46,6 +49,7 @@ impl<S: crate::Real> Data<S> {
             li_m_i: vec![Transform::identity(); n],
             joint: vec![crate::algorithm::JointXf::RevZ { c: S::one(), s: z }; n],
             local: vec![crate::algorithm::LocalXf::identity(); n],
+            cs: vec![[1.0, 0.0]; n],
             art: vec![crate::algorithm::ArtInertia::zeros(); n],
             aba_u: vec![Force::zeros(); n],
             aba_d: vec![0.0; n],

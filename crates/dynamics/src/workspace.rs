@@ -75,7 +75,7 @@ impl Workspace {
             let mut cs = [[0.0; 2]; algorithm::MAX_CHAIN];
             algorithm::rnea_chain(model, q, qd, Some(qdd), &mut self.data.tau, &mut cs);
         } else {
-            algorithm::rnea_f64(model, &mut self.data, q, Some(qd), Some(qdd), true, true);
+            algorithm::rnea_tree(model, &mut self.data, q, qd, qdd);
         }
         if !all_finite(&self.data.tau) {
             first_non_finite(&[("q", q), ("qd", qd), ("qdd", qdd)])?;

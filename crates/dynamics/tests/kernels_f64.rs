@@ -76,6 +76,36 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    /// The f64 inverse dynamics of trees whose placements are quarter turns (the signed
+    /// permutations of most URDF joints: the tree RNEA's permutation forms, revolute and
+    /// prismatic, next to general ones where a body keeps its random turn) against the
+    /// generic code.
+    #[test]
+    fn f64_inverse_dynamics_of_quarter_turn_trees((gens, smooth, q, qd, x) in cases(), keep in prop::collection::vec(prop::bool::weighted(0.2), 7)) {
+        let quarter = std::f64::consts::FRAC_PI_2;
+        let gens: Vec<Gen> = gens
+            .into_iter()
+            .zip(&keep)
+            .map(|(mut g, &keep)| {
+                if !keep {
+                    g.rpy = g.rpy.map(|a| (a / quarter).round() * quarter);
+                    g.axis_kind %= 2;
+                }
+                g
+            })
+            .collect();
+        let m = model(&gens, smooth);
+        let mut ws = Workspace::new(&m);
+        let mut d1 = Data::<D1>::new(&m);
+        let tau = ws.inverse_dynamics(&m, &q, &qd, &x).unwrap().to_vec();
+        let tau1 = real(algorithm::rnea(&m, &mut d1, &lift(&q), &lift(&qd), &lift(&x)).unwrap());
+        prop_assert!(rel(&tau, &tau1) < 1e-12, "rnea {:?} vs {:?}", tau, tau1);
+    }
+}
+
 #[test]
 fn aba_reports_a_singular_mass_matrix() {
     // A massless, inertia-free body: M = 0.
