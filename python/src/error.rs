@@ -19,12 +19,10 @@ pub fn model_error(e: ModelError) -> PyErr {
     }
 }
 
-/// A simulation error: `OSError` for i/o, else `ValueError`.
+/// A simulation error: `OSError` for a model file that cannot be read, else `ValueError`.
 pub fn sim_error(e: SimError) -> PyErr {
     match e {
-        SimError::Io { .. } | SimError::Model(ModelError::MissingFile { .. }) => {
-            PyOSError::new_err(e.to_string())
-        }
+        SimError::Model(ModelError::MissingFile { .. }) => PyOSError::new_err(e.to_string()),
         _ => value_error(e),
     }
 }

@@ -5,13 +5,14 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
-use dualtrack_cli::{eval, init};
-use dualtrack_sim::error::{Result, SimError};
+use dualtrack_cli::error::{CliError, Result};
+use dualtrack_cli::{atomic, eval, init, output, study_output};
+use dualtrack_sim::SimError;
 use dualtrack_sim::limits::Limits;
 use dualtrack_sim::provider::RobotProvider as _;
 use dualtrack_sim::robots::{ModelRobot, full_model_within};
 use dualtrack_sim::scenario::{MethodChoice, Scenario};
-use dualtrack_sim::{atomic, gains, montecarlo, output, study};
+use dualtrack_sim::{gains, montecarlo, study};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -135,9 +136,9 @@ fn print_out(text: &str) -> Result<()> {
     let mut out = std::io::stdout().lock();
     out.write_all(text.as_bytes())
         .and_then(|()| out.flush())
-        .map_err(|e| SimError::Io {
+        .map_err(|source| CliError::Io {
             path: "standard output".into(),
-            message: e.to_string(),
+            source,
         })
 }
 
@@ -232,11 +233,11 @@ fn run(cli: Cli) -> Result<()> {
             let pts = eval::parse_points(&text, m.dof())?;
             limits.check_eval_output("--input", pts.len(), m.dof(), second_order)?;
             let res = eval::evaluate(&m, &pts, second_order)?;
-            let mut json = serde_json::to_string(&res).map_err(|e| SimError::Io {
+            let mut json = serde_json::to_string(&res).map_err(|source| CliError::Json {
                 path: output
                     .as_ref()
                     .map_or("standard output".into(), |p| p.display().to_string()),
-                message: e.to_string(),
+                source,
             })?;
             json.push('\n');
             match output {
@@ -277,7 +278,7 @@ fn run(cli: Cli) -> Result<()> {
             seed,
             tolerance,
         } => {
-            montecarlo::check_outputs(&out)?;
+            study_output::check_outputs(&out)?;
             let s = load(&scenario, None)?;
             let robot = robot_of(&s)?;
             let opts = montecarlo::StudyOptions {
@@ -287,7 +288,7 @@ fn run(cli: Cli) -> Result<()> {
                 ..montecarlo::StudyOptions::default()
             };
             let res = montecarlo::run(&s, &robot, &opts)?;
-            montecarlo::write(&res, &out)?;
+            study_output::write(&res, &out)?;
             print_out(&montecarlo::summary(&res))?;
         }
     }

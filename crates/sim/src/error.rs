@@ -148,22 +148,6 @@ pub enum SimError {
         /// Actual length.
         got: usize,
     },
-    /// Reading or writing a file failed.
-    #[error("i/o error on {path}: {message}")]
-    Io {
-        /// The file.
-        path: String,
-        /// The operating system's message.
-        message: String,
-    },
-    /// Drawing a figure failed.
-    #[error("plot {path}: {message}")]
-    Plot {
-        /// The figure file.
-        path: String,
-        /// The backend's message.
-        message: String,
-    },
 }
 
 /// An inconsistent trajectory description.
@@ -320,8 +304,8 @@ impl SimError {
     }
 
     /// Whether this is a failure of the computation (dynamics, sweep, a worker thread), as
-    /// opposed to bad input, a file or a figure: the failures the study wraps with the
-    /// context they happened in ([`SimError::InGains`], [`SimError::InRun`]).
+    /// opposed to bad input: the failures the study wraps with the context they happened in
+    /// ([`SimError::InGains`], [`SimError::InRun`]).
     pub fn is_computation(&self) -> bool {
         matches!(
             self,
@@ -349,8 +333,8 @@ impl SimError {
     }
 
     /// Process exit code: 2 for bad user input (files that cannot be read, limits exceeded,
-    /// output names that collide included), 1 for failures of the computation and of writing
-    /// the outputs.
+    /// output names that collide included), 1 for failures of the computation (the program's
+    /// failed writes are its own errors, also 1).
     pub fn exit_code(&self) -> i32 {
         match self.root() {
             SimError::Invalid { .. }

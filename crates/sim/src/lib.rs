@@ -8,24 +8,21 @@
 //!
 //! The modules above take plain values (the gains: one [`gains::GainProblem`] and
 //! [`gains::GainProblem::solve`]); a [`scenario`] describes a whole [`study`] and builds its
-//! gain problem ([`scenario::Scenario::gain_problem`]). The `dualtrack` program is the crate
-//! `dualtrack-cli` on top of this one; the study's output folders and figures ([`output`],
-//! [`plots`], [`heatmap`], [`atomic`]) are still here. Errors are typed ([`SimError`]).
+//! gain problem ([`scenario::Scenario::gain_problem`]). Results are values (a
+//! [`study::StudyResult`], a [`montecarlo::StudyReport`] and its markdown table); the crate
+//! writes no file: the `dualtrack` program, the crate `dualtrack-cli` on top of this one, writes
+//! the output folders and draws the figures. Errors are typed ([`SimError`]).
 
-pub mod atomic;
 pub mod closed_loop;
 pub mod controller;
 pub mod costate;
 pub mod error;
 pub mod gains;
-pub mod heatmap;
 pub mod limits;
 pub mod metrics;
 pub mod model_dynamics;
 pub mod montecarlo;
 pub mod nominal;
-pub mod output;
-pub mod plots;
 pub mod provider;
 pub mod rng;
 pub mod robot;

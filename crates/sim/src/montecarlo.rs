@@ -15,17 +15,17 @@
 //! either drive (the clip is the identity there), so its clipping twin is not simulated again. A diverged case is recorded
 //! as such (time and joint); the statistics count them and take the error percentiles and the
 //! median RMS tracking error over the others.
+//!
+//! The study is a value ([`StudyReport`], serializable; its [`table`], [`markdown`] and
+//! [`summary`] as text); the program writes it as `study.json`, `study.md` and heat maps.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::atomic::{self, Kind, OutputSet};
 use crate::closed_loop::{Divergence, LoopOptions, simulate_recording};
 use crate::error::{Result, SimError};
-use crate::heatmap::{self, HeatPanel};
 use crate::limits::Limits;
 use crate::metrics;
 use crate::provider::RobotProvider;
@@ -442,86 +442,16 @@ pub fn summary(r: &StudyReport) -> String {
     )
 }
 
-/// The top-level entries of `study`'s output set.
-pub const STUDY_ENTRIES: [(&str, Kind); 3] = [
-    ("study.json", Kind::File),
-    ("study.md", Kind::File),
-    ("plots", Kind::Dir),
-];
-
-/// Refuses, before the study, an output folder that cannot take its files.
-pub fn check_outputs(dir: &Path) -> Result<()> {
-    atomic::check_set_target("--out", dir, &STUDY_ENTRIES)
-}
-
-/// The first `null` in a JSON tree, as a path (serde writes a non-finite number as `null`).
-fn first_null(v: &serde_json::Value, at: &str) -> Option<String> {
-    match v {
-        serde_json::Value::Null => Some(at.to_string()),
-        serde_json::Value::Array(a) => a
-            .iter()
-            .enumerate()
-            .find_map(|(i, x)| first_null(x, &format!("{at}[{i}]"))),
-        serde_json::Value::Object(o) => o
-            .iter()
-            .find_map(|(k, x)| first_null(x, &format!("{at}.{k}"))),
-        _ => None,
-    }
-}
-
-/// Writes `study.json`, `study.md` and `plots/robustness.{png,svg}` into `dir`, all or nothing
-/// ([`OutputSet`]).
-pub fn write(r: &StudyReport, dir: &Path) -> Result<()> {
-    let fail = |message: String| SimError::Io {
-        path: dir.join("study.json").display().to_string(),
-        message,
-    };
-    // The check runs on a tree of the report; the file keeps the fields in struct order.
-    let value = serde_json::to_value(r).map_err(|e| fail(e.to_string()))?;
-    if let Some(at) = first_null(&value, "study") {
-        return Err(fail(format!("{at} is not a finite number")));
-    }
-    let mut json = serde_json::to_string_pretty(r).map_err(|e| fail(e.to_string()))?;
-    json.push('\n');
-    let md = format!(
+/// `study.md`: the criterion, the wall time and the [`table`].
+pub fn markdown(r: &StudyReport) -> String {
+    format!(
         "# Robustness study: {}\n\nSeed {}, success = final position error < {} rad and no applied torque beyond the limits, with a linear drive and with a drive that clips at the limits (where the torque part holds by construction).\nWall time {:.1} s.\n\n{}",
         r.scenario,
         r.seed,
         r.tolerance,
         r.wall_time,
         table(r)
-    );
-    let panels: Vec<HeatPanel> = r
-        .stats
-        .iter()
-        .map(|c| HeatPanel {
-            title: format!(
-                "{}, drive {} ({:.0}% overall)",
-                c.controller,
-                drive_label(c.saturation),
-                100.0 * c.success_rate
-            ),
-            x_label: "initial disturbance d (rad)".into(),
-            y_label: "link mass factor".into(),
-            x_edges: r.disturbance_edges.clone(),
-            y_edges: r.mass_edges.clone(),
-            values: c.cell_success.clone(),
-        })
-        .collect();
-    let set = OutputSet::begin("--out", dir, &STUDY_ENTRIES)?;
-    set.build(|set| {
-        atomic::write(&set.path("study.json"), json.as_bytes())?;
-        atomic::write(&set.path("study.md"), md.as_bytes())?;
-        heatmap::save(
-            &set.path("plots").join("robustness"),
-            &format!(
-                "{}: success rate (payload 0-{} kg, friction random)",
-                r.scenario, 2
-            ),
-            &panels,
-        )
-    })?;
-    set.commit()
+    )
 }
 
 #[cfg(test)]
@@ -643,10 +573,8 @@ kd = [1e7]
         // The clipping drive bounds the wild torque at the limit: it no longer diverges.
         assert_eq!(stats("wild", true).diverged, 0);
         assert_eq!(stats("wild", true).within_limits_rate, 1.0);
-        let dir = std::env::temp_dir().join(format!("dualtrack-mc-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        write(&r, &dir).unwrap();
-        let text = std::fs::read_to_string(dir.join("study.json")).unwrap();
+        // What `study.json` holds: the report as serde writes it.
+        let text = serde_json::to_string_pretty(&r).unwrap();
         assert!(!text.contains("null"), "{text}");
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();
         // stats: ff linear, ff clipping, wild linear, wild clipping.
@@ -661,7 +589,7 @@ kd = [1e7]
             "{row}"
         );
         assert!(row.contains("| wild | clips at limits |"), "{row}");
-        let _ = std::fs::remove_dir_all(&dir);
+        assert!(markdown(&r).ends_with(&row));
     }
 
     /// The clipping drive's outcomes are those of a run with `saturation` on: simulated again
@@ -720,12 +648,5 @@ kd = [1e7]
                 assert!(o.saturation || !o.success, "{o:?}");
             }
         }
-    }
-
-    #[test]
-    fn a_null_is_found_where_it_is() {
-        let v = serde_json::json!({"a": [1.0, {"b": null}]});
-        assert_eq!(first_null(&v, "x").as_deref(), Some("x.a[1].b"));
-        assert_eq!(first_null(&serde_json::json!([1, "s"]), "x"), None);
     }
 }

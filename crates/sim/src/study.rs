@@ -318,7 +318,7 @@ mod tests {
         }
     }
 
-    pub(crate) const TWO_JOINTS: &str = r#"
+    const TWO_JOINTS: &str = r#"
 name = "two_pendulums"
 [robot]
 name = "test"
@@ -359,7 +359,7 @@ name = "opt"
 "#;
 
     #[test]
-    fn study_runs_every_case_and_writes_outputs() {
+    fn study_runs_every_case_and_feedback_beats_feedforward() {
         let s = Scenario::from_toml(TWO_JOINTS).unwrap();
         let res = run_study(&s, &TwoPendulums, false).unwrap();
         assert_eq!(res.runs.len(), 2 * 2 * 4);
@@ -382,32 +382,5 @@ name = "opt"
             get("opt", "friction", 0.3).rms_position_error
                 < get("ff", "friction", 0.3).rms_position_error
         );
-        let dir = std::env::temp_dir().join(format!("dualtrack-study-{}", std::process::id()));
-        crate::output::write_all(&res, &dir).unwrap();
-        let text = std::fs::read_to_string(dir.join("metrics.json")).unwrap();
-        let back: crate::metrics::MetricsFile = serde_json::from_str(&text).unwrap();
-        assert_eq!(back.runs.len(), 16);
-        for f in ["position", "velocity", "torque", "error_norm", "gains_k1"] {
-            assert!(dir.join("plots").join(format!("{f}.png")).is_file(), "{f}");
-            assert!(dir.join("plots").join(format!("{f}.svg")).is_file(), "{f}");
-        }
-        let csv = std::fs::read_to_string(dir.join("timeseries/nominal_d0.3_opt.csv")).unwrap();
-        assert!(csv.starts_with("t,q1,q2,qd1,qd2,q_des1"));
-        assert_eq!(csv.lines().count(), 1 + 201);
-        // No temporary files are left behind.
-        let leftovers = std::fs::read_dir(dir.join("plots"))
-            .unwrap()
-            .filter(|e| {
-                e.as_ref()
-                    .unwrap()
-                    .file_name()
-                    .to_string_lossy()
-                    .starts_with(".tmp")
-            })
-            .count();
-        assert_eq!(leftovers, 0);
-        if std::env::var_os("DUALTRACK_KEEP_TEST_OUTPUT").is_none() {
-            let _ = std::fs::remove_dir_all(&dir);
-        }
     }
 }

@@ -4,6 +4,7 @@
 //! plots' legends, every other run completes, and no number in the JSON is null. The same for
 //! `dualtrack study`'s cases and statistics.
 
+use dualtrack_cli::{output, study_output};
 use dualtrack_sim::metrics::MetricsFile;
 use dualtrack_sim::montecarlo::{self, StudyOptions};
 use dualtrack_sim::robots::ModelRobot;
@@ -56,7 +57,7 @@ fn a_diverging_controller_is_recorded_and_the_other_runs_complete() {
     assert!(opt.final_position_error < 1e-6, "{opt:?}");
 
     let dir = tmp("run");
-    dualtrack_sim::output::write_all(&res, &dir).unwrap();
+    output::write_all(&res, &dir).unwrap();
     let json = std::fs::read_to_string(dir.join("metrics.json")).unwrap();
     assert!(!json.contains("null"), "{json}");
     let back: MetricsFile = serde_json::from_str(&json).unwrap();
@@ -127,7 +128,7 @@ fn the_monte_carlo_study_counts_diverged_cases_without_null() {
         assert!(o.final_position_error.is_none() && !o.success);
     }
     let dir = tmp("study");
-    montecarlo::write(&report, &dir).unwrap();
+    study_output::write(&report, &dir).unwrap();
     let json = std::fs::read_to_string(dir.join("study.json")).unwrap();
     assert!(!json.contains("null"), "{json}");
     assert!(json.contains("\"diverged\""));

@@ -12,7 +12,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::atomic;
-use crate::error::{Result, SimError};
+use crate::error::{CliError, Result};
 
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
@@ -213,7 +213,7 @@ pub(crate) fn save_png_and_svg(
         let tmp = atomic::temp_path(&path);
         if let Err(message) = render(&tmp, ext == "png") {
             let _ = std::fs::remove_file(&tmp);
-            return Err(SimError::Plot {
+            return Err(CliError::Plot {
                 path: path.display().to_string(),
                 message,
             });

@@ -5,12 +5,19 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::error::{Result, SimError};
+use dualtrack_sim::SimError;
 
-fn io(path: &Path, e: std::io::Error) -> SimError {
-    SimError::Io {
+use crate::error::{CliError, Result};
+
+/// An output target that cannot be one: bad input, named by its option.
+fn invalid(key: &str, message: String) -> CliError {
+    SimError::invalid(key, message).into()
+}
+
+fn io(path: &Path, source: std::io::Error) -> CliError {
+    CliError::Io {
         path: path.display().to_string(),
-        message: e.to_string(),
+        source,
     }
 }
 
@@ -29,9 +36,10 @@ pub fn ensure_parent(path: &Path) -> Result<()> {
     if let Some(p) = path.parent()
         && !p.as_os_str().is_empty()
     {
-        std::fs::create_dir_all(p).map_err(|e| SimError::Io {
+        std::fs::create_dir_all(p).map_err(|source| CliError::CreateFolder {
             path: path.display().to_string(),
-            message: format!("cannot create its folder {}: {e}", p.display()),
+            folder: p.display().to_string(),
+            source,
         })?;
     }
     Ok(())
@@ -56,10 +64,7 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
 /// existing directory, or a parent that exists and is not a directory.
 pub fn check_file_target(key: &str, path: &Path) -> Result<()> {
     if path.is_dir() {
-        return Err(SimError::invalid(
-            key,
-            format!("{} is a directory", path.display()),
-        ));
+        return Err(invalid(key, format!("{} is a directory", path.display())));
     }
     check_parents(key, path)
 }
@@ -70,7 +75,7 @@ fn check_parents(key: &str, path: &Path) -> Result<()> {
     while let Some(p) = up.filter(|p| !p.as_os_str().is_empty()) {
         if p.exists() {
             if !p.is_dir() {
-                return Err(SimError::invalid(
+                return Err(invalid(
                     key,
                     format!("{}: {} is not a directory", path.display(), p.display()),
                 ));
@@ -96,7 +101,7 @@ pub enum Kind {
 /// kind (a file `plots` where the set writes a folder).
 pub fn check_set_target(key: &str, target: &Path, entries: &[(&str, Kind)]) -> Result<()> {
     if target.exists() && !target.is_dir() {
-        return Err(SimError::invalid(
+        return Err(invalid(
             key,
             format!("{} is not a directory", target.display()),
         ));
@@ -109,7 +114,7 @@ pub fn check_set_target(key: &str, target: &Path, entries: &[(&str, Kind)]) -> R
             Kind::Dir => p.exists() && !p.is_dir(),
         };
         if clash {
-            return Err(SimError::invalid(
+            return Err(invalid(
                 key,
                 format!(
                     "{} exists and is not a {}",
@@ -179,17 +184,7 @@ impl OutputSet {
             self.target.display().to_string(),
         );
         let place = |p: String| p.replace(&staged, &target);
-        write(self).map_err(|e| match e {
-            SimError::Io { path, message } => SimError::Io {
-                path: place(path),
-                message: place(message),
-            },
-            SimError::Plot { path, message } => SimError::Plot {
-                path: place(path),
-                message: place(message),
-            },
-            e => e,
-        })
+        write(self).map_err(|e| e.map_paths(place))
     }
 
     /// Moves the staged entries into place. A new target is one rename; into an existing one,

@@ -4,10 +4,10 @@
 
 use std::collections::BTreeSet;
 
-use dualtrack::sim::output;
-use dualtrack::sim::robots::ModelRobot;
-use dualtrack::sim::scenario::{ControllerSpec, Scenario};
-use dualtrack::sim::study::run_study;
+use dualtrack_cli::output;
+use dualtrack_sim::robots::ModelRobot;
+use dualtrack_sim::scenario::{ControllerSpec, Scenario};
+use dualtrack_sim::study::run_study;
 use serde_json::Value;
 
 fn short_scenario() -> Scenario {
@@ -115,7 +115,7 @@ fn short_study_converges_and_writes_every_output() {
 #[test]
 fn discrete_sweep_gains_also_meet_the_terminal_constraint() {
     let mut s = short_scenario();
-    s.cost.method = dualtrack::sim::scenario::MethodChoice::Discrete;
+    s.cost.method = dualtrack_sim::scenario::MethodChoice::Discrete;
     s.disturbances.magnitudes = vec![0.2];
     s.controllers
         .retain(|c| matches!(c, ControllerSpec::Optimal { .. }));

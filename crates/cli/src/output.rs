@@ -8,21 +8,23 @@ use std::path::Path;
 
 use std::collections::HashMap;
 
+use dualtrack_sim::SimError;
+use dualtrack_sim::limits::Limits;
+use dualtrack_sim::metrics::{self, MetricsFile};
+use dualtrack_sim::scenario::{Scenario, SweepMethod};
+use dualtrack_sim::study::{RunResult, StudyResult};
+
 use crate::atomic::{self, Kind, OutputSet};
-use crate::error::{Result, SimError};
-use crate::limits::Limits;
-use crate::metrics::{self, MetricsFile};
+use crate::error::{CliError, Result};
 use crate::plots::{Figure, Panel, Series};
-use crate::scenario::{Scenario, SweepMethod};
-use crate::study::{RunResult, StudyResult};
 
 /// At most this many rows per time-series CSV (every `stride`-th tick, last tick included).
 pub const CSV_MAX_ROWS: usize = 501;
 
 fn json<T: serde::Serialize>(v: &T) -> Result<Vec<u8>> {
-    let mut s = serde_json::to_string_pretty(v).map_err(|e| SimError::Io {
+    let mut s = serde_json::to_string_pretty(v).map_err(|source| CliError::Json {
         path: "json".into(),
-        message: e.to_string(),
+        source,
     })?;
     s.push('\n');
     Ok(s.into_bytes())
@@ -93,7 +95,8 @@ pub fn check_run_outputs(s: &Scenario, dir: &Path) -> Result<()> {
                             "{what:?} makes the CSV name {name:?} {} bytes long, more than {MAX_STEM_BYTES}",
                             name.len()
                         ),
-                    ));
+                    )
+                    .into());
                 }
                 if let Some(&(i0, k0, j0)) = seen.get(&name.to_lowercase()) {
                     let key = if i0 == usize::MAX || j0 != j {
@@ -120,7 +123,8 @@ pub fn check_run_outputs(s: &Scenario, dir: &Path) -> Result<()> {
                             c.name(),
                             p.name
                         ),
-                    ));
+                    )
+                    .into());
                 }
                 seen.insert(name.to_lowercase(), (i, k, j));
             }
