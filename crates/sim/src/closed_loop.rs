@@ -21,7 +21,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::controller::Controller;
-use crate::error::{Result, SimError, describe_named};
+use crate::error::{DivergenceKind, Result, SimError, describe_named};
 use crate::nominal::Nominal;
 use crate::rng::Gaussian;
 use crate::robot::RobotDynamics;
@@ -248,11 +248,7 @@ fn check_state(x: &[f64], t: f64, opts: &LoopOptions) -> Result<()> {
         };
         let v = x[i];
         if !v.is_finite() || v.abs() > lim {
-            let what = format!(
-                "{} {} = {v}",
-                if v.is_finite() { "huge" } else { "non-finite" },
-                if is_pos { "position" } else { "velocity" }
-            );
+            let what = DivergenceKind::of_state(is_pos, v);
             return Err(SimError::Diverged { t, joint, what });
         }
     }
@@ -317,7 +313,11 @@ pub fn simulate_recording(
     let what =
         match out {
             Ok(()) => return Ok(tr),
-            Err(SimError::Diverged { t, joint, what }) => Divergence { t, joint, what },
+            Err(SimError::Diverged { t, joint, what }) => Divergence {
+                t,
+                joint,
+                what: what.to_string(),
+            },
             Err(
                 SimError::Dynamics { joint, source } | SimError::StepFailed { joint, source, .. },
             ) if plant.dof() == n => failed(&tr, describe_named(&source, joint.as_deref())),
@@ -387,7 +387,9 @@ fn run_loop(
             return Err(SimError::Diverged {
                 t,
                 joint: i + 1,
-                what: format!("controller {} gave a non-finite torque", controller.name()),
+                what: DivergenceKind::NonFiniteTorque {
+                    controller: controller.name().to_owned(),
+                },
             });
         }
         if opts.saturation {

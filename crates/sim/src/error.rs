@@ -33,14 +33,14 @@ pub enum SimError {
     #[error("trajectory: {0}")]
     Trajectory(#[from] TrajectoryError),
     /// The closed-loop simulation diverged.
-    #[error("simulation diverged at t = {t:.6} s, joint {joint} ({what})")]
+    #[error("{}", diverged_message(.t, .joint, .what, None))]
     Diverged {
         /// Simulation time at which the state became non-finite or huge.
         t: f64,
         /// Joint index (1-based, as in the paper).
         joint: usize,
-        /// What was wrong (non-finite position, huge velocity, ...).
-        what: String,
+        /// What was wrong.
+        what: DivergenceKind,
     },
     /// The dynamics failed in a step of the closed loop (a singular mass matrix, a non-finite
     /// acceleration): the simulation cannot go on from time `t`.
@@ -115,7 +115,7 @@ pub enum SimError {
         source: Box<SimError>,
     },
     /// A failure of one closed-loop run, naming its controller, plant and disturbance.
-    #[error("{source}; controller `{controller}`, plant `{plant}`, d = {d}")]
+    #[error("{}", in_run_message(.source, .controller, .plant, .d))]
     InRun {
         /// The controller's name.
         controller: String,
@@ -148,6 +148,85 @@ pub enum SimError {
         /// Actual length.
         got: usize,
     },
+}
+
+/// What diverged in a closed-loop run (the state is checked at every step end, the torque at
+/// every controller tick).
+#[derive(Debug, Clone, PartialEq)]
+pub enum DivergenceKind {
+    /// A position that is not finite.
+    NonFinitePosition {
+        /// The position, rad.
+        value: f64,
+    },
+    /// A position beyond the loop's bound (`LoopOptions::max_position`).
+    HugePosition {
+        /// The position, rad.
+        value: f64,
+    },
+    /// A velocity that is not finite.
+    NonFiniteVelocity {
+        /// The velocity, rad/s.
+        value: f64,
+    },
+    /// A velocity beyond the loop's bound (`LoopOptions::max_velocity`).
+    HugeVelocity {
+        /// The velocity, rad/s.
+        value: f64,
+    },
+    /// The controller's torque is not finite.
+    NonFiniteTorque {
+        /// The controller's name.
+        controller: String,
+    },
+}
+
+impl DivergenceKind {
+    /// A state coordinate `value` out of bounds: a position or a velocity, non-finite or huge.
+    pub fn of_state(position: bool, value: f64) -> Self {
+        match (position, value.is_finite()) {
+            (true, false) => DivergenceKind::NonFinitePosition { value },
+            (true, true) => DivergenceKind::HugePosition { value },
+            (false, false) => DivergenceKind::NonFiniteVelocity { value },
+            (false, true) => DivergenceKind::HugeVelocity { value },
+        }
+    }
+}
+
+impl fmt::Display for DivergenceKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            DivergenceKind::NonFinitePosition { value } => {
+                write!(f, "non-finite position = {value}")
+            }
+            DivergenceKind::HugePosition { value } => write!(f, "huge position = {value}"),
+            DivergenceKind::NonFiniteVelocity { value } => {
+                write!(f, "non-finite velocity = {value}")
+            }
+            DivergenceKind::HugeVelocity { value } => write!(f, "huge velocity = {value}"),
+            DivergenceKind::NonFiniteTorque { controller } => {
+                write!(f, "controller {controller} gave a non-finite torque")
+            }
+        }
+    }
+}
+
+/// [`SimError::Diverged`]'s message; the run it happened in, when known, inside the
+/// parenthesis that says what diverged.
+fn diverged_message(t: &f64, joint: &usize, what: &DivergenceKind, run: Option<&str>) -> String {
+    match run {
+        Some(run) => format!("simulation diverged at t = {t:.6} s, joint {joint} ({what}; {run})"),
+        None => format!("simulation diverged at t = {t:.6} s, joint {joint} ({what})"),
+    }
+}
+
+/// [`SimError::InRun`]'s message: the failure, then the run.
+fn in_run_message(source: &SimError, controller: &str, plant: &str, d: &f64) -> String {
+    let run = format!("controller `{controller}`, plant `{plant}`, d = {d}");
+    match source {
+        SimError::Diverged { t, joint, what } => diverged_message(t, joint, what, Some(&run)),
+        e => format!("{e}; {run}"),
+    }
 }
 
 /// An inconsistent trajectory description.
@@ -506,6 +585,26 @@ mod tests {
              joint `shoulder`; controller `optimal`, plant `nominal`, d = 0.1"
         );
         assert!(matches!(e, SimError::InRun { d: 0.1, .. }));
+        // A divergence names the run where it says what diverged.
+        let diverged = SimError::Diverged {
+            t: 0.0,
+            joint: 2,
+            what: DivergenceKind::of_state(true, 1e9),
+        };
+        let e = crate::study::in_run(diverged, "pd", "nominal", 1e9);
+        assert_eq!(
+            one_line(&e),
+            "simulation diverged at t = 0.000000 s, joint 2 (huge position = 1000000000; \
+             controller `pd`, plant `nominal`, d = 1000000000)"
+        );
+        assert!(matches!(
+            e.root(),
+            SimError::Diverged {
+                what: DivergenceKind::HugePosition { .. },
+                ..
+            }
+        ));
+        assert_eq!(e.exit_code(), 1);
         // Input errors are not wrapped: they already name their key.
         let e = crate::study::in_sweep(
             SimError::invalid("cost.r_diag", "bad"),

@@ -100,21 +100,17 @@ pub fn in_sweep(e: SimError, method: impl std::fmt::Debug) -> SimError {
     }
 }
 
-/// A failure of one closed-loop run, naming its controller, plant and disturbance.
+/// A failure of one closed-loop run, naming its controller, plant and disturbance: a failed
+/// computation, or a divergence that is an error (from the initial state, before any step).
 pub(crate) fn in_run(e: SimError, controller: &str, plant: &str, d: f64) -> SimError {
-    match e {
-        SimError::Diverged { t, joint, what } => SimError::Diverged {
-            t,
-            joint,
-            what: format!("{what}; controller `{controller}`, plant `{plant}`, d = {d}"),
-        },
-        e if e.is_computation() => SimError::InRun {
-            controller: controller.to_owned(),
-            plant: plant.to_owned(),
-            d,
-            source: Box::new(e),
-        },
-        e => e,
+    if !e.is_computation() && !matches!(e, SimError::Diverged { .. }) {
+        return e;
+    }
+    SimError::InRun {
+        controller: controller.to_owned(),
+        plant: plant.to_owned(),
+        d,
+        source: Box::new(e),
     }
 }
 
