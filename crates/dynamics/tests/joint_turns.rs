@@ -34,7 +34,10 @@ fn link() -> impl Strategy<Value = Link> {
         (prop::array::uniform3(0u8..4), -3.2..3.2f64),
         prop::array::uniform3(-0.5..0.5f64),
         (0.1..4.0f64, prop::array::uniform3(-0.3..0.3f64)),
-        (prop::array::uniform3(0.01..0.3f64), prop::array::uniform3(0.0..0.3f64)),
+        (
+            prop::array::uniform3(0.01..0.3f64),
+            prop::array::uniform3(0.0..0.3f64),
+        ),
     )
         .prop_map(
             |((parent, prismatic, axis), (quarters, turn), xyz, (mass, com), (moments, act))| {
@@ -109,14 +112,20 @@ fn arm(links: &[Link], turned: bool, chain: bool) -> Model {
 /// Largest `|a - b|` over `max(1, max |b|)`.
 fn rel(a: &[f64], b: &[f64]) -> f64 {
     let scale = b.iter().fold(1.0f64, |m, y| m.max(y.abs()));
-    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
 }
 
 type Case = (Vec<Link>, bool, [Vec<f64>; 3]);
 
 fn cases() -> impl Strategy<Value = Case> {
-    (prop::collection::vec(link(), 1..=9), prop::bool::weighted(0.7)).prop_flat_map(
-        |(links, chain)| {
+    (
+        prop::collection::vec(link(), 1..=9),
+        prop::bool::weighted(0.7),
+    )
+        .prop_flat_map(|(links, chain)| {
             let n = links.len();
             let v = move |r: f64| prop::collection::vec(-r..r, n);
             (
@@ -124,8 +133,7 @@ fn cases() -> impl Strategy<Value = Case> {
                 Just(chain),
                 (v(1.5), v(2.0), v(3.0)).prop_map(|(a, b, c)| [a, b, c]),
             )
-        },
-    )
+        })
 }
 
 proptest! {

@@ -172,7 +172,10 @@ pub(crate) fn rnea_chain(
     // Every joint's `sin_cos` first, two at a time.
     let mut j = 0;
     while j + 1 < n {
-        let angles = [bodies[j].joint_angle(q[j]), bodies[j + 1].joint_angle(q[j + 1])];
+        let angles = [
+            bodies[j].joint_angle(q[j]),
+            bodies[j + 1].joint_angle(q[j + 1]),
+        ];
         let [(s0, c0), (s1, c1)] = sin_cos2(angles);
         cs[j] = [c0, s0];
         cs[j + 1] = [c1, s1];

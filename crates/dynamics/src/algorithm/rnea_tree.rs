@@ -41,7 +41,12 @@ fn lanes(x: &Vec3<f64>, y: &Vec3<f64>) -> Lanes {
 /// `(R, t + R z q)` of a prismatic one (`c = 1, s = 0`, `shift = q`; the third column of `R`
 /// is `+-1` in row `Z` only).
 #[inline(always)]
-fn perm<const Z: usize>(placement: &Transform<f64>, c: f64, s: f64, shift: Option<f64>) -> RzPerm<Z> {
+fn perm<const Z: usize>(
+    placement: &Transform<f64>,
+    c: f64,
+    s: f64,
+    shift: Option<f64>,
+) -> RzPerm<Z> {
     let mut x = RzPerm::<Z>::new(placement, c, s);
     if let Some(q) = shift {
         x.t[Z] += x.ez * q;
@@ -51,7 +56,14 @@ fn perm<const Z: usize>(placement: &Transform<f64>, c: f64, s: f64, shift: Optio
 
 /// The parent's `(w, l)` lanes into the joint frame through a signed-permutation placement.
 #[inline(always)]
-fn perm_inv(z: usize, p: &Transform<f64>, cs: [f64; 2], shift: Option<f64>, w: Lanes, l: Lanes) -> (Lanes, Lanes) {
+fn perm_inv(
+    z: usize,
+    p: &Transform<f64>,
+    cs: [f64; 2],
+    shift: Option<f64>,
+    w: Lanes,
+    l: Lanes,
+) -> (Lanes, Lanes) {
     let [c, s] = cs;
     match z {
         0 => perm::<0>(p, c, s, shift).act_inv_motion(w, l),
@@ -62,7 +74,13 @@ fn perm_inv(z: usize, p: &Transform<f64>, cs: [f64; 2], shift: Option<f64>, w: L
 
 /// A force into the parent frame through a signed-permutation placement.
 #[inline(always)]
-fn perm_force(z: usize, p: &Transform<f64>, cs: [f64; 2], shift: Option<f64>, f: &Force6) -> Force6 {
+fn perm_force(
+    z: usize,
+    p: &Transform<f64>,
+    cs: [f64; 2],
+    shift: Option<f64>,
+    f: &Force6,
+) -> Force6 {
     let [c, s] = cs;
     match z {
         0 => act_force(&perm::<0>(p, c, s, shift), f),
@@ -102,7 +120,14 @@ fn dense_force(x: &LocalXf, f: &Force6) -> Force6 {
     let r = [row(0), row(1), row(2)];
     let (en, fl) = (lane(&r, 0), lane(&r, 1));
     let tf = cross(x.t.0, fl);
-    [en[0] + tf[0], en[1] + tf[1], en[2] + tf[2], fl[0], fl[1], fl[2]]
+    [
+        en[0] + tf[0],
+        en[1] + tf[1],
+        en[2] + tf[2],
+        fl[0],
+        fl[1],
+        fl[2],
+    ]
 }
 
 /// `v += z qd` (linear), `a += z qdd + v x (0, z qd)` for a prismatic joint along z, as
@@ -123,7 +148,10 @@ pub(crate) fn rnea_tree(model: &Model, data: &mut Data<f64>, q: &[f64], qd: &[f6
     let n = model.dof();
     let bodies = &model.bodies[..n];
     let (kinds, xf) = (&model.subspace[..n], &model.xf[..n]);
-    debug_assert!(kinds.iter().all(|&k| k != Subspace::Rev), "joint frames aligned");
+    debug_assert!(
+        kinds.iter().all(|&k| k != Subspace::Rev),
+        "joint frames aligned"
+    );
     let zero = Vec3::zeros();
     let (w0, l0) = (lanes(&zero, &zero), lanes(&zero, &(-model.gravity)));
     for (i, b) in bodies.iter().enumerate() {

@@ -143,7 +143,8 @@ fn permutation_by_turn(e: &Mat3<f64>) -> Option<(Mat3<f64>, Mat3<f64>)> {
     ];
     let p = Mat3([[u[0], v[0], b[0]], [u[1], v[1], b[1]], [u[2], v[2], b[2]]]);
     let turned = *e * turn;
-    let close = (0..3).all(|i| (0..3).all(|j| (turned.0[i][j] - p.0[i][j]).abs() <= BASIS_TOLERANCE));
+    let close =
+        (0..3).all(|i| (0..3).all(|j| (turned.0[i][j] - p.0[i][j]).abs() <= BASIS_TOLERANCE));
     close.then_some((turn, p))
 }
 
@@ -158,7 +159,14 @@ mod tests {
     #[test]
     fn a_turn_about_the_axis_gives_the_permutation_back() {
         let mut perms = Vec::new();
-        for col in [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]] {
+        for col in [
+            [0, 1, 2],
+            [0, 2, 1],
+            [1, 0, 2],
+            [1, 2, 0],
+            [2, 0, 1],
+            [2, 1, 0],
+        ] {
             for signs in 0..8 {
                 let mut m = [[0.0; 3]; 3];
                 for (i, &c) in col.iter().enumerate() {
@@ -191,7 +199,10 @@ mod tests {
                     }
                 }
                 let phi = turn.0[1][0].atan2(turn.0[0][0]);
-                assert!(phi.abs() <= std::f64::consts::FRAC_PI_4 + 1e-12, "theta {theta}");
+                assert!(
+                    phi.abs() <= std::f64::consts::FRAC_PI_4 + 1e-12,
+                    "theta {theta}"
+                );
             }
             let tilted = *p * Mat3::rotation(&Vec3([1.0, 0.0, 0.0]), 0.2);
             assert!(permutation_by_turn(&tilted).is_none());
