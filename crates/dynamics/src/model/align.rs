@@ -157,6 +157,8 @@ mod tests {
     /// itself within an eighth of a turn); a permutation is left alone, and so is a rotation
     /// whose `E e_z` is not a basis vector.
     #[test]
+    // `1.57079632679` is the URDF literal of a quarter turn (4.9e-12 short of pi/2), on purpose.
+    #[allow(clippy::approx_constant)]
     fn a_turn_about_the_axis_gives_the_permutation_back() {
         let mut perms = Vec::new();
         for col in [
