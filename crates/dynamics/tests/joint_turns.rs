@@ -59,7 +59,7 @@ fn link() -> impl Strategy<Value = Link> {
 
 fn axis(k: usize) -> [f64; 3] {
     let mut a = [0.0; 3];
-    a[k / 2] = if k % 2 == 0 { 1.0 } else { -1.0 };
+    a[k / 2] = if k.is_multiple_of(2) { 1.0 } else { -1.0 };
     a
 }
 
