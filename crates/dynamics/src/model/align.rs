@@ -16,13 +16,10 @@
 //! aligned frames.
 
 use super::{Body, JointKind};
-use crate::spatial::{Mat3, Transform, Vec3};
+use crate::spatial::{ConstXf, Mat3, Transform, Vec3};
 
 /// An axis within this distance of a signed basis vector is that basis vector.
 const BASIS_TOLERANCE: f64 = 1e-12;
-/// Entries within this distance of `0` or `+-1` are those of a signed permutation up to
-/// round-off (the placements' own test, `spatial::sparse`).
-const SNAP: f64 = 4.0 * f64::EPSILON;
 
 /// The rotation `R` with `R e_z = axis` (columns: the new frame's `x`, `y`, `z` in the old
 /// frame): a signed permutation for a signed basis vector, else the smallest rotation.
@@ -111,11 +108,11 @@ pub(super) fn move_turns_into_joints(bodies: &mut [Body]) {
 /// is at most an eighth of a turn). `None` where `E` already is one up to round-off, or `E e_z`
 /// is not a basis vector.
 fn permutation_by_turn(e: &Mat3<f64>) -> Option<(Mat3<f64>, Mat3<f64>)> {
-    let m = &e.0;
-    let snapped = |x: f64| x.abs() <= SNAP || (x.abs() - 1.0).abs() <= SNAP;
-    if m.iter().flatten().all(|&x| snapped(x)) {
+    // The placements' own test of a signed permutation up to round-off.
+    if ConstXf::new(&Transform::from_rotation(*e)).is_permutation() {
         return None;
     }
+    let m = &e.0;
     let col = |j: usize| [m[0][j], m[1][j], m[2][j]];
     let (x, y, z) = (col(0), col(1), col(2));
     let kb = (0..3).max_by(|&a, &c| z[a].abs().total_cmp(&z[c].abs()))?;
