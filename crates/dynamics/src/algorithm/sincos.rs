@@ -56,13 +56,23 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     let z = r * r;
     let s = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
     let c = 1.0 - 0.5 * z + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
-    // x = k pi/2 + r: rotate (sin r, cos r) by k quarter turns.
-    match quadrant {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    turn(s, c, quadrant)
+}
+
+/// `(sin x, cos x)` from `(s, c) = (sin r, cos r)`, `x = k pi/2 + r`, `quadrant = k mod 4`:
+/// `(s, c)`, `(c, -s)`, `(-s, -c)`, `(-c, s)`, by bit masks rather than a jump on the quadrant
+/// (joint angles spread over a few quadrants: a jump table was often mispredicted).
+#[inline(always)]
+fn turn(s: f64, c: f64, quadrant: u64) -> (f64, f64) {
+    let swap = 0u64.wrapping_sub(quadrant & 1);
+    let (s, c) = (s.to_bits(), c.to_bits());
+    let (sin, cos) = ((s & !swap) | (c & swap), (c & !swap) | (s & swap));
+    let sin_sign = ((quadrant >> 1) & 1) << 63;
+    let cos_sign = ((quadrant ^ (quadrant >> 1)) & 1) << 63;
+    (
+        f64::from_bits(sin ^ sin_sign),
+        f64::from_bits(cos ^ cos_sign),
+    )
 }
 
 /// [`sin_cos`] of two angles at once, the reduction and both polynomials on the two lanes of
@@ -85,21 +95,25 @@ pub(crate) fn sin_cos2(x: [f64; 2]) -> [(f64, f64); 2] {
     let sv = r + r * z * ps;
     let pc = sp(C1) + z * (sp(C2) + z * (sp(C3) + z * (sp(C4) + z * (sp(C5) + z * sp(C6)))));
     let cv = (sp(1.0) - sp(0.5) * z) + z * z * pc;
-    let turn = |lane: usize| {
-        let (s, c) = (sv.0[lane], cv.0[lane]);
-        match shifted.0[lane].to_bits() & 3 {
-            0 => (s, c),
-            1 => (c, -s),
-            2 => (-s, -c),
-            _ => (-c, s),
-        }
-    };
-    [turn(0), turn(1)]
+    let lane = |k: usize| turn(sv.0[k], cv.0[k], shifted.0[k].to_bits() & 3);
+    [lane(0), lane(1)]
 }
 
 #[cfg(test)]
 mod tests {
-    use super::sin_cos;
+    use super::{sin_cos, turn};
+
+    /// The masks give the quarter turns' table bit for bit, signed zeros and NaN included.
+    #[test]
+    fn turn_is_the_quarter_turn_table() {
+        for (s, c) in [(0.3, -0.7), (-0.0, 1.0), (0.0, -0.0), (f64::NAN, 2.0)] {
+            let table = [(s, c), (c, -s), (-s, -c), (-c, s)];
+            for (quadrant, (ts, tc)) in table.into_iter().enumerate() {
+                let (a, b) = turn(s, c, quadrant as u64);
+                assert_eq!((a.to_bits(), b.to_bits()), (ts.to_bits(), tc.to_bits()));
+            }
+        }
+    }
 
     /// Within two ulps of 1 of the standard library on a grid and near multiples of pi/2.
     #[test]
