@@ -213,6 +213,26 @@ fn bench(c: &mut Criterion) {
         }
         g.finish();
     }
+    // Group `rows`: `inverse_dynamics_rows` over all the states at once (the time of one call
+    // of `POINTS` rows; divide by `POINTS` for a row), against `inverse_dynamics` per row.
+    let mut g = c.benchmark_group("rows");
+    g.throughput(criterion::Throughput::Elements(POINTS as u64));
+    for (name, m) in all.iter().filter(|(n, _)| !n.starts_with("chain")) {
+        let n = m.dof();
+        let table =
+            |k: usize| -> Vec<f64> { states(n).iter().flat_map(|s| s[k].clone()).collect() };
+        let (q, qd, qdd) = (table(0), table(1), table(2));
+        let mut tau = vec![0.0; POINTS * n];
+        let mut ws = Workspace::new(m);
+        g.bench_function(BenchmarkId::new("inverse_dynamics_rows", name), |b| {
+            b.iter(|| {
+                ws.inverse_dynamics_rows(m, black_box(&q), &qd, &qdd, &mut tau)
+                    .unwrap();
+                black_box(&tau);
+            })
+        });
+    }
+    g.finish();
 }
 
 criterion_group!(benches, bench);

@@ -206,6 +206,15 @@ pub enum DynamicsError {
         /// Model dof.
         model: usize,
     },
+    /// A call on many states (`Workspace::inverse_dynamics_rows`) failed at one of them: the
+    /// first (0-based row) and its error.
+    #[error("point {point}: {error}")]
+    AtPoint {
+        /// The row of the state.
+        point: usize,
+        /// What failed there.
+        error: Box<DynamicsError>,
+    },
 }
 
 /// The joint-space state of one call, `q`, `qd` and a third vector (`qdd` or `tau`, named by

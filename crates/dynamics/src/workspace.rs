@@ -19,6 +19,8 @@ pub struct Workspace {
     pub(crate) minv: DMatrix<f64>,
     pub(crate) col: Vec<f64>,
     pub(crate) deriv: crate::derivatives::DerivativeBuffers,
+    /// [`inverse_dynamics_rows`](Self::inverse_dynamics_rows)' buffers, made by its first call.
+    points: Option<Box<crate::algorithm::rnea_points::PointsBuffers>>,
 }
 
 impl Workspace {
@@ -32,6 +34,7 @@ impl Workspace {
             minv: DMatrix::zeros(n, n),
             col: vec![0.0; n],
             deriv: crate::derivatives::DerivativeBuffers::new(n),
+            points: None,
         }
     }
 
@@ -73,7 +76,7 @@ impl Workspace {
         // (The chain kernel keeps that property: see `rnea_chain`.)
         if algorithm::is_rev_z_perm_chain(model) {
             let mut cs = [[0.0; 2]; algorithm::MAX_CHAIN];
-            algorithm::rnea_chain(model, q, qd, Some(qdd), &mut self.data.tau, &mut cs);
+            algorithm::rnea_chain_dispatched(model, q, qd, qdd, &mut self.data.tau, &mut cs);
         } else {
             algorithm::rnea_tree(model, &mut self.data, q, qd, qdd);
         }
@@ -81,6 +84,54 @@ impl Workspace {
             first_non_finite(&[("q", q), ("qd", qd), ("qdd", qdd)])?;
         }
         Ok(&self.data.tau)
+    }
+
+    /// [`inverse_dynamics`](Self::inverse_dynamics) at many states, for data generation: row
+    /// `k` of `q`, `qd`, `qdd` (row-major tables of `n` columns, as many rows as `tau`) gives
+    /// row `k` of `tau`. Four rows at a time run through one pass whose numbers hold four
+    /// states (`algorithm::rnea_points`, packed instructions): the same torques, lane by
+    /// lane, to rounding. A non-finite input gives the error of the first row that has one,
+    /// [`DynamicsError::AtPoint`] (the single call's error and the row), and `tau` zeroed.
+    pub fn inverse_dynamics_rows(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<(), DynamicsError> {
+        use algorithm::rnea_points::PointsBuffers;
+        self.check(model)?;
+        let n = self.n;
+        let rows = tau.len() / n;
+        check_len("tau", tau, rows * n)?;
+        check_len("q", q, rows * n)?;
+        check_len("qd", qd, rows * n)?;
+        check_len("qdd", qdd, rows * n)?;
+        let buf = self
+            .points
+            .get_or_insert_with(|| Box::new(PointsBuffers::new(n)));
+        buf.run(model, q, qd, qdd, tau);
+        if !all_finite(tau) {
+            tau.fill(0.0);
+            for (k, ((q, qd), qdd)) in q
+                .chunks_exact(n)
+                .zip(qd.chunks_exact(n))
+                .zip(qdd.chunks_exact(n))
+                .enumerate()
+            {
+                if let Err(e) = self.inverse_dynamics(model, q, qd, qdd) {
+                    return Err(DynamicsError::AtPoint {
+                        point: k,
+                        error: Box::new(e),
+                    });
+                }
+            }
+            // Every row finite one at a time but not four at a time cannot happen (the lanes
+            // are the single kernel's arithmetic); should it, the output is still refused.
+            return Err(DynamicsError::NonFiniteOutput { what: "tau" });
+        }
+        Ok(())
     }
 
     /// Gravity torques `g(q)`.

@@ -190,3 +190,99 @@ fn ghost_model(gens: &[Gen], ghosts: &[bool], smooth: bool) -> Model {
     }
     b.build().expect("tree with massless bodies is valid")
 }
+
+/// `rows` states near `(q, qd, qdd)` (row `r` shifted by multiples of `r`), row-major.
+fn rows_near(q: &[f64], qd: &[f64], qdd: &[f64], rows: usize) -> [Vec<f64>; 3] {
+    let shift = |x: &[f64], s: f64| -> Vec<f64> {
+        (0..rows)
+            .flat_map(|r| {
+                x.iter()
+                    .enumerate()
+                    .map(move |(j, v)| v + s * (r * (j + 2)) as f64)
+            })
+            .collect()
+    };
+    [shift(q, 0.37), shift(qd, -0.21), shift(qdd, 0.53)]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    /// The four-state batch kernel gives every row the single call's torques (any row count:
+    /// the last, partial group of four is padded), on random trees of revolute and prismatic
+    /// joints with any axes and placements, armature and friction.
+    #[test]
+    fn inverse_dynamics_rows_match_the_single_calls(
+        (gens, smooth, q, qd, x) in cases(),
+        rows in 1usize..=9,
+    ) {
+        let m = model(&gens, smooth);
+        let n = m.dof();
+        let mut ws = Workspace::new(&m);
+        let [qs, qds, xs] = rows_near(&q, &qd, &x, rows);
+        let mut tau = vec![f64::NAN; rows * n];
+        ws.inverse_dynamics_rows(&m, &qs, &qds, &xs, &mut tau).unwrap();
+        for r in 0..rows {
+            let at = r * n..(r + 1) * n;
+            let one = ws
+                .inverse_dynamics(&m, &qs[at.clone()], &qds[at.clone()], &xs[at.clone()])
+                .unwrap()
+                .to_vec();
+            prop_assert!(rel(&tau[at.clone()], &one) < 1e-12, "row {r}: {:?} vs {:?}", &tau[at], one);
+        }
+    }
+
+    /// A non-finite input anywhere gives the single call's error at the first row that has
+    /// one, and no torques.
+    #[test]
+    fn inverse_dynamics_rows_name_the_first_bad_row(
+        (gens, smooth, q, qd, x) in cases(),
+        rows in 1usize..=9,
+        (which, row, col, bad) in (0usize..3, 0usize..9, 0usize..7, prop::sample::select(vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY])),
+    ) {
+        let m = model(&gens, smooth);
+        let n = m.dof();
+        let (row, col) = (row % rows, col % n);
+        let mut ws = Workspace::new(&m);
+        let mut inputs = rows_near(&q, &qd, &x, rows);
+        inputs[which][row * n + col] = bad;
+        let [qs, qds, xs] = &inputs;
+        let at = row * n..(row + 1) * n;
+        let single = ws
+            .inverse_dynamics(&m, &qs[at.clone()], &qds[at.clone()], &xs[at])
+            .unwrap_err();
+        let mut tau = vec![1.0; rows * n];
+        let err = ws.inverse_dynamics_rows(&m, qs, qds, xs, &mut tau).unwrap_err();
+        prop_assert_eq!(err, dynamics::DynamicsError::AtPoint { point: row, error: Box::new(single) });
+        prop_assert!(tau.iter().all(|&t| t == 0.0));
+    }
+}
+
+/// Tables of the wrong size are refused by name before anything runs.
+#[test]
+fn inverse_dynamics_rows_check_the_table_sizes() {
+    let m = dynamics::from_urdf_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../puma560/urdf/puma560.urdf"
+    ))
+    .unwrap();
+    let mut ws = Workspace::new(&m);
+    let (good, short) = (vec![0.1; 12], vec![0.1; 11]);
+    let mut tau = vec![0.0; 12];
+    let err = ws
+        .inverse_dynamics_rows(&m, &good, &short, &good, &mut tau)
+        .unwrap_err();
+    assert_eq!(err.to_string(), "`qd` has length 11, expected 12");
+    let mut odd = vec![0.0; 13];
+    let err = ws
+        .inverse_dynamics_rows(&m, &good, &good, &good, &mut odd)
+        .unwrap_err();
+    assert_eq!(err.to_string(), "`tau` has length 13, expected 12");
+    ws.inverse_dynamics_rows(&m, &good, &good, &good, &mut tau)
+        .unwrap();
+    let one = ws
+        .inverse_dynamics(&m, &good[..6], &good[..6], &good[..6])
+        .unwrap()
+        .to_vec();
+    assert!(rel(&tau[6..], &one) < 1e-12);
+}

@@ -105,9 +105,19 @@ pub(super) fn add_rev_z(w: &mut [Pair; 3], l: &mut [Pair; 3], qd: f64, qdd: f64)
 /// rotated pair.
 #[inline(always)]
 pub(super) fn act_force<const Z: usize>(x: &RzPerm<Z>, f: &Force6) -> Force6 {
-    let r = x.rotate([Pair([f[0], f[3]]), Pair([f[1], f[4]]), Pair([f[2], f[5]])]);
+    force_to_parent(|v| x.rotate(v), x.t, f)
+}
+
+/// `f' = E f`, `n' = E n + t x f'` for the rotation `rotate` (`v -> E v` on both lanes).
+#[inline(always)]
+pub(super) fn force_to_parent(
+    rotate: impl Fn([Pair; 3]) -> [Pair; 3],
+    t: [f64; 3],
+    f: &Force6,
+) -> Force6 {
+    let r = rotate([Pair([f[0], f[3]]), Pair([f[1], f[4]]), Pair([f[2], f[5]])]);
     let (en, fl) = (lane(&r, 0), lane(&r, 1));
-    let tf = cross(x.t, fl);
+    let tf = cross(t, fl);
     [
         en[0] + tf[0],
         en[1] + tf[1],
@@ -251,4 +261,19 @@ pub(crate) fn rnea_chain(
         };
     }
     tau[0] = root_z + motor(0);
+}
+
+simd::dispatched! {
+    /// [`rnea_chain`] with `qdd`, built for each instruction set and run in the CPU's best
+    /// ([`simd`]): the inverse dynamics entry point's kernel for chains.
+    pub(crate) fn rnea_chain_dispatched['a][](
+        model: &'a Model,
+        q: &'a [f64],
+        qd: &'a [f64],
+        qdd: &'a [f64],
+        tau: &'a mut [f64],
+        cs: &'a mut [[f64; 2]],
+    ) {
+        rnea_chain(model, q, qd, Some(qdd), tau, cs)
+    }
 }

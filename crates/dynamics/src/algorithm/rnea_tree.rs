@@ -16,10 +16,10 @@
 
 use super::local::LocalXf;
 use super::pair::Pair;
-use super::rnea_chain::{Force6, act_force, add_rev_z, body_force, cross, lane};
+use super::rnea_chain::{Force6, act_force, add_rev_z, body_force, force_to_parent, lane};
 use super::rnea_f64::motor_torque;
 use super::rz_perm::RzPerm;
-use super::sincos::sin_cos;
+use super::sincos::{sin_cos, sin_cos2};
 use super::subspace_f64::Subspace;
 use crate::data::Data;
 use crate::model::Model;
@@ -114,20 +114,12 @@ fn dense_inv(x: &LocalXf, w: Lanes, l: Lanes) -> (Lanes, Lanes) {
 #[inline(always)]
 fn dense_force(x: &LocalXf, f: &Force6) -> Force6 {
     let e = &x.e.0;
-    let v = [Pair([f[0], f[3]]), Pair([f[1], f[4]]), Pair([f[2], f[5]])];
     let sp = Pair::splat;
-    let row = |a: usize| sp(e[a][0]) * v[0] + sp(e[a][1]) * v[1] + sp(e[a][2]) * v[2];
-    let r = [row(0), row(1), row(2)];
-    let (en, fl) = (lane(&r, 0), lane(&r, 1));
-    let tf = cross(x.t.0, fl);
-    [
-        en[0] + tf[0],
-        en[1] + tf[1],
-        en[2] + tf[2],
-        fl[0],
-        fl[1],
-        fl[2],
-    ]
+    let rotate = |v: [Pair; 3]| {
+        let row = |a: usize| sp(e[a][0]) * v[0] + sp(e[a][1]) * v[1] + sp(e[a][2]) * v[2];
+        [row(0), row(1), row(2)]
+    };
+    force_to_parent(rotate, x.t.0, f)
 }
 
 /// `v += z qd` (linear), `a += z qdd + v x (0, z qd)` for a prismatic joint along z, as
@@ -140,73 +132,98 @@ fn add_prism_z(w: &Lanes, l: &mut Lanes, qd: f64, qdd: f64) {
     l[2].0[1] += qdd;
 }
 
-/// Inverse dynamics with gravity, armature and friction into `data.tau`, for any model whose
-/// joints are about or along z (every built model); inputs assumed checked. Leaves `v`, `a`,
-/// `f` of every body in `data` (the forward pass's motions, the backward pass's subtree
-/// forces) and, for the bodies with a general placement, `liMi` in `data.local`.
-pub(crate) fn rnea_tree(model: &Model, data: &mut Data<f64>, q: &[f64], qd: &[f64], qdd: &[f64]) {
-    let n = model.dof();
-    let bodies = &model.bodies[..n];
-    let (kinds, xf) = (&model.subspace[..n], &model.xf[..n]);
-    debug_assert!(
-        kinds.iter().all(|&k| k != Subspace::Rev),
-        "joint frames aligned"
-    );
-    let zero = Vec3::zeros();
-    let (w0, l0) = (lanes(&zero, &zero), lanes(&zero, &(-model.gravity)));
-    for (i, b) in bodies.iter().enumerate() {
-        let (w, l) = match b.parent {
-            None => (w0, l0),
-            Some(p) => (
-                lanes(&data.v[p].angular, &data.a[p].angular),
-                lanes(&data.v[p].linear, &data.a[p].linear),
-            ),
+simd::dispatched! {
+    /// Inverse dynamics with gravity, armature and friction into `data.tau`, for any model whose
+    /// joints are about or along z (every built model); inputs assumed checked. Leaves `v`, `a`,
+    /// `f` of every body in `data` (the forward pass's motions, the backward pass's subtree
+    /// forces) and, for the bodies with a general placement, `liMi` in `data.local`.
+    /// Built for each instruction set, run in the CPU's best ([`simd`]).
+    pub(crate) fn rnea_tree['a][](
+        model: &'a Model,
+        data: &'a mut Data<f64>,
+        q: &'a [f64],
+        qd: &'a [f64],
+        qdd: &'a [f64],
+    ) {
+        let n = model.dof();
+        let bodies = &model.bodies[..n];
+        let (kinds, xf) = (&model.subspace[..n], &model.xf[..n]);
+        debug_assert!(
+            kinds.iter().all(|&k| k != Subspace::Rev),
+            "joint frames aligned"
+        );
+        let zero = Vec3::zeros();
+        let (w0, l0) = (lanes(&zero, &zero), lanes(&zero, &(-model.gravity)));
+        // Every revolute joint's `sin_cos` first, two at a time: independent polynomial
+        // chains that overlap, where one per body waited for its own.
+        let angle = |i: usize| match kinds[i] {
+            Subspace::Prism => 0.0,
+            _ => bodies[i].joint_angle(q[i]),
         };
-        let prismatic = kinds[i] == Subspace::Prism;
-        let (mut w, mut l) = match (prismatic, xf[i].z_row()) {
-            (false, Some(z)) => {
-                let (s, c) = sin_cos(b.joint_angle(q[i]));
-                data.cs[i] = [c, s];
-                perm_inv(z, &b.placement, [c, s], None, w, l)
-            }
-            (true, Some(z)) => perm_inv(z, &b.placement, [1.0, 0.0], Some(q[i]), w, l),
-            (_, None) => {
-                let x = LocalXf::new(b, kinds[i], q[i]);
-                data.local[i] = x;
-                dense_inv(&x, w, l)
-            }
-        };
-        if prismatic {
-            add_prism_z(&w, &mut l, qd[i], qdd[i]);
-        } else {
-            add_rev_z(&mut w, &mut l, qd[i], qdd[i]);
+        let mut j = 0;
+        while j + 1 < n {
+            let [(s0, c0), (s1, c1)] = sin_cos2([angle(j), angle(j + 1)]);
+            data.cs[j] = [c0, s0];
+            data.cs[j + 1] = [c1, s1];
+            j += 2;
         }
-        let f = body_force(&b.inertia, w, l);
-        data.v[i] = Motion::new(Vec3(lane(&w, 0)), Vec3(lane(&l, 0)));
-        data.a[i] = Motion::new(Vec3(lane(&w, 1)), Vec3(lane(&l, 1)));
-        data.f[i] = Force::new(Vec3([f[0], f[1], f[2]]), Vec3([f[3], f[4], f[5]]));
-    }
-    for (i, b) in bodies.iter().enumerate().rev() {
-        let fi = &data.f[i];
-        let f = [
-            fi.angular.0[0],
-            fi.angular.0[1],
-            fi.angular.0[2],
-            fi.linear.0[0],
-            fi.linear.0[1],
-            fi.linear.0[2],
-        ];
-        let prismatic = kinds[i] == Subspace::Prism;
-        let s_f = if prismatic { f[5] } else { f[2] };
-        data.tau[i] = s_f + motor_torque(model, b, qd[i], qdd[i]);
-        let Some(p) = b.parent else { continue };
-        let fp = match (prismatic, xf[i].z_row()) {
-            (false, Some(z)) => perm_force(z, &b.placement, data.cs[i], None, &f),
-            (true, Some(z)) => perm_force(z, &b.placement, [1.0, 0.0], Some(q[i]), &f),
-            (_, None) => dense_force(&data.local[i], &f),
-        };
-        let to = &mut data.f[p];
-        to.angular += Vec3([fp[0], fp[1], fp[2]]);
-        to.linear += Vec3([fp[3], fp[4], fp[5]]);
+        if j < n {
+            let (s, c) = sin_cos(angle(j));
+            data.cs[j] = [c, s];
+        }
+        for (i, b) in bodies.iter().enumerate() {
+            let (w, l) = match b.parent {
+                None => (w0, l0),
+                Some(p) => (
+                    lanes(&data.v[p].angular, &data.a[p].angular),
+                    lanes(&data.v[p].linear, &data.a[p].linear),
+                ),
+            };
+            let prismatic = kinds[i] == Subspace::Prism;
+            let (mut w, mut l) = match (prismatic, xf[i].z_row()) {
+                (false, Some(z)) => perm_inv(z, &b.placement, data.cs[i], None, w, l),
+                (true, Some(z)) => perm_inv(z, &b.placement, [1.0, 0.0], Some(q[i]), w, l),
+                (_, None) => {
+                    let x = match kinds[i] {
+                        Subspace::RevZ => LocalXf::rev_z(b, data.cs[i][0], data.cs[i][1]),
+                        _ => LocalXf::new(b, kinds[i], q[i]),
+                    };
+                    data.local[i] = x;
+                    dense_inv(&x, w, l)
+                }
+            };
+            if prismatic {
+                add_prism_z(&w, &mut l, qd[i], qdd[i]);
+            } else {
+                add_rev_z(&mut w, &mut l, qd[i], qdd[i]);
+            }
+            let f = body_force(&b.inertia, w, l);
+            data.v[i] = Motion::new(Vec3(lane(&w, 0)), Vec3(lane(&l, 0)));
+            data.a[i] = Motion::new(Vec3(lane(&w, 1)), Vec3(lane(&l, 1)));
+            data.f[i] = Force::new(Vec3([f[0], f[1], f[2]]), Vec3([f[3], f[4], f[5]]));
+        }
+        for (i, b) in bodies.iter().enumerate().rev() {
+            let fi = &data.f[i];
+            let f = [
+                fi.angular.0[0],
+                fi.angular.0[1],
+                fi.angular.0[2],
+                fi.linear.0[0],
+                fi.linear.0[1],
+                fi.linear.0[2],
+            ];
+            let prismatic = kinds[i] == Subspace::Prism;
+            let s_f = if prismatic { f[5] } else { f[2] };
+            data.tau[i] = s_f + motor_torque(model, b, qd[i], qdd[i]);
+            let Some(p) = b.parent else { continue };
+            let fp = match (prismatic, xf[i].z_row()) {
+                (false, Some(z)) => perm_force(z, &b.placement, data.cs[i], None, &f),
+                (true, Some(z)) => perm_force(z, &b.placement, [1.0, 0.0], Some(q[i]), &f),
+                (_, None) => dense_force(&data.local[i], &f),
+            };
+            let to = &mut data.f[p];
+            to.angular += Vec3([fp[0], fp[1], fp[2]]);
+            to.linear += Vec3([fp[3], fp[4], fp[5]]);
+        }
     }
 }

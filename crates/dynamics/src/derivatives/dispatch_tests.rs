@@ -1,4 +1,5 @@
-//! The chain passes' builds for each instruction set ([`simd`]) agree bit for bit.
+//! The builds for each instruction set ([`simd`]) of the derivative passes and the f64 inverse
+//! dynamics agree bit for bit.
 
 use super::chain_pass::{ChainBuffers, chain_rnea};
 use super::chain_pass2::{Chain2Buffers, Tau, chain_rnea2};
@@ -165,5 +166,45 @@ fn a_cyclic_first_joint_drops_its_direction_bit_for_bit() {
     ] {
         chain_rnea2(&model, &mut narrow, &q, &qd, &qdd);
         assert!(matches!(narrow.tau(), Tau::All(_)), "not cyclic");
+    }
+}
+
+/// The f64 inverse dynamics, one state (the chain and the tree kernel) and four at a time,
+/// gives the baseline build's bits.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "debug builds run the baseline build only (`simd::dispatched!`): cargo test --release"
+)]
+fn the_inverse_dynamics_gives_the_same_bits_on_every_instruction_set() {
+    let panda = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/robots/panda.urdf"
+    );
+    let panda = crate::from_urdf_file(panda).unwrap();
+    let numbers: Vec<f64> = states(60)
+        .into_iter()
+        .flat_map(|s| s.into_iter().flatten())
+        .collect();
+    let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    for model in [arm(), panda] {
+        let n = model.dof();
+        let rows = 9;
+        let table = |k: usize| &numbers[k * rows * n..(k + 1) * rows * n];
+        let (q, qd, qdd) = (table(0), table(1), table(2));
+        let mut ws = crate::Workspace::new(&model);
+        let mut run = || {
+            let mut tau = vec![0.0; rows * n];
+            ws.inverse_dynamics_rows(&model, q, qd, qdd, &mut tau)
+                .unwrap();
+            for r in 0..rows {
+                let at = r * n..(r + 1) * n;
+                let one = ws.inverse_dynamics(&model, &q[at.clone()], &qd[at.clone()], &qdd[at]);
+                tau.extend_from_slice(one.unwrap());
+            }
+            tau
+        };
+        let base = simd::with_arch(simd::baseline(), &mut run);
+        assert_eq!(bits(&base), bits(&run()), "{n} joints");
     }
 }
