@@ -1,6 +1,7 @@
 //! The batch forms on `(N, n)` arrays, for data generation and learning: the points split
 //! over rayon's threads (one workspace per task), the GIL released meanwhile.
 
+use std::ops::Range;
 use std::sync::Arc;
 
 use dynamics::{DynamicsError, Model, Workspace};
@@ -19,11 +20,11 @@ const MIN_POINTS_PER_TASK: usize = 64;
 /// Tasks per thread: enough to even out threads that the OS runs slower.
 const TASKS_PER_THREAD: usize = 4;
 
-/// `f(workspace, k, outputs of point k)` for every point `k < points`; `widths[o]` entries of
-/// output `o` per point. Each task takes a workspace from `pool` (a new workspace costs about
-/// 80 us, as much as a few hundred calls) and puts it back. The first failing point (lowest
-/// index) is the error, named by index.
-fn par_points<F>(
+/// `f(workspace, rows, outputs of those rows)` for consecutive blocks of rows covering
+/// `0..points`; `widths[o]` entries of output `o` per point. Each task takes a workspace from
+/// `pool` (a new workspace costs about 80 us, as much as a few hundred calls) and puts it
+/// back. `f` names a failing row by its index in `0..points`; the lowest one is the error.
+fn par_blocks<F>(
     model: &Model,
     pool: &WorkspacePool,
     points: usize,
@@ -31,7 +32,8 @@ fn par_points<F>(
     f: F,
 ) -> Result<Vec<Vec<f64>>, String>
 where
-    F: Fn(&mut Workspace, usize, &mut [&mut [f64]]) -> Result<(), DynamicsError> + Sync,
+    F: Fn(&mut Workspace, Range<usize>, &mut [&mut [f64]]) -> Result<(), (usize, DynamicsError)>
+        + Sync,
 {
     let per_task = points
         .div_ceil(rayon::current_num_threads() * TASKS_PER_THREAD)
@@ -54,22 +56,9 @@ where
                 let mut ws = pool.take(model);
                 let first = b * per_task;
                 let last = (first + per_task).min(points);
-                let mut points_of: Vec<_> = parts
-                    .iter_mut()
-                    .zip(widths)
-                    .map(|(part, &w)| part.chunks_mut(w.max(1)))
-                    .collect();
-                let mut slots: Vec<&mut [f64]> = Vec::with_capacity(widths.len());
-                for k in first..last {
-                    slots.clear();
-                    slots.extend(points_of.iter_mut().map(|p| p.next().unwrap_or_default()));
-                    if let Err(e) = f(&mut ws, k, &mut slots) {
-                        pool.put(ws);
-                        return Some((k, e));
-                    }
-                }
+                let result = f(&mut ws, first..last, &mut parts);
                 pool.put(ws);
-                None
+                result.err()
             })
             .min_by_key(|(k, _)| *k);
         if let Some((k, e)) = failure {
@@ -77,6 +66,33 @@ where
         }
     }
     Ok(outs)
+}
+
+/// [`par_blocks`] with `f(workspace, k, outputs of point k)` for every point `k`.
+fn par_points<F>(
+    model: &Model,
+    pool: &WorkspacePool,
+    points: usize,
+    widths: &[usize],
+    f: F,
+) -> Result<Vec<Vec<f64>>, String>
+where
+    F: Fn(&mut Workspace, usize, &mut [&mut [f64]]) -> Result<(), DynamicsError> + Sync,
+{
+    par_blocks(model, pool, points, widths, |ws, rows, parts| {
+        let mut points_of: Vec<_> = parts
+            .iter_mut()
+            .zip(widths)
+            .map(|(part, &w)| part.chunks_mut(w.max(1)))
+            .collect();
+        let mut slots: Vec<&mut [f64]> = Vec::with_capacity(widths.len());
+        for k in rows {
+            slots.clear();
+            slots.extend(points_of.iter_mut().map(|p| p.next().unwrap_or_default()));
+            f(ws, k, &mut slots).map_err(|e| (k, e))?;
+        }
+        Ok(())
+    })
 }
 
 /// Row `k` of a row-major table of `n` columns.
@@ -124,13 +140,16 @@ pub fn rnea_batch<'py>(
         points,
         xs: [q, v, a],
     } = inputs(model, [("Q", &q), ("V", &v), ("A", &a)])?;
+    // Whole blocks of rows at once: `inverse_dynamics_rows` runs four states per pass.
     let mut outs = py
         .detach(|| {
-            par_points(&model, &pool, points, &[n], |ws, k, out| {
-                let tau =
-                    ws.inverse_dynamics(&model, row(&q, n, k), row(&v, n, k), row(&a, n, k))?;
-                out[0].copy_from_slice(tau);
-                Ok(())
+            par_blocks(&model, &pool, points, &[n], |ws, rows, out| {
+                let (first, at) = (rows.start, rows.start * n..rows.end * n);
+                ws.inverse_dynamics_rows(&model, &q[at.clone()], &v[at.clone()], &a[at], out[0])
+                    .map_err(|e| match e {
+                        DynamicsError::AtPoint { point, error } => (first + point, *error),
+                        e => (first, e),
+                    })
             })
         })
         .map_err(value_error)?;

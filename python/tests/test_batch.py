@@ -35,8 +35,12 @@ def test_rnea_and_aba_batch_equal_the_single_calls(name):
     q, v, a = states(model, 300, 1)
     tau = dt.rnea_batch(model, q, v, a)
     assert tau.shape == q.shape
+    # Four states per pass of the batch kernel: the single call's torques up to the order of
+    # a few sums.
     for k in range(len(q)):
-        np.testing.assert_array_equal(tau[k], dt.rnea(model, data, q[k], v[k], a[k]))
+        np.testing.assert_allclose(
+            tau[k], dt.rnea(model, data, q[k], v[k], a[k]), rtol=1e-12, atol=1e-12
+        )
     ddq = dt.aba_batch(model, q, v, tau)
     for k in range(len(q)):
         np.testing.assert_array_equal(ddq[k], dt.aba(model, data, q[k], v[k], tau[k]))
