@@ -30,6 +30,8 @@ pub mod robots;
 pub mod sampled;
 pub mod scenario;
 pub mod study;
+#[doc(hidden)]
+pub mod testing;
 pub mod trajectory;
 
 pub use error::{Result, SimError};

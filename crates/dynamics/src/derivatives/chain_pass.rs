@@ -506,18 +506,10 @@ fn pad6<const W: usize>(
 #[cfg(test)]
 mod tests {
     use super::{CHUNK_JOINTS, OneHot, chunk_plan};
-    use crate::model::{BodySpec, ModelBuilder};
+    use crate::model::test_trees::{from_parents, torso_two_arms_head};
 
     fn joints(parents: &[Option<usize>]) -> Vec<Vec<usize>> {
-        let mut b = ModelBuilder::new();
-        for (i, p) in parents.iter().enumerate() {
-            let mut s = BodySpec::new(format!("b{i}"));
-            s.parent = p.map(|p| format!("b{p}"));
-            s.mass = 1.0;
-            s.inertia = [[0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.1]];
-            b = b.body(s);
-        }
-        let m = b.build().unwrap();
+        let m = from_parents(parents);
         let chunks = chunk_plan(m.bodies());
         assert_eq!(m.chunks, chunks);
         // Every joint in one chunk, at its direction; the others without one.
@@ -557,14 +549,8 @@ mod tests {
         assert_eq!(joints(&panda), [(0..6).collect(), vec![6, 7, 8]]);
         // A torso with two 7-joint arms with a finger each and a 2-joint head: no chunk runs
         // along two arms; the second arm's hand and finger share one with the head.
-        let mut tree = vec![None];
-        for first in [1, 9] {
-            tree.push(Some(0));
-            tree.extend((first..first + 7).map(Some));
-        }
-        tree.extend([Some(0), Some(17)]);
         assert_eq!(
-            joints(&tree),
+            joints(&torso_two_arms_head()),
             [
                 (0..6).collect::<Vec<_>>(),
                 vec![6, 7, 8],

@@ -798,28 +798,14 @@ fn store_hessian<const N: usize, const HN: usize>(
 #[cfg(test)]
 mod tests {
     use super::{Mode, NONE, plan};
-    use crate::model::{BodySpec, ModelBuilder};
+    use crate::model::test_trees::{from_parents, torso_two_arms_head};
 
     /// The torso-two-arms-head tree: the arm paths and the head's are three passes; the
     /// second arm and the head are recorded in the first, the first arm in the second, and
     /// the later passes reuse them instead of running 18 bodies again.
     #[test]
     fn side_subtrees_are_recorded_once_and_reused() {
-        let mut parents = vec![None];
-        for first in [1, 9] {
-            parents.push(Some(0));
-            parents.extend((first..first + 7).map(Some));
-        }
-        parents.extend([Some(0), Some(17)]);
-        let mut b = ModelBuilder::new();
-        for (i, p) in parents.iter().enumerate() {
-            let mut s = BodySpec::new(format!("b{i}"));
-            s.parent = p.map(|p| format!("b{p}"));
-            s.mass = 1.0;
-            s.inertia = [[0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.1]];
-            b = b.body(s);
-        }
-        let m = b.build().unwrap();
+        let m = from_parents(&torso_two_arms_head());
         let passes = plan(&m).passes;
         assert_eq!(passes.len(), 3);
         let count = |p: usize, mode: Mode| passes[p].mode.iter().filter(|&&x| x == mode).count();

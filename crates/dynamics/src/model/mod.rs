@@ -7,6 +7,8 @@ mod consistency;
 mod dh;
 mod joint;
 mod kernel;
+#[cfg(test)]
+pub(crate) mod test_trees;
 mod urdf;
 mod variants;
 
