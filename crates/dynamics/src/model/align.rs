@@ -158,14 +158,7 @@ mod tests {
     #[allow(clippy::approx_constant)]
     fn a_turn_about_the_axis_gives_the_permutation_back() {
         let mut perms = Vec::new();
-        for col in [
-            [0, 1, 2],
-            [0, 2, 1],
-            [1, 0, 2],
-            [1, 2, 0],
-            [2, 0, 1],
-            [2, 1, 0],
-        ] {
+        for col in crate::spatial::sparse::PATTERNS {
             for signs in 0..8 {
                 let mut m = [[0.0; 3]; 3];
                 for (i, &c) in col.iter().enumerate() {

@@ -9,7 +9,7 @@ mod mat3;
 mod mixed;
 mod motion;
 mod placement;
-mod sparse;
+pub(crate) mod sparse;
 mod transform;
 mod vec3;
 

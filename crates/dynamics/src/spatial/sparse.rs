@@ -72,7 +72,7 @@ impl TrGather {
 
 /// The column patterns `col` of the six permutations of `0, 1, 2`, in the order of
 /// [`ConstXf::act_inertia_f64`]'s dispatch.
-const PATTERNS: [[usize; 3]; 6] = [
+pub(crate) const PATTERNS: [[usize; 3]; 6] = [
     [0, 1, 2],
     [0, 2, 1],
     [1, 0, 2],
