@@ -25,7 +25,7 @@ use super::local::LocalXf;
 use super::pair::Pair;
 use super::rnea_f64::motor_torque;
 use super::rz_perm::RzPerm;
-use super::sincos::{sin_cos, sin_cos2};
+use super::sincos::cos_sin_all;
 use super::subspace_f64::{Subspace, add_joint_motion};
 use crate::model::Model;
 use crate::spatial::{Inertia, Motion, Vec3};
@@ -180,21 +180,7 @@ pub(crate) fn rnea_chain(
     // acceleration `-g` (exactly `rnea_local`'s first body).
     let b0 = &bodies[0];
     // Every joint's `sin_cos` first, two at a time.
-    let mut j = 0;
-    while j + 1 < n {
-        let angles = [
-            bodies[j].joint_angle(q[j]),
-            bodies[j + 1].joint_angle(q[j + 1]),
-        ];
-        let [(s0, c0), (s1, c1)] = sin_cos2(angles);
-        cs[j] = [c0, s0];
-        cs[j + 1] = [c1, s1];
-        j += 2;
-    }
-    if j < n {
-        let (s, c) = sin_cos(bodies[j].joint_angle(q[j]));
-        cs[j] = [c, s];
-    }
+    cos_sin_all(cs, |j| bodies[j].joint_angle(q[j]));
     let x0 = LocalXf::rev_z(b0, cs[0][0], cs[0][1]);
     let mut v = Motion::zeros();
     let mut a = x0.act_inv_motion(&Motion::new(Vec3::zeros(), -model.gravity));

@@ -19,7 +19,7 @@ use super::pair::Pair;
 use super::rnea_chain::{Force6, act_force, add_rev_z, body_force, force_to_parent, lane};
 use super::rnea_f64::motor_torque;
 use super::rz_perm::RzPerm;
-use super::sincos::{sin_cos, sin_cos2};
+use super::sincos::cos_sin_all;
 use super::subspace_f64::Subspace;
 use crate::data::Data;
 use crate::model::Model;
@@ -160,17 +160,7 @@ simd::dispatched! {
             Subspace::Prism => 0.0,
             _ => bodies[i].joint_angle(q[i]),
         };
-        let mut j = 0;
-        while j + 1 < n {
-            let [(s0, c0), (s1, c1)] = sin_cos2([angle(j), angle(j + 1)]);
-            data.cs[j] = [c0, s0];
-            data.cs[j + 1] = [c1, s1];
-            j += 2;
-        }
-        if j < n {
-            let (s, c) = sin_cos(angle(j));
-            data.cs[j] = [c, s];
-        }
+        cos_sin_all(&mut data.cs[..n], angle);
         for (i, b) in bodies.iter().enumerate() {
             let (w, l) = match b.parent {
                 None => (w0, l0),

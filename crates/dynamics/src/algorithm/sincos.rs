@@ -99,6 +99,24 @@ pub(crate) fn sin_cos2(x: [f64; 2]) -> [(f64, f64); 2] {
     [lane(0), lane(1)]
 }
 
+/// `cs[j] = [cos, sin]` of `angle(j)` for every `j`, two angles at a time by [`sin_cos2`]
+/// (independent polynomial chains that overlap), the last odd one by [`sin_cos`].
+#[inline(always)]
+pub(crate) fn cos_sin_all(cs: &mut [[f64; 2]], angle: impl Fn(usize) -> f64) {
+    let n = cs.len();
+    let mut j = 0;
+    while j + 1 < n {
+        let [(s0, c0), (s1, c1)] = sin_cos2([angle(j), angle(j + 1)]);
+        cs[j] = [c0, s0];
+        cs[j + 1] = [c1, s1];
+        j += 2;
+    }
+    if j < n {
+        let (s, c) = sin_cos(angle(j));
+        cs[j] = [c, s];
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::{sin_cos, turn};
